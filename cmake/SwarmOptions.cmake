@@ -1,0 +1,27 @@
+# Project-wide build options as INTERFACE targets (linked PRIVATE), never global flags.
+
+add_library(swarm_warnings INTERFACE)
+add_library(swarm::warnings ALIAS swarm_warnings)
+target_compile_options(swarm_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wdouble-promotion
+  -Wimplicit-fallthrough>)
+
+option(SWARM_SANITIZERS "Build with address and undefined-behaviour sanitizers" OFF)
+add_library(swarm_sanitizers INTERFACE)
+add_library(swarm::sanitizers ALIAS swarm_sanitizers)
+if(SWARM_SANITIZERS)
+  target_compile_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+# swarm_add_command(<target> SOURCES ...  LIBS ...)
+# A subcommand of the `swarm` executable lives with its component as an OBJECT library; its
+# translation unit self-registers (see app/include/swarm/app/command.hpp). Object libraries are
+# linked whole into the executable, so registration cannot be dropped by the linker.
+function(swarm_add_command target)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${target} OBJECT ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE swarm::app_api ${ARG_LIBS} swarm::warnings swarm::sanitizers)
+  set_property(GLOBAL APPEND PROPERTY SWARM_COMMAND_TARGETS ${target})
+endfunction()

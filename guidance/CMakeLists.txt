@@ -1,0 +1,9 @@
+# Pure guidance library: potentials, velocity field, neighbour index, analysis, link model,
+# metrics. Plain structs and Eigen only; no DDS, no printing.
+add_library(swarm_guidance STATIC
+  src/potential.cpp
+)
+add_library(swarm::guidance ALIAS swarm_guidance)
+target_include_directories(swarm_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarm_guidance PUBLIC Eigen3::Eigen nanoflann::nanoflann swarm::common
+                      PRIVATE swarm::warnings swarm::sanitizers)

@@ -1,0 +1,1 @@
+swarm_unit_test(guidance_potential_test SOURCES potential_test.cpp LIBS swarm::guidance)

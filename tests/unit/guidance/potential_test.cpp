@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "swarm/guidance/potential.hpp"
+
+namespace {
+
+using swarm::guidance::PhaseParams;
+using Eigen::Vector3d;
+
+PhaseParams table1_a() {
+    PhaseParams p;
+    p.mu = 2.0; p.r = 4.0; p.c_r = 10.0; p.l_r = 1.0; p.c_h = 1.0; p.c_e = 1.5; p.l_e = 1.5;
+    p.k = Vector3d(1, 0, 0); p.u_x = 1.0;
+    return p;
+}
+
+PhaseParams table2_a() {
+    PhaseParams p;
+    p.mu = 1.0; p.r = 8.0; p.c_r = 10.0; p.l_r = 1.8; p.c_h = 1.0; p.c_e = 5.0; p.l_e = 9.0;
+    p.k = Vector3d(0, 0, 1); p.u_x = 11.3;
+    return p;
+}
+
+Vector3d fd_gradient(const Vector3d& x, const PhaseParams& p) {
+    Vector3d g;
+    const double h = 1e-5;
+    for (int a = 0; a < 3; ++a) {
+        Vector3d xp = x, xm = x;
+        xp[a] += h;
+        xm[a] -= h;
+        g[a] = (swarm::guidance::steering_potential(xp, p) -
+                swarm::guidance::steering_potential(xm, p)) / (2 * h);
+    }
+    return g;
+}
+
+TEST(SteeringPotential, GradientEqualsCentralDifferences) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> u(-15.0, 15.0);
+    for (const auto& p : {table1_a(), table2_a()}) {
+        for (int n = 0; n < 500; ++n) {
+            const Vector3d x(u(rng), u(rng), u(rng));
+            const Vector3d g = swarm::guidance::steering_gradient(x, p);
+            const Vector3d fd = fd_gradient(x, p);
+            EXPECT_LT((g - fd).norm(), 1e-6 * std::max(1.0, fd.norm())) << x.transpose();
+        }
+    }
+}
+
+TEST(SteeringPotential, UnitVectorIsFiniteAtOrigin) {
+    const Vector3d g = swarm::guidance::steering_gradient(Vector3d::Zero(), table2_a());
+    EXPECT_TRUE(g.allFinite());
+}
+
+TEST(Repulsion, VelocityIsMinusGradientOfPairSum) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-4.0, 4.0);
+    const PhaseParams p = table2_a();
+    for (int n = 0; n < 200; ++n) {
+        const Vector3d xi(u(rng), u(rng), u(rng));
+        std::vector<Vector3d> nb = {Vector3d(u(rng), u(rng), u(rng)),
+                                    Vector3d(u(rng), u(rng), u(rng))};
+        auto urep = [&](const Vector3d& x) {
+            double s = 0;
+            for (auto& xj : nb) s += swarm::guidance::pair_repulsion_potential((x - xj).norm(), p);
+            return s;
+        };
+        Vector3d fd;
+        const double h = 1e-5;
+        for (int a = 0; a < 3; ++a) {
+            Vector3d xp = xi, xm = xi;
+            xp[a] += h;
+            xm[a] -= h;
+            fd[a] = -(urep(xp) - urep(xm)) / (2 * h);
+        }
+        const Vector3d v = swarm::guidance::repulsion_velocity(xi, nb, p);
+        EXPECT_LT((v - fd).norm(), 1e-6 * std::max(1.0, fd.norm()));
+    }
+}
+
+}  // namespace
