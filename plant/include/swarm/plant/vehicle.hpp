@@ -14,9 +14,11 @@
 
 namespace swarm::plant {
 
-/// Desired world velocity [m/s] as a function of world position [m]: the guidance law with the
-/// neighbour set frozen for the duration of one step.
-using VelocityCommand = std::function<Eigen::Vector3d(const Eigen::Vector3d& position_world)>;
+/// Desired world velocity [m/s] as a function of world position [m] and of the time tau [s] since
+/// the start of the step (0 <= tau <= dt): the guidance law with the neighbour set frozen for the
+/// step while the formation origin keeps moving with u_c.
+using VelocityCommand =
+    std::function<Eigen::Vector3d(const Eigen::Vector3d& position_world, double tau)>;
 
 struct VehicleState {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();    ///< world frame [m]
