@@ -1,0 +1,96 @@
+#pragma once
+// The middleware seam: one small interface over the project's domain messages, one
+// implementation per vendor (mw/fastdds, mw/cyclonedds), chosen at run time. Nothing outside mw/
+// includes a vendor header or generated IDL code.
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swarm/mw/messages.hpp"
+
+namespace swarm::mw {
+
+enum class Vendor { kFastDds, kCycloneDds };
+
+/// "fastdds" | "cyclonedds" -> Vendor; throws ConfigError naming the allowed values.
+Vendor parse_vendor(std::string_view name);
+std::string_view vendor_name(Vendor v) noexcept;
+
+struct ParticipantConfig {
+    Vendor vendor = Vendor::kCycloneDds;
+    std::uint32_t domain = 0;
+    std::string name = "swarm";       ///< participant name (shows in discovery tools)
+    /// Vendor network configuration file (Fast DDS profiles XML / Cyclone XML). Empty = the
+    /// project's loopback-only defaults in qos/.
+    std::string network_config;
+};
+
+/// Metadata of a received sample.
+struct SampleInfo {
+    std::int64_t source_timestamp_ns = 0;     ///< writer's timestamp (CLOCK_REALTIME)
+    std::int64_t reception_timestamp_ns = 0;  ///< when the reader took it (CLOCK_REALTIME)
+    std::array<std::uint8_t, 16> writer_guid{};  ///< RTPS GUID of the writer
+    std::uint64_t writer_seq = 0;             ///< RTPS sequence number of the sample
+};
+
+template <class T>
+struct Received {
+    T data;
+    SampleInfo info;
+};
+
+template <class T>
+class Writer {
+public:
+    virtual ~Writer() = default;
+    /// Publish one sample. Returns false (never throws) if the middleware refused it.
+    [[nodiscard]] virtual bool write(const T& sample) noexcept = 0;
+    /// Number of matched readers.
+    [[nodiscard]] virtual int matched() const noexcept = 0;
+};
+
+template <class T>
+class Reader {
+public:
+    virtual ~Reader() = default;
+    /// Append every available sample to out (non-blocking). Returns the number appended.
+    virtual std::size_t take(std::vector<Received<T>>& out) noexcept = 0;
+    /// Block until data is available or the timeout expires. Returns true if data is available.
+    virtual bool wait(std::chrono::milliseconds timeout) noexcept = 0;
+    [[nodiscard]] virtual int matched() const noexcept = 0;
+};
+
+/// One DDS participant. Topic names and QoS profile names are the project's (qos/profiles.hpp).
+class Participant {
+public:
+    virtual ~Participant() = default;
+    [[nodiscard]] virtual Vendor vendor() const noexcept = 0;
+
+    virtual std::unique_ptr<Writer<msg::AgentState>> state_writer(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::AgentState>> state_reader(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::FormationCommand>> command_writer(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::FormationCommand>> command_reader(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::RunControl>> run_writer(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::RunControl>> run_reader(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::ClockGrant>> clock_writer(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::ClockGrant>> clock_reader(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::LinkStats>> stats_writer(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::LinkStats>> stats_reader(const std::string& topic, std::string_view qos) = 0;
+};
+
+/// Create a participant of the configured vendor. Throws RuntimeError with the vendor's reason.
+std::unique_ptr<Participant> make_participant(const ParticipantConfig& config);
+
+/// Default topic names.
+inline constexpr std::string_view kStateTopic = "swarm_state";
+inline constexpr std::string_view kCommandTopic = "swarm_command";
+inline constexpr std::string_view kRunTopic = "swarm_run";
+inline constexpr std::string_view kClockTopic = "swarm_clock";
+inline constexpr std::string_view kLinkStatsTopic = "swarm_link_stats";
+
+}  // namespace swarm::mw
