@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace swarm::plant {
@@ -40,6 +41,12 @@ public:
     [[nodiscard]] virtual std::vector<std::string> telemetry_names() const { return {}; }
     /// Current values in the order of telemetry_names().
     virtual void telemetry(std::vector<double>& out) const { out.clear(); }
+    /// Statistics accumulated since construction, named with units, e.g. "u_err_rms [m/s]",
+    /// "sat_frac_elevator [-]". The engine writes their mean and max over agents into
+    /// summary.json (section "vehicle").
+    [[nodiscard]] virtual std::vector<std::pair<std::string, double>> statistics() const {
+        return {};
+    }
 };
 
 /// First-order point mass of Section III: xdot = command(x), integrated with classical RK4 at a
