@@ -1,0 +1,233 @@
+#include "swarm/guidance/analysis.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "swarm/guidance/potential.hpp"
+
+namespace swarm::guidance {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Bisection to machine precision on a bracket with f(lo) and f(hi) of opposite sign.
+template <class F>
+double bisect(F&& f, double lo, double hi) {
+    double flo = f(lo);
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
+        const double fm = f(mid);
+        if (fm == 0.0) return mid;
+        if ((fm < 0.0) == (flo < 0.0)) {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+double mu_critical(const PhaseParams& p) {
+    if (p.c_e <= 0.0) return std::numeric_limits<double>::infinity();
+    return p.c_h * p.l_e / (2.0 * p.c_e);
+}
+
+// Non-zero roots s = d^2 of F(s) = s/L_e - ln(1+s)/2 + ln(mu_c/mu), ascending.
+std::vector<double> squared_offsets(const PhaseParams& p) {
+    std::vector<double> roots;
+    if (p.mu <= 0.0 || p.c_e <= 0.0 || p.c_h <= 0.0 || p.l_e <= 0.0) return roots;
+    const double log_ratio = std::log(mu_critical(p) / p.mu);
+    auto f = [&](double s) { return s / p.l_e - 0.5 * std::log1p(s) + log_ratio; };
+    const double s_min = std::max(0.0, p.l_e / 2.0 - 1.0);  // argmin of the convex F on s >= 0
+    const double f_min = f(s_min);
+    if (f_min > 0.0) return roots;
+    if (s_min > 0.0 && f(0.0) > 0.0) roots.push_back(bisect(f, 0.0, s_min));
+    if (f_min == 0.0) {
+        roots.push_back(s_min);
+        return roots;
+    }
+    double hi = std::max(1.0, 2.0 * s_min);
+    while (f(hi) <= 0.0) hi *= 2.0;
+    roots.push_back(bisect(f, s_min, hi));
+    return roots;
+}
+
+}  // namespace
+
+double radial_gradient(double d, const PhaseParams& p) noexcept {
+    return d * (p.c_h / std::sqrt(d * d + 1.0) -
+                2.0 * p.mu * p.c_e / p.l_e * std::exp(-d * d / p.l_e));
+}
+
+double radial_curvature(double d, const PhaseParams& p) noexcept {
+    const double q = d * d + 1.0;
+    return p.c_h / (q * std::sqrt(q)) -
+           2.0 * p.mu * p.c_e / p.l_e * std::exp(-d * d / p.l_e) * (1.0 - 2.0 * d * d / p.l_e);
+}
+
+std::vector<RadialEquilibrium> radial_equilibria(const PhaseParams& p) {
+    std::vector<double> offsets = {0.0};
+    for (double s : squared_offsets(p)) {
+        const double d = std::sqrt(s);
+        if (d == 0.0) continue;
+        offsets.push_back(d);
+        if (p.r - d >= 0.0) offsets.push_back(-d);  // an inner ring needs |x_n| >= 0
+    }
+    std::sort(offsets.begin(), offsets.end());
+    std::vector<RadialEquilibrium> out;
+    for (double d : offsets) {
+        RadialEquilibrium e;
+        e.d = d;
+        e.radius = p.r + d;
+        e.curvature = radial_curvature(d, p);
+        e.stable = e.curvature > 0.0;
+        out.push_back(e);
+    }
+    return out;
+}
+
+std::vector<double> stable_radii(const PhaseParams& p) {
+    std::vector<double> out;
+    for (const auto& e : radial_equilibria(p))
+        if (e.stable) out.push_back(e.radius);
+    return out;
+}
+
+Bifurcation classify_bifurcation(const PhaseParams& p) {
+    Bifurcation b;
+    b.mu_c = mu_critical(p);
+    b.subcritical = p.l_e > 2.0;
+    if (b.subcritical && std::isfinite(b.mu_c)) {
+        b.mu_sn = b.mu_c * std::sqrt(2.0 / p.l_e) * std::exp(0.5 - 1.0 / p.l_e);
+        b.d_sn = std::sqrt(p.l_e / 2.0 - 1.0);
+    }
+    bool zero_stable = false, other_stable = false;
+    for (const auto& e : radial_equilibria(p)) {
+        if (!e.stable) continue;
+        (e.d == 0.0 ? zero_stable : other_stable) = true;
+    }
+    if (other_stable) b.regime = zero_stable ? Regime::kHysteresis : Regime::kDoubleRing;
+    return b;
+}
+
+Bounds compute_bounds(const PhaseParams& p, const BoundLimits& limits) {
+    Bounds b;
+    b.eq9_hyperbolic = p.c_h;
+    b.eq11_exponential = std::sqrt(2.0) * std::abs(p.mu) * std::exp(-0.5) * p.c_e /
+                         std::sqrt(p.l_e);
+    const double reach = 10.0 * std::sqrt(std::max(p.l_e, 1.0)) + 10.0;
+
+    // In-plane radial profile: grid over |x_n| in [0, r + reach]; |U'| -> C_h beyond.
+    b.radial_numeric = std::abs(p.c_h);
+    constexpr int kRadialSteps = 20000;
+    for (int i = 0; i <= kRadialSteps; ++i) {
+        const double d = -p.r + (2.0 * p.r + reach) * i / kRadialSteps;
+        b.radial_numeric = std::max(b.radial_numeric, std::abs(radial_gradient(d, p)));
+    }
+
+    // Full 3-D steering gradient. With k = |k| k^, x_n = rho (cos(phi) k^ + sin(phi) e):
+    // grad U^S = U'(rho - r) x^ + C_h sigma / sqrt(sigma^2 + 1) k, sigma = |k| rho cos(phi).
+    const double kn = p.k.norm();
+    b.eq32_analytic = 2.0 * p.c_h;
+    b.eq32_limit = p.c_h * (1.0 + kn);
+    if (kn == 0.0) {
+        b.eq32_numeric = b.radial_numeric;
+    } else {
+        const Eigen::Vector3d khat = p.k / kn;
+        Eigen::Vector3d e = khat.unitOrthogonal();
+        auto grad_norm = [&](double rho, double phi) {
+            const double a = radial_gradient(rho - p.r, p);
+            const double sigma = kn * rho * std::cos(phi);
+            const double bk = p.c_h * sigma / std::sqrt(sigma * sigma + 1.0) * kn;
+            return std::sqrt(std::max(0.0, a * a + bk * bk + 2.0 * a * bk * std::cos(phi)));
+        };
+        const double rho_max = p.r + reach;
+        constexpr int kRho = 2000, kPhi = 360;
+        double best = -1.0, best_rho = 0.0, best_phi = 0.0;
+        for (int i = 1; i <= kRho; ++i) {
+            const double rho = rho_max * i / kRho;
+            for (int j = 0; j <= kPhi; ++j) {
+                const double phi = std::numbers::pi * j / kPhi;
+                const double g = grad_norm(rho, phi);
+                if (g > best) {
+                    best = g;
+                    best_rho = rho;
+                    best_phi = phi;
+                }
+            }
+        }
+        // Refine around the coarse maximum on a finer local grid.
+        const double drho = rho_max / kRho, dphi = std::numbers::pi / kPhi;
+        const double rho0 = best_rho, phi0 = best_phi;
+        for (int i = -100; i <= 100; ++i) {
+            const double rho = std::max(1e-9, rho0 + drho * i / 50.0);
+            for (int j = -100; j <= 100; ++j) {
+                const double phi = std::clamp(phi0 + dphi * j / 50.0, 0.0, std::numbers::pi);
+                const double g = grad_norm(rho, phi);
+                if (g > best) {
+                    best = g;
+                    best_rho = rho;
+                    best_phi = phi;
+                }
+            }
+        }
+        b.eq32_argmax = best_rho * (std::cos(best_phi) * khat + std::sin(best_phi) * e);
+        b.eq32_numeric = std::max(best, b.eq32_limit);
+    }
+    b.eq32_holds = b.eq32_numeric <= b.eq32_analytic + 1e-9;
+
+    const double s = limits.min_separation;
+    b.eq13_pair = p.c_r / p.l_r * std::exp(-s / p.l_r);
+    b.eq33_allowed = limits.max_speed_dev - 2.0 * p.c_h;
+    b.eq34_c_r = p.l_r * b.eq33_allowed / std::exp(-s / p.l_r);
+    b.total_analytic = b.eq32_analytic + b.eq13_pair;
+    b.total_numeric = b.eq32_numeric + b.eq13_pair;
+
+    // Several neighbours at the minimum separation, mutually at least that far apart.
+    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2.0;
+    std::vector<Eigen::Vector3d> planar = {Eigen::Vector3d(s, 0, 0),
+                                           Eigen::Vector3d(s * c60, s * s60, 0),
+                                           Eigen::Vector3d(s * c60, -s * s60, 0)};
+    b.repulsion_planar3 = repulsion_velocity(Eigen::Vector3d::Zero(), planar, p).norm();
+    std::vector<Eigen::Vector3d> cap = {Eigen::Vector3d(0, 0, s)};
+    for (int j = 0; j < 5; ++j) {
+        const double az = 2.0 * std::numbers::pi * j / 5.0;
+        cap.emplace_back(s * s60 * std::cos(az), s * s60 * std::sin(az), s * c60);
+    }
+    b.repulsion_cap6 = repulsion_velocity(Eigen::Vector3d::Zero(), cap, p).norm();
+    return b;
+}
+
+double ring_repulsion(double radius, std::size_t n, const PhaseParams& p) noexcept {
+    double f = 0.0;
+    for (std::size_t j = 1; j < n; ++j) {
+        const double sj = std::sin(std::numbers::pi * static_cast<double>(j) /
+                                   static_cast<double>(n));
+        f += p.c_r / p.l_r * std::exp(-2.0 * radius * sj / p.l_r) * sj;
+    }
+    return f;
+}
+
+double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0) {
+    if (n < 2) return p.r + d0;
+    auto g = [&](double d) { return radial_gradient(d, p) - ring_repulsion(p.r + d, n, p); };
+    constexpr double kStep = 1e-3;  // [m]
+    constexpr double kMaxShift = 100.0;  // [m]
+    double lo = d0;
+    double glo = g(lo);
+    if (glo >= 0.0) return p.r + d0;
+    for (double hi = d0 + kStep; hi <= d0 + kMaxShift; hi += kStep) {
+        const double ghi = g(hi);
+        if (ghi >= 0.0) return p.r + bisect(g, lo, hi);
+        lo = hi;
+        glo = ghi;
+    }
+    return kNaN;
+}
+
+}  // namespace swarm::guidance
