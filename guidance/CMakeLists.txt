@@ -5,6 +5,7 @@ add_library(swarm_guidance STATIC
   src/neighbours.cpp
   src/analysis.cpp
   src/commands.cpp
+  src/metrics.cpp
 )
 add_library(swarm::guidance ALIAS swarm_guidance)
 target_include_directories(swarm_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -213,6 +213,72 @@ double ring_repulsion(double radius, std::size_t n, const PhaseParams& p) noexce
     return f;
 }
 
+namespace {
+
+// Root of U'(d) = extra(r + d) searched from the stable offset d0 in the direction the force
+// pushes (outward when extra(r + d0) > 0, inward otherwise).
+template <class Extra>
+double balance_from(const PhaseParams& p, double d0, Extra&& extra) {
+    auto g = [&](double d) { return radial_gradient(d, p) - extra(p.r + d); };
+    const double g0 = g(d0);
+    if (g0 == 0.0) return p.r + d0;
+    const double dir = g0 < 0.0 ? 1.0 : -1.0;
+    constexpr double kStep = 1e-3;       // [m]
+    constexpr double kMaxShift = 100.0;  // [m]
+    double lo = d0;
+    for (double s = kStep; s <= kMaxShift; s += kStep) {
+        const double hi = d0 + dir * s;
+        if (p.r + hi < 0.0) break;
+        if ((g(hi) < 0.0) != (g0 < 0.0)) return p.r + bisect(g, std::min(lo, hi), std::max(lo, hi));
+        lo = hi;
+    }
+    return kNaN;
+}
+
+}  // namespace
+
+double ring_on_ring_repulsion(double ra, double rb, std::size_t n_b,
+                              const PhaseParams& p) noexcept {
+    if (n_b == 0) return 0.0;
+    constexpr int kQuad = 720;  // periodic trapezoid: spectrally accurate
+    double sum = 0.0;
+    for (int q = 0; q < kQuad; ++q) {
+        const double th = 2.0 * std::numbers::pi * q / kQuad;
+        const double dist = std::sqrt(std::max(0.0, ra * ra + rb * rb - 2.0 * ra * rb * std::cos(th)));
+        if (dist <= 0.0) continue;
+        sum += p.c_r / p.l_r * std::exp(-dist / p.l_r) * (ra - rb * std::cos(th)) / dist;
+    }
+    return static_cast<double>(n_b) * sum / kQuad;
+}
+
+std::vector<double> concentric_ring_radii(const PhaseParams& p,
+                                          std::span<const std::size_t> counts,
+                                          std::span<const double> d0) {
+    const std::size_t m = std::min(counts.size(), d0.size());
+    std::vector<double> radius(m);
+    for (std::size_t a = 0; a < m; ++a) radius[a] = p.r + d0[a];
+    for (int it = 0; it < 200; ++it) {
+        double change = 0.0;
+        for (std::size_t a = 0; a < m; ++a) {
+            auto extra = [&](double ra) {
+                double f = ring_repulsion(ra, counts[a], p);
+                for (std::size_t b = 0; b < m; ++b)
+                    if (b != a) f += ring_on_ring_repulsion(ra, radius[b], counts[b], p);
+                return f;
+            };
+            const double next = balance_from(p, d0[a], extra);
+            if (!std::isfinite(next)) {
+                radius[a] = kNaN;
+                return radius;
+            }
+            change = std::max(change, std::abs(next - radius[a]));
+            radius[a] = next;
+        }
+        if (change < 1e-12) break;
+    }
+    return radius;
+}
+
 double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0) {
     if (n < 2) return p.r + d0;
     auto g = [&](double d) { return radial_gradient(d, p) - ring_repulsion(p.r + d, n, p); };

@@ -85,6 +85,18 @@ void NeighbourIndex::radius_query(const Eigen::Vector3d& q, double radius_m,
     std::sort(out.begin(), out.end());
 }
 
+double NeighbourIndex::nearest_other_distance(std::size_t i) const {
+    const auto& pts = impl_->cloud.pts;
+    if (pts.size() < 2 || i >= pts.size()) return std::numeric_limits<double>::infinity();
+    std::uint32_t idx[2];
+    double d2[2];
+    const double query[3] = {pts[i].x(), pts[i].y(), pts[i].z()};
+    const auto found = impl_->tree.knnSearch(query, 2, idx, d2);
+    if (found < 2) return std::numeric_limits<double>::infinity();
+    // With coincident points the first hit may be another index; either way d2 is the answer.
+    return std::sqrt(idx[0] == i ? d2[1] : d2[0]);
+}
+
 std::size_t NeighbourIndex::size() const noexcept { return impl_->cloud.pts.size(); }
 
 std::span<const Eigen::Vector3d> NeighbourIndex::points() const noexcept {

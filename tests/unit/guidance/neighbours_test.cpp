@@ -99,6 +99,24 @@ TEST(NeighbourIndex, InfiniteRadiusReturnsAllAndBadRadiusNone) {
     EXPECT_TRUE(got.empty());
 }
 
+TEST(NeighbourIndex, NearestOtherDistanceEqualsBruteForce) {
+    std::mt19937_64 rng(17);
+    NeighbourIndex index;
+    for (std::size_t n : {2u, 3u, 60u, 1000u}) {
+        auto pts = random_cloud(rng, n, 6.0);
+        pts.push_back(pts.front());  // a coincident pair: distance 0 for both
+        index.rebuild(pts);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            double best = std::numeric_limits<double>::infinity();
+            for (std::size_t j = 0; j < pts.size(); ++j)
+                if (j != i) best = std::min(best, (pts[i] - pts[j]).norm());
+            EXPECT_NEAR(index.nearest_other_distance(i), best, 1e-12);
+        }
+    }
+    index.rebuild(std::vector<Vector3d>{Vector3d::Zero()});
+    EXPECT_TRUE(std::isinf(index.nearest_other_distance(0)));
+}
+
 TEST(NeighbourIndex, RebuildReplacesPointsAndSurvivesMove) {
     NeighbourIndex index;
     std::vector<std::size_t> got;

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "swarm/guidance/params.hpp"
@@ -99,5 +100,18 @@ struct Bounds {
 /// stable equilibrium at offset d0 (default the d = 0 ring) [m]. NaN if no balance exists
 /// (repulsion stronger than the steering can hold).
 [[nodiscard]] double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0 = 0.0);
+
+/// Mean radial repulsion speed on an agent at radius ra from n_b agents spread uniformly over a
+/// coplanar concentric circle of radius rb (phase-averaged; positive = outward) [m/s].
+[[nodiscard]] double ring_on_ring_repulsion(double ra, double rb, std::size_t n_b,
+                                            const PhaseParams& p) noexcept;
+
+/// Radii of several coplanar concentric uniform rings (a double ring): ring m holds counts[m]
+/// agents and starts from the stable equilibrium at offset d0[m]. Each ring balances U'(R - r)
+/// against its own ring_repulsion plus the phase-averaged repulsion of the other rings; solved by
+/// fixed-point iteration over the rings [m]. NaN entries where no balance exists.
+[[nodiscard]] std::vector<double> concentric_ring_radii(const PhaseParams& p,
+                                                        std::span<const std::size_t> counts,
+                                                        std::span<const double> d0);
 
 }  // namespace swarm::guidance

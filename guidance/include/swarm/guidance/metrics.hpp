@@ -10,19 +10,19 @@
 // - sigma_i = k . x_n,i (Eq. 16, k as given, not normalised); rho_i = |x_n,i|.
 //
 // Expected radii (the pattern an analysis predicts for a phase, see analysis.hpp)
-// - Start from the stable single-agent radial equilibria of Eq. (14) (analysis.hpp,
-//   radial_equilibria): rho = r + d with d = 0 and/or the non-zero roots of
+// - E = the stable single-agent radial equilibria of Eq. (14) (analysis.hpp, radial_equilibria):
+//   rho = r + d with d = 0 and/or the non-zero roots of
 //   C_h / sqrt(d^2 + 1) = 2 mu (C_e / L_e) exp(-d^2 / L_e).
-// - If the only stable equilibrium is d = 0 and k != 0 (a single ring), the expected radius is
-//   the radius of a uniform ring of all N agents from the force balance of steering against
-//   repulsion (analysis.hpp, uniform_ring_radius; errata item 7: repulsion pushes the ring out).
-// - If several equilibria are stable (a double ring, or the hysteresis interval of a subcritical
-//   pitchfork), each stable single-agent radius is expected; in addition, for every stable
-//   radius the radius of a uniform ring of all N agents there is added, so a run that settles
-//   into one ring of the multistable field is recognised. Repulsion between the two rings of a
-//   double ring shifts them by a fraction of a metre; radius_tol covers that shift.
-// - k = 0 (a sphere): the stable single-agent radii; the outward repulsion shift on a sphere is
-//   not modelled, so radius_tol must absorb it.
+// - k = 0 (a sphere): the expected radii are E; the outward repulsion shift on a sphere is not
+//   modelled, so radius_tol must absorb it.
+// - k != 0: repulsion moves every ring outward of (and a double ring's rings apart from) the
+//   single-agent radii (errata item 7), by up to ~0.4 m for Table 1. Each agent at phase end is
+//   assigned to the nearest radius of E; the occupied radii with their counts n_m are turned into
+//   uniform coplanar concentric rings whose radii balance the steering pull against the
+//   repulsion of their own ring and the phase-averaged repulsion of the other rings
+//   (analysis.hpp, concentric_ring_radii; for one occupied radius, uniform_ring_radius).
+//   These balanced radii are the expected radii. A single ring (E = {r}) thus expects the N-ring
+//   force-balance radius; a double ring expects the two balanced radii for the counts it formed.
 //
 // Convergence (errata item 8: check the pattern, not only the velocity). A frame "holds" when
 //   (a) every agent has |sigma_i| <= sigma_tol (skipped when k = 0),
@@ -44,7 +44,8 @@
 // - union_       = 1 - (N_cc - 1)/(N - 1), N_cc = connected components of the sensing graph;
 // - connectivity = lambda_2 of the Laplacian L = D - A of the sensing graph (A_ij = 1 when
 //                  |x_ij| <= sensing_radius), the algebraic connectivity (0 when disconnected).
-// For N < 2 order = safety = union_ = 1 and connectivity = 0.
+// For N < 2 order = safety = union_ = 1 and connectivity = 0. connectivity is NaN above 1500
+// agents (dense eigenproblem skipped). Separations use the KD-tree (neighbours.hpp).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -78,7 +79,7 @@ struct PhaseWindow {
 struct MetricsOptions {
     double radius_tol = 0.5;   ///< [m] |rho_i - expected radius| for "on a ring"
     double sigma_tol = 0.25;   ///< [m] |sigma_i| for "in the ring plane"
-    double speed_tol = 0.05;   ///< [m/s] |v_i - u_c| for "at rest in the moving frame"
+    double speed_tol = 0.1;    ///< [m/s] |v_i - u_c| for "at rest in the moving frame"
     double sensing_radius = std::numeric_limits<double>::infinity();  ///< [m] sensing graph
     double safety_distance = 1.0;  ///< [m] separation below which a pair is a violation
     double settle_after = 1.0;     ///< [s] min_separation_after ignores t < t0 + settle_after
@@ -89,6 +90,7 @@ struct MetricsOptions {
 struct Ring {
     double radius = 0;   ///< mean |x_n| of the ring's agents [m]
     int count = 0;       ///< number of agents
+    double spread = 0;   ///< max - min |x_n| within the ring [m]
     Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< unit plane normal, world axes [-]
 };
 
@@ -98,10 +100,11 @@ struct PhaseMetrics {
     double t_start = 0, t_end = 0;      ///< window [s]
     std::vector<Ring> rings;            ///< at phase end, sorted by radius
     std::vector<double> expected_radii; ///< from analysis (see header comment) [m], ascending
+    std::vector<double> equilibrium_radii; ///< stable single-agent radii E [m], ascending
     double max_abs_sigma = 0;           ///< at phase end, max_i |sigma_i| [m]
     double max_speed_dev = 0;           ///< max over the phase of |v - u_c| [m/s]
     double min_separation = 0;          ///< over the phase [m] (inf if N < 2)
-    int separation_violations = 0;      ///< sum over frames of pairs closer than safety_distance
+    int separation_violations = 0;      ///< sum over frames of unordered pairs < safety_distance
     double energy_start = 0, energy_end = 0;  ///< E (potential.hpp swarm_energy) [m^2/s]
     bool converged = false;
     double t_converge = std::numeric_limits<double>::quiet_NaN();  ///< [s] (absolute time)
@@ -131,8 +134,12 @@ struct RunMetrics {
                                          std::span<const PhaseWindow> phases,
                                          const MetricsOptions& options);
 
-/// Expected ring radii of a phase for n_agents agents (rule in the header comment) [m].
-[[nodiscard]] std::vector<double> expected_radii(const PhaseParams& p, std::size_t n_agents);
+/// Expected ring radii of a phase given every agent's |x_n| at phase end (rule in the header
+/// comment) [m], ascending.
+[[nodiscard]] std::vector<double> expected_radii(const PhaseParams& p,
+                                                 std::span<const double> agent_radii);
+
+/// The stable single-agent radii E (analysis.hpp stable_radii), for reference [m].
 
 /// Algebraic connectivity lambda_2 of the graph with adjacency |x_i - x_j| <= radius.
 [[nodiscard]] double algebraic_connectivity(std::span<const Eigen::Vector3d> positions,

@@ -32,6 +32,9 @@ public:
     void radius_query(const Eigen::Vector3d& q, double radius_m,
                       std::vector<std::size_t>& out) const;
 
+    /// Distance from indexed point i to the nearest other indexed point [m]; +inf if size() < 2.
+    [[nodiscard]] double nearest_other_distance(std::size_t i) const;
+
     /// Number of indexed points.
     [[nodiscard]] std::size_t size() const noexcept;
 
