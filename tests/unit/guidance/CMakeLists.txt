@@ -3,3 +3,4 @@ swarm_unit_test(guidance_neighbours_test SOURCES neighbours_test.cpp LIBS swarm:
 swarm_unit_test(guidance_analysis_test SOURCES analysis_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_commands_test SOURCES commands_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_metrics_test SOURCES metrics_test.cpp LIBS swarm::guidance)
+swarm_unit_test(guidance_formation_sim_test SOURCES formation_sim_test.cpp LIBS swarm::guidance)
