@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "swarm/guidance/potential.hpp"
@@ -294,6 +295,75 @@ double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0) {
         glo = ghi;
     }
     return kNaN;
+}
+
+namespace {
+
+template <class... Args>
+std::string fmt(const char* f, Args... args) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, f, args...);
+    return buf;
+}
+
+}  // namespace
+
+PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
+                            const BoundLimits& limits) {
+    PhaseAnalysis a;
+    a.equilibria = radial_equilibria(p);
+    a.bifurcation = classify_bifurcation(p);
+    a.bounds = compute_bounds(p, limits);
+    bool zero_stable = false;
+    for (const auto& e : a.equilibria) zero_stable = zero_stable || (e.d == 0.0 && e.stable);
+    a.ring_radius = zero_stable ? uniform_ring_radius(p, n_agents, 0.0) : kNaN;
+    auto& w = a.warnings;
+    const auto& b = a.bounds;
+    const auto& bf = a.bifurcation;
+    if (bf.subcritical && p.mu > 0.0)
+        w.push_back(fmt("subcritical pitchfork (L_e = %.3g > 2): double rings exist from "
+                        "mu_sn = %.4f, the d = 0 ring is stable up to mu_c = %.4f",
+                        p.l_e, bf.mu_sn, bf.mu_c));
+    if (bf.regime == Regime::kHysteresis)
+        w.push_back(fmt("mu = %.4g lies in the hysteresis interval (%.4f, %.4f): single and "
+                        "double ring are both stable, the pattern depends on the history",
+                        p.mu, bf.mu_sn, bf.mu_c));
+    if (p.mu > 0.0 && bf.regime == Regime::kSingleRing)
+        w.push_back(fmt("mu = %.4g > 0 but below the pitchfork (%s = %.4f): no double ring",
+                        p.mu, bf.subcritical ? "mu_sn" : "mu_c",
+                        bf.subcritical ? bf.mu_sn : bf.mu_c));
+    for (const auto& s : squared_offsets(p))
+        if (std::sqrt(s) > p.r)
+            w.push_back(fmt("the inner equilibrium r - %.4f m would have |x_n| < 0: "
+                            "no inner ring", std::sqrt(s)));
+    const double kn = p.k.norm();
+    if (kn > 0.0 && std::abs(kn - 1.0) > 1e-9)
+        w.push_back(fmt("|k| = %.4g != 1: Eq. (32) assumes |k| = 1 (limit C_h (1 + |k|) = "
+                        "%.4f m/s)", kn, b.eq32_limit));
+    if (!b.eq32_holds)
+        w.push_back(fmt("Eq. (32) violated: numerical sup |grad U^S| = %.4f m/s > 2 C_h = "
+                        "%.4f m/s (at |x_n| = %.3f m, |sigma| = %.3f m)",
+                        b.eq32_numeric, b.eq32_analytic, b.eq32_argmax.norm(),
+                        std::abs(p.k.dot(b.eq32_argmax))));
+    if (b.eq33_allowed <= 0.0)
+        w.push_back(fmt("Eq. (33): 2 C_h = %.4f m/s alone reaches |xdot_d|max = %.4f m/s",
+                        2.0 * p.c_h, limits.max_speed_dev));
+    if (p.c_r > b.eq34_c_r)
+        w.push_back(fmt("C_r = %.4g exceeds Eq. (34)'s %.4f: the pair bound Eq. (13) = %.4f m/s "
+                        "> Eq. (33) allowance %.4f m/s", p.c_r, b.eq34_c_r, b.eq13_pair,
+                        b.eq33_allowed));
+    if (b.total_numeric > limits.max_speed_dev)
+        w.push_back(fmt("sup |grad U^S| + Eq. (13) = %.4f m/s > |xdot_d|max = %.4f m/s",
+                        b.total_numeric, limits.max_speed_dev));
+    if (b.eq32_numeric + b.repulsion_planar3 > limits.max_speed_dev)
+        w.push_back(fmt("three neighbours at |x_ij|min = %.3g m push %.4f m/s (Eq. 13 bounds one "
+                        "pair): with steering up to %.4f m/s",
+                        limits.min_separation, b.repulsion_planar3,
+                        b.eq32_numeric + b.repulsion_planar3));
+    if (zero_stable && kn > 0.0 && !std::isfinite(a.ring_radius))
+        w.push_back(fmt("no force balance for a uniform ring of %zu agents: repulsion exceeds "
+                        "the steering pull", n_agents));
+    return a;
 }
 
 }  // namespace swarm::guidance

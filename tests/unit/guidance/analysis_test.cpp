@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "swarm/guidance/analysis.hpp"
 #include "swarm/guidance/potential.hpp"
@@ -230,6 +231,41 @@ TEST(UniformRing, ForceBalanceAgreesWithRelaxation) {
     const double balance = uniform_ring_radius(p, 5, eq.back().d);
     EXPECT_NEAR(relax_uniform_ring(p, 5, eq.back().radius), balance, 1e-6);
     EXPECT_EQ(uniform_ring_radius(p, 1), p.r);
+}
+
+}  // namespace
+
+namespace {
+
+bool has_warning(const swarm::guidance::PhaseAnalysis& a, const std::string& needle) {
+    for (const auto& w : a.warnings)
+        if (w.find(needle) != std::string::npos) return true;
+    return false;
+}
+
+TEST(AnalysePhase, WarnsWhereThePaperTablesBreakTheirBounds) {
+    using namespace swarm::guidance;
+    const auto t1a = analyse_phase(table1(2, 4, Eigen::Vector3d::UnitX()), 10, {4.0, 1.0});
+    EXPECT_TRUE(has_warning(t1a, "Eq. (32) violated"));
+    EXPECT_FALSE(has_warning(t1a, "subcritical"));
+    EXPECT_TRUE(std::isnan(t1a.ring_radius));  // d = 0 is unstable in phase A
+    EXPECT_TRUE(has_warning(t1a, "C_r = 10 exceeds Eq. (34)"));
+
+    const auto t2a = analyse_phase(table2(1, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});
+    EXPECT_TRUE(has_warning(t2a, "subcritical"));
+    EXPECT_FALSE(has_warning(t2a, "Eq. (32) violated"));
+    EXPECT_TRUE(has_warning(t2a, "C_r = 10 exceeds Eq. (34)"));  // rounded up (errata item 6)
+    EXPECT_TRUE(has_warning(t2a, "three neighbours"));
+
+    const auto t2b = analyse_phase(table2(0, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});
+    EXPECT_NEAR(t2b.ring_radius, uniform_ring_radius(table2(0, Eigen::Vector3d::UnitZ()), 9),
+                0.0);
+    EXPECT_FALSE(has_warning(t2b, "subcritical"));  // mu = 0: no pitchfork to warn about
+
+    const auto hyst = analyse_phase(table2(0.75, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});
+    EXPECT_TRUE(has_warning(hyst, "hysteresis"));
+    const auto below = analyse_phase(table2(0.5, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});
+    EXPECT_TRUE(has_warning(below, "no double ring"));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "swarm/guidance/params.hpp"
@@ -113,5 +114,18 @@ struct Bounds {
 [[nodiscard]] std::vector<double> concentric_ring_radii(const PhaseParams& p,
                                                         std::span<const std::size_t> counts,
                                                         std::span<const double> d0);
+
+/// Everything `swarm check` reports for one phase, plus human-readable warnings (no printing).
+struct PhaseAnalysis {
+    std::vector<RadialEquilibrium> equilibria;  ///< radial equilibria, ascending radius
+    Bifurcation bifurcation;
+    Bounds bounds;
+    double ring_radius = 0;  ///< uniform n-agent ring at the d = 0 equilibrium [m] (NaN: none)
+    std::vector<std::string> warnings;  ///< violated bounds and regime notes, one line each
+};
+
+/// Runs the whole analysis of one phase for n_agents agents against the given limits.
+[[nodiscard]] PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
+                                          const BoundLimits& limits);
 
 }  // namespace swarm::guidance
