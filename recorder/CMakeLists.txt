@@ -1,0 +1,13 @@
+# Recording and replay. swarm_recorder: the storage interface, the SQLite backend, the summary of
+# a recording and the replay timing logic (pure: no DDS headers, no printing).
+find_package(SQLite3 REQUIRED)
+
+add_library(swarm_recorder STATIC
+  src/sqlite_storage.cpp
+  src/info.cpp
+  src/player.cpp
+)
+add_library(swarm::recorder ALIAS swarm_recorder)
+target_include_directories(swarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarm_recorder PUBLIC swarm::common nlohmann_json::nlohmann_json
+                      PRIVATE SQLite::SQLite3 swarm::warnings swarm::sanitizers)
