@@ -11,3 +11,11 @@ add_library(swarm::recorder ALIAS swarm_recorder)
 target_include_directories(swarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_recorder PUBLIC swarm::common nlohmann_json::nlohmann_json
                       PRIVATE SQLite::SQLite3 swarm::warnings swarm::sanitizers)
+
+# Storage throughput benchmark (bench/ does not exist on main, so it lives here).
+if(SWARM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(recorder_bench bench/recorder_bench.cpp)
+  target_link_libraries(recorder_bench PRIVATE swarm::recorder benchmark::benchmark
+                        swarm::warnings swarm::sanitizers)
+endif()
