@@ -19,3 +19,6 @@ if(SWARM_BUILD_BENCHMARKS)
   target_link_libraries(recorder_bench PRIVATE swarm::recorder benchmark::benchmark
                         swarm::warnings swarm::sanitizers)
 endif()
+
+# Subcommands of `swarm` (self-registering OBJECT libraries).
+swarm_add_command(swarm_cmd_info SOURCES src/info_command.cpp LIBS swarm::recorder)
