@@ -6,10 +6,11 @@ add_library(swarm_recorder STATIC
   src/sqlite_storage.cpp
   src/info.cpp
   src/player.cpp
+  src/resample.cpp
 )
 add_library(swarm::recorder ALIAS swarm_recorder)
 target_include_directories(swarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_recorder PUBLIC swarm::common nlohmann_json::nlohmann_json
+target_link_libraries(swarm_recorder PUBLIC swarm::common swarm::guidance nlohmann_json::nlohmann_json
                       PRIVATE SQLite::SQLite3 swarm::warnings swarm::sanitizers)
 
 # Storage throughput benchmark (bench/ does not exist on main, so it lives here).

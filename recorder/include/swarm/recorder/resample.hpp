@@ -1,0 +1,40 @@
+#pragma once
+// Recorded agent states -> frames on a common time grid (by simulation time), for the metrics of
+// `swarm analyze`. Pure.
+//
+// Each agent's samples are sorted by sim time (a repeated step keeps its first sample). The grid
+// is t_k = t_begin + k dt over [t_begin, t_end], where t_begin / t_end are the latest first / the
+// earliest last sample time over all agents (every frame holds every agent) and dt is the median
+// spacing of consecutive samples unless given. Positions and velocities are interpolated
+// linearly between an agent's two samples around t_k; a sample within 1e-9 s of t_k is used as
+// is, so a lossless lockstep recording yields its samples exactly.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "swarm/guidance/metrics.hpp"
+
+namespace swarm::recorder {
+
+/// The parts of an agent state the metrics need.
+struct StateSample {
+    std::uint32_t id = 0;                                  ///< agent id
+    double t = 0.0;                                        ///< simulation time [s]
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();    ///< world frame [m]
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    ///< world frame [m/s]
+};
+
+struct ResampleResult {
+    std::vector<guidance::Frame> frames;  ///< origin left at zero (the caller knows the scenario)
+    double dt = 0.0;                      ///< grid spacing [s]
+    std::size_t agents = 0;
+    std::size_t interpolated = 0;   ///< agent-frame values that were interpolated, not sampled
+    double max_gap_s = 0.0;         ///< largest spacing between an agent's consecutive samples [s]
+};
+
+/// @param dt grid spacing [s]; <= 0 picks the median sample spacing.
+/// @throws ConfigError if there are no samples or the agents' time spans do not overlap.
+ResampleResult resample(std::vector<StateSample> samples, double dt = 0.0);
+
+}  // namespace swarm::recorder
