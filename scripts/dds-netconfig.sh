@@ -106,7 +106,7 @@ fastdds_xml() {
         <maxInitialPeersRange>$max_participants</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="swarm_network" is_default_profile="true">
+    <participant profile_name="swarm_participant" is_default_profile="true">
       <rtps>
         <userTransports><transport_id>swarm_udp</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -128,7 +128,14 @@ EOF
           </discovery_config>
 EOF
   elif [ "$discovery" = unicast ]; then
-    # Port 0 = the well-known SPDP unicast ports of participant ids 0..maxInitialPeersRange-1.
+    # A metatraffic unicast locator and no multicast one: this participant neither sends nor
+    # listens to discovery multicast. Initial peers without a port are the well-known SPDP
+    # unicast ports of participant ids 0..maxInitialPeersRange-1 on each peer.
+    cat <<EOT
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>$address</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+EOT
     echo "          <initialPeersList>"
     local p
     for p in "${peers[@]}"; do
@@ -136,8 +143,13 @@ EOF
     done
     echo "          </initialPeersList>"
   fi
+  echo "        </builtin>"
+  if [ "$discovery" = unicast ]; then
+    echo "        <defaultUnicastLocatorList>"
+    echo "          <locator><udpv4><address>$address</address></udpv4></locator>"
+    echo "        </defaultUnicastLocatorList>"
+  fi
   cat <<EOF
-        </builtin>
       </rtps>
     </participant>
   </profiles>

@@ -20,8 +20,9 @@
 #   --supervisor-arg ARG, --record-arg ARG   the same for supervisor / recorder
 #   --no-record         do not start the recorder
 # Stand-in mode (--run H:CMD): runs CMD (bash) on host H; waits for all; fails if any fails.
-#   Each process gets SWARM_HOST, SWARM_HOST_INDEX, SWARM_ADDR, CYCLONEDDS_URI and
-#   FASTRTPS_DEFAULT_PROFILES_FILE for its host.
+#   Each process gets SWARM_HOST, SWARM_HOST_INDEX, SWARM_ADDR, SWARM_DDS_CONFIG_DIR (the
+#   directory of its host's network XML, read by the swarm's DDS backends) and CYCLONEDDS_URI
+#   (for Cyclone tools such as ddsperf).
 # Common options:
 #   --discovery M       multicast (default) | unicast (no multicast on the links; peers = every
 #                       host address) | server (Fast DDS Discovery Server on host 1, port 11811;
@@ -30,8 +31,8 @@
 #   --cut H@T1:T2       set host H's link down T1 s after the start, up again at T2 (repeatable)
 #   --timeout S         stop everything after S s (default 600); exit 1 then
 #   --grace S           after the supervisor ends, wait S s for agents to exit (default 10)
-# Output in DIR: logs/<host>-<name>.log, dds/<host>-<vendor>.xml, events.log (start, link cuts,
-# exits; CLOCK_REALTIME ns), hosts.txt (host address and placement), record/ (recorder output).
+# Output in DIR: logs/<host>-<name>.log, dds/<host>/<vendor>_loopback.xml, events.log (start,
+# link cuts, exits; CLOCK_REALTIME ns), hosts.txt (host address and placement), record/.
 set -euo pipefail
 
 die() { echo "netns-launch: $*" >&2; exit 2; }
@@ -60,7 +61,7 @@ while [ $# -gt 0 ]; do
     --cut) cuts+=("${2:?}"); shift 2 ;;
     --timeout) timeout_s="${2:?}"; shift 2 ;;
     --grace) grace_s="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -164,10 +165,13 @@ for h in $(seq 1 "$hosts"); do peer_args+=(--peer "$(host_addr "$h")"); done
 server_arg=()
 if [ "$discovery" = server ]; then server_arg=(--server "$(host_addr 1):11811"); fi
 for h in $(seq 1 "$hosts"); do
+  # The mw backends read <vendor>_loopback.xml from SWARM_DDS_CONFIG_DIR: one directory per
+  # host holds that host's network settings under those names.
+  mkdir -p "$out/dds/h$h"
   for v in cyclonedds fastdds; do
     "$here/dds-netconfig.sh" --vendor "$v" --address "$(host_addr "$h")" --iface eth0 \
       --discovery "$discovery" "${peer_args[@]}" "${server_arg[@]}" \
-      --max-participants "$max_participants" --out "$out/dds/h$h-$v.xml"
+      --max-participants "$max_participants" --out "$out/dds/h$h/${v}_loopback.xml"
   done
   ip netns exec "$(host_ns "$h")" unshare --mount --uts --propagation private \
     sh -c "mount -t tmpfs -o size=256m,mode=1777 $tag-shm /dev/shm && hostname $tag-h$h \
@@ -187,14 +191,14 @@ spawn() {
   nsenter --target "${holder_pid[$h]}" --mount --uts --net -- \
     env SWARM_HOST="h$h" SWARM_HOST_INDEX="$h" SWARM_ADDR="$(host_addr "$h")" \
         SWARM_DDS="$vendor" \
-        CYCLONEDDS_URI="file://$out/dds/h$h-cyclonedds.xml" \
-        FASTRTPS_DEFAULT_PROFILES_FILE="$out/dds/h$h-fastdds.xml" \
+        SWARM_DDS_CONFIG_DIR="$out/dds/h$h" \
+        CYCLONEDDS_URI="file://$out/dds/h$h/cyclonedds_loopback.xml" \
         "$@" >"$logf" 2>&1 </dev/null &
   pids+=("$!"); names+=("h$h-$name")
   echo "h$h $name pid=$! $*" >>"$out/hosts.txt"
 }
 
-event "start hosts=$hosts discovery=$discovery dds=$dds domain=$domain"
+event "start tag=$tag hosts=$hosts discovery=$discovery dds=$dds domain=$domain"
 t0=$(date +%s%N)
 main_idx=()                          # indices into pids[] whose exit status decides the result
 

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# Container entrypoint of the swarmfield image: writes this container's DDS network settings,
+# derives the agent id, then execs `swarm ROLE ...`. Configured only by environment variables
+# (docker/compose.yaml sets them; docs/deploy.md lists them):
+#   SWARM_DDS           cyclonedds | fastdds (default cyclonedds)
+#   SWARM_DOMAIN        DDS domain id (default 0)
+#   SWARM_SCENARIO      scenario file, relative to /opt/swarmfield (default
+#                       scenarios/paper_table2_pointmass.yaml)
+#   SWARM_IFACE         interface DDS uses (default: the one of the default route, else eth0)
+#   SWARM_DISCOVERY     multicast (default) | unicast | server
+#   SWARM_PEERS         unicast: host or service names; every IPv4 address each resolves to is a
+#                       peer (a scaled compose service resolves to all its replicas)
+#   SWARM_PEER_COUNT    unicast: wait (up to SWARM_PEER_WAIT s, default 20) until the peers
+#                       resolve to at least this many addresses
+#   SWARM_DISCOVERY_SERVER  server: HOST:PORT of the Fast DDS Discovery Server
+#   SWARM_AGENT_ID      agent id; when unset: SWARM_AGENT_ID_BASE (default 0) + replica index - 1,
+#                       the replica index read from the container's DNS name (<project>-agent-3)
+#   SWARM_LOSS, SWARM_LATENCY_MS, SWARM_JITTER_MS   link impairments for agents (empty: scenario's)
+#   SWARM_ARGS          extra arguments for the swarm command
+#   SWARM_OUT           recorder output directory (default /out)
+#   SWARM_DRY_RUN=1     print the command instead of running it (used by the tests)
+set -euo pipefail
+
+log() { echo "entrypoint: $*" >&2; }
+die() { log "$*"; exit 2; }
+
+role="${1:-agent}"; shift || true
+vendor="${SWARM_DDS:-cyclonedds}"
+domain="${SWARM_DOMAIN:-0}"
+scenario="${SWARM_SCENARIO:-scenarios/paper_table2_pointmass.yaml}"
+discovery="${SWARM_DISCOVERY:-multicast}"
+swarm="${SWARM_BIN:-swarm}"
+conf_dir="${SWARM_DDS_CONFIG_DIR:-/run/swarm/dds}"
+
+iface="${SWARM_IFACE:-}"
+if [ -z "$iface" ]; then
+  iface="$(ip -4 route show default 2>/dev/null | awk '{for (i = 1; i < NF; i++) if ($i == "dev") { print $(i+1); exit }}')"
+  iface="${iface:-eth0}"
+fi
+addr="$(ip -4 -o addr show dev "$iface" 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }')"
+[ -n "$addr" ] || die "interface '$iface' has no IPv4 address (set SWARM_IFACE)"
+
+# resolve NAME: every IPv4 address NAME has (compose DNS returns all replicas of a service).
+resolve() { getent ahostsv4 "$1" 2>/dev/null | awk '{ print $1 }' | sort -u; }
+
+netconf=(--address "$addr" --iface "$iface" --discovery "$discovery" --max-participants 4)
+case "$discovery" in
+  multicast) ;;
+  unicast|server)
+    want="${SWARM_PEER_COUNT:-0}" wait_s="${SWARM_PEER_WAIT:-20}" peers=()
+    for _ in $(seq 0 $((wait_s * 2))); do
+      peers=("$addr")
+      for name in ${SWARM_PEERS:-}; do
+        while read -r a; do [ -n "$a" ] && peers+=("$a"); done < <(resolve "$name")
+      done
+      mapfile -t peers < <(printf '%s\n' "${peers[@]}" | sort -u)
+      [ "${#peers[@]}" -lt "$want" ] || break
+      sleep 0.5
+    done
+    [ "${#peers[@]}" -ge "$want" ] || log "only ${#peers[@]} of $want peers resolved; going on"
+    for p in "${peers[@]}"; do netconf+=(--peer "$p"); done
+    if [ "$discovery" = server ]; then
+      ds="${SWARM_DISCOVERY_SERVER:?SWARM_DISCOVERY=server needs SWARM_DISCOVERY_SERVER=HOST:PORT}"
+      ds_host="${ds%:*}" ds_port="${ds##*:}"
+      ds_addr="$(resolve "$ds_host" | head -n1)"
+      [ -n "$ds_addr" ] || die "discovery server host '$ds_host' does not resolve"
+      netconf+=(--server "$ds_addr:$ds_port")
+    fi ;;
+  *) die "SWARM_DISCOVERY must be multicast, unicast or server, got '$discovery'" ;;
+esac
+mkdir -p "$conf_dir"
+for v in cyclonedds fastdds; do
+  dds-netconfig.sh --vendor "$v" "${netconf[@]}" --out "$conf_dir/${v}_loopback.xml"
+done
+export CYCLONEDDS_URI="file://$conf_dir/cyclonedds_loopback.xml"
+
+# The replica index of a scaled service is the number at the end of the container's name, which
+# the compose network's DNS returns for the container's own address: "<project>-agent-3" (compose
+# v2) or "<project>_agent_3" (v1), possibly followed by ".<network>".
+replica_index() {
+  local name
+  name="$(getent hosts "$addr" 2>/dev/null | awk '{ print $2; exit }')"
+  name="${name%%.*}"
+  [[ "$name" =~ [-_]([0-9]+)$ ]] || return 1
+  echo "${BASH_REMATCH[1]}"
+}
+
+extra=()
+# SWARM_ARGS is split on whitespace on purpose: it is a list of command-line arguments.
+# shellcheck disable=SC2206
+[ -z "${SWARM_ARGS:-}" ] || extra=(${SWARM_ARGS})
+case "$role" in
+  agent)
+    id="${SWARM_AGENT_ID:-}"
+    if [ -z "$id" ]; then
+      idx="$(replica_index)" || die "cannot derive the agent id from this container's DNS name \
+($addr -> '$(getent hosts "$addr" | awk '{ print $2 }')'); set SWARM_AGENT_ID"
+      id=$(( ${SWARM_AGENT_ID_BASE:-0} + idx - 1 ))
+    fi
+    [[ "$id" =~ ^[0-9]+$ ]] || die "SWARM_AGENT_ID must be a non-negative integer, got '$id'"
+    [ -z "${SWARM_LOSS:-}" ] || extra+=(--loss "$SWARM_LOSS")
+    [ -z "${SWARM_LATENCY_MS:-}" ] || extra+=(--latency-ms "$SWARM_LATENCY_MS")
+    [ -z "${SWARM_JITTER_MS:-}" ] || extra+=(--jitter-ms "$SWARM_JITTER_MS")
+    cmd=("$swarm" agent --id "$id" --scenario "$scenario" --dds "$vendor" --domain "$domain") ;;
+  supervisor)
+    cmd=("$swarm" supervisor --scenario "$scenario" --dds "$vendor" --domain "$domain") ;;
+  record)
+    mkdir -p "${SWARM_OUT:-/out}"
+    cmd=("$swarm" record --scenario "$scenario" --dds "$vendor" --domain "$domain"
+         --out "${SWARM_OUT:-/out}") ;;
+  discovery-server)
+    cmd=(fast-discovery-server -i 0 -l "$addr" -p "${SWARM_DISCOVERY_PORT:-11811}") ;;
+  *) cmd=("$role") ;;   # anything else: run it as given (e.g. bash), with the DDS settings written
+esac
+cmd+=("${extra[@]}" "$@")
+log "$role on $iface $addr, dds=$vendor domain=$domain discovery=$discovery: ${cmd[*]}"
+if [ "${SWARM_DRY_RUN:-0}" = 1 ]; then printf '%s\n' "${cmd[*]}"; exit 0; fi
+exec "${cmd[@]}"

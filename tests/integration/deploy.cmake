@@ -1,0 +1,19 @@
+# Deployment tests (docker/, scripts/netns-launch.sh): label `integration`, each with a TIMEOUT.
+# Scripts exit 77 to skip (no docker-compose, not root, no network namespaces); DDS domains 80-99.
+set(SWARM_DEPLOY_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/deploy)
+
+function(swarm_deploy_test name timeout)
+  add_test(NAME ${name} COMMAND bash ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT ${timeout}
+                       SKIP_RETURN_CODE 77)
+endfunction()
+
+swarm_deploy_test(deploy_compose_config 60
+  ${SWARM_DEPLOY_TESTS}/compose_config.sh ${PROJECT_SOURCE_DIR})
+swarm_deploy_test(deploy_dockerfile_lint 120
+  ${SWARM_DEPLOY_TESTS}/dockerfile_lint.sh ${PROJECT_SOURCE_DIR} ${SWARM_BIN})
+swarm_deploy_test(deploy_entrypoint 30
+  ${SWARM_DEPLOY_TESTS}/entrypoint.sh ${PROJECT_SOURCE_DIR})
+# Cross-namespace DDS discovery with ddsperf (multicast, unicast without multicast, interrupt).
+swarm_deploy_test(deploy_netns_discovery 120
+  ${SWARM_DEPLOY_TESTS}/netns_discovery.sh ${PROJECT_SOURCE_DIR} 83)
