@@ -109,7 +109,10 @@ case "$role" in
     cmd=("$swarm" record --scenario "$scenario" --dds "$vendor" --domain "$domain"
          --out "${SWARM_OUT:-/out}") ;;
   discovery-server)
-    cmd=(fast-discovery-server -i 0 -l "$addr" -p "${SWARM_DISCOVERY_PORT:-11811}") ;;
+    # UDP only, on this container's address (no shared-memory or loopback locators).
+    dds-netconfig.sh --vendor fastdds --address "$addr" --iface "$iface" --discovery serve \
+      --server "$addr:${SWARM_DISCOVERY_PORT:-11811}" --out "$conf_dir/fastdds_server.xml"
+    cmd=(fast-discovery-server -x "$conf_dir/fastdds_server.xml") ;;
   *) cmd=("$role") ;;   # anything else: run it as given (e.g. bash), with the DDS settings written
 esac
 cmd+=("${extra[@]}" "$@")

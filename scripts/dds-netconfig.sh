@@ -5,7 +5,7 @@
 # docs/deploy.md explains the choices.
 #
 # Usage: scripts/dds-netconfig.sh --vendor cyclonedds|fastdds --address IPV4 [--iface NAME]
-#            [--discovery multicast|unicast|server] [--peer IPV4_OR_NAME]...
+#            [--discovery multicast|unicast|server|serve] [--peer IPV4_OR_NAME]...
 #            [--max-participants N] [--server HOST:PORT] --out FILE
 #
 #   --address      the local IPv4 address DDS uses (Fast DDS whitelist; Cyclone interface when
@@ -13,7 +13,8 @@
 #   --iface        the interface name (Cyclone binds by name when given)
 #   --discovery    multicast (default; SPDP multicast on that interface only), unicast (SPDP to
 #                  the --peer list only; no multicast), server (Fast DDS Discovery Server client;
-#                  Cyclone has no such mode and falls back to unicast peers)
+#                  Cyclone has no such mode and falls back to unicast peers), serve (Fast DDS
+#                  only: the profile of the Discovery Server itself, listening on --server's port)
 #   --peer         a peer host (repeatable). Include this host's own address: processes on the
 #                  same host also discover each other through it.
 #   --max-participants  the most DDS participants (processes) on one host; unicast discovery
@@ -42,8 +43,11 @@ while [ $# -gt 0 ]; do
 done
 
 case "$vendor" in cyclonedds|fastdds) ;; *) die "--vendor must be cyclonedds or fastdds, got '$vendor'" ;; esac
-case "$discovery" in multicast|unicast|server) ;;
-  *) die "--discovery must be multicast, unicast or server, got '$discovery'" ;; esac
+case "$discovery" in multicast|unicast|server|serve) ;;
+  *) die "--discovery must be multicast, unicast, server or serve, got '$discovery'" ;; esac
+if [ "$discovery" = serve ] && [ "$vendor" != fastdds ]; then
+  die "--discovery serve is the Fast DDS Discovery Server; Cyclone DDS has none"
+fi
 [[ "$address" =~ ^[0-9]+\.[0-9]+\.[0-9]+\.[0-9]+$ ]] || die "--address must be an IPv4 address, got '$address'"
 [ "$address" != "0.0.0.0" ] || die "--address 0.0.0.0 would bind every interface; name one"
 [[ "$max_participants" =~ ^[0-9]+$ ]] && [ "$max_participants" -ge 1 ] && [ "$max_participants" -le 120 ] \
@@ -52,7 +56,7 @@ case "$discovery" in multicast|unicast|server) ;;
 if [ "$discovery" = unicast ] && [ ${#peers[@]} -eq 0 ]; then
   die "--discovery unicast needs at least one --peer"
 fi
-if [ "$discovery" = server ]; then
+if [ "$discovery" = server ] || [ "$discovery" = serve ]; then
   [[ "$server" =~ ^[^:]+:[0-9]+$ ]] || die "--discovery server needs --server HOST:PORT, got '$server'"
 fi
 
@@ -112,7 +116,18 @@ fastdds_xml() {
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
 EOF
-  if [ "$discovery" = server ]; then
+  if [ "$discovery" = serve ]; then
+    # The server's own profile: SERVER protocol, the GUID prefix of server id 0, listening on
+    # this host's address and the given port only.
+    cat <<EOT
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>$address</address><port>${server##*:}</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+EOT
+  elif [ "$discovery" = server ]; then
     local host="${server%:*}" port="${server##*:}"
     # Server id 0 has the GUID prefix fast-discovery-server -i 0 uses (44.53.00.5f...).
     cat <<EOF
@@ -144,6 +159,9 @@ EOT
     echo "          </initialPeersList>"
   fi
   echo "        </builtin>"
+  if [ "$discovery" = serve ]; then
+    echo "        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>"
+  fi
   if [ "$discovery" = unicast ]; then
     echo "        <defaultUnicastLocatorList>"
     echo "          <locator><udpv4><address>$address</address></udpv4></locator>"

@@ -188,7 +188,7 @@ done
 spawn() {
   local h="$1" name="$2" vendor="$3"; shift 3
   local logf="$out/logs/h$h-$name.log"
-  nsenter --target "${holder_pid[$h]}" --mount --uts --net -- \
+  nsenter --target "${holder_pid[$h]}" --mount --uts --net --wd="$PWD" -- \
     env SWARM_HOST="h$h" SWARM_HOST_INDEX="$h" SWARM_ADDR="$(host_addr "$h")" \
         SWARM_DDS="$vendor" \
         SWARM_DDS_CONFIG_DIR="$out/dds/h$h" \
@@ -203,7 +203,11 @@ t0=$(date +%s%N)
 main_idx=()                          # indices into pids[] whose exit status decides the result
 
 if [ "$discovery" = server ]; then
-  spawn 1 discovery-server fastdds fast-discovery-server -i 0 -l "$(host_addr 1)" -p 11811
+  # The server gets the same UDP-only transport whitelisted to its address (by default it would
+  # also offer shared memory and loopback locators, which clients on its host cannot use).
+  "$here/dds-netconfig.sh" --vendor fastdds --address "$(host_addr 1)" --iface eth0 \
+    --discovery serve --server "$(host_addr 1):11811" --out "$out/dds/h1/fastdds_server.xml"
+  spawn 1 discovery-server fastdds fast-discovery-server -x "$out/dds/h1/fastdds_server.xml"
 fi
 
 if [ -n "$scenario" ]; then

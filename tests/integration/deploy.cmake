@@ -17,3 +17,13 @@ swarm_deploy_test(deploy_entrypoint 30
 # Cross-namespace DDS discovery with ddsperf (multicast, unicast without multicast, interrupt).
 swarm_deploy_test(deploy_netns_discovery 120
   ${SWARM_DEPLOY_TESTS}/netns_discovery.sh ${PROJECT_SOURCE_DIR} 83)
+
+# Fast DDS stand-in participant (ddsperf plays that part for Cyclone).
+find_package(fastrtps QUIET)
+if(fastrtps_FOUND)
+  add_executable(deploy_fastdds_probe ${SWARM_DEPLOY_TESTS}/fastdds_probe.cpp)
+  target_link_libraries(deploy_fastdds_probe PRIVATE fastrtps swarm::warnings)
+  # Fast DDS across namespaces: multicast, unicast peers (multicast off), Discovery Server.
+  swarm_deploy_test(deploy_netns_fastdds 120
+    ${SWARM_DEPLOY_TESTS}/netns_fastdds.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:deploy_fastdds_probe> 84)
+endif()
