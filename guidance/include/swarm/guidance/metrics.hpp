@@ -31,6 +31,18 @@
 // t_converge is the time of the first frame of the phase from which every later frame of the
 // phase holds; converged = (the last frame holds). NaN when not converged.
 //
+// Default tolerances and why (override per run; report them with the results):
+// - radius_tol 0.5 m: the concentric-ring balance predicts the rings of RK4 point-mass runs of
+//   Tables 1 and 2 to within 0.2 m (tests/unit/guidance/formation_sim_test.cpp); 0.5 m leaves room
+//   for non-uniform rings and is still far below the ring spacing (>= 3.4 m for both tables).
+// - sigma_tol 0.25 m: a ring that left its plane (or has not yet switched planes) has |sigma| of
+//   metres; a settled ring has |sigma| << 1 mm.
+// - speed_tol 0.1 m/s: the slowest settling mode (tangential spacing of a ring, driven by the
+//   weak repulsion between agents several L_r apart) still moves at ~0.05-0.1 m/s 100 s into
+//   Table 2's phase A; 0.1 m/s is 1 % of Table 2's u_x and 10 % of Table 1's.
+// - ring_gap 0.75 m: larger than the radial spread of a settled ring (< 0.2 m in those runs) and
+//   smaller than the gap between the two rings of a double ring.
+//
 // Rings: the radii rho_i at phase end are sorted and split into clusters wherever two successive
 // radii differ by more than ring_gap. Each cluster is a ring with its mean radius, its count and
 // the normal of the best-fit plane through the formation origin (smallest eigenvector of
