@@ -1,8 +1,16 @@
 # Simulation layer (no DDS): the shared agent step, scenarios, the in-process engine, outputs.
 add_library(swarm_sim STATIC
   src/node.cpp
+  src/random.cpp
+  src/scenario.cpp
+  src/engine.cpp
+  src/output.cpp
 )
 add_library(swarm::sim ALIAS swarm_sim)
 target_include_directories(swarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_sim PUBLIC swarm::guidance swarm::plant
-                      PRIVATE swarm::warnings swarm::sanitizers)
+target_link_libraries(swarm_sim PUBLIC swarm::guidance swarm::plant nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp swarm::warnings swarm::sanitizers)
+
+# Subcommands of `swarm`.
+swarm_add_command(swarm_cmd_sim SOURCES src/sim_command.cpp LIBS swarm::sim spdlog::spdlog)
+swarm_add_command(swarm_cmd_check SOURCES src/check_command.cpp LIBS swarm::sim fmt::fmt)

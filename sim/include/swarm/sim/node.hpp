@@ -19,6 +19,10 @@ struct StepContext {
     double dt = 0.01;                                   ///< step [s]
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< formation origin at t, world [m]
     guidance::PhaseParams params;                       ///< phase in force at t
+    /// Extra world velocity added to the field during this step [m/s]: the seeded
+    /// symmetry-breaking displacement at a phase switch applied as displacement / dt over the
+    /// switch step (errata item 8; sim/random.hpp switch_perturbation). Zero otherwise.
+    Eigen::Vector3d kick = Eigen::Vector3d::Zero();
 };
 
 struct StepOutput {

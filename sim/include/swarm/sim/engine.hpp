@@ -1,0 +1,128 @@
+#pragma once
+// The in-process engine: all agents of a scenario in one process, fixed step.
+//
+// Step k (t_k = k dt) of every agent, in this order:
+//   1. snapshot: the positions of all agents at t_k (every agent sees the same snapshot, so the
+//      result does not depend on the order in which agents are stepped);
+//   2. neighbours: ONE NeighbourIndex over the snapshot; per agent a closed-ball query with the
+//      sensing radius (skipped for an infinite radius: everyone), the agent itself removed,
+//      ascending id (the contract of sim::step_agent);
+//      [issue 5: a link model filters here, per receiver, what each agent has received, in the
+//       same order as the distributed agent applies it]
+//   3. sim::step_agent with the phase in force at t_k, the formation origin at t_k
+//      (formation_origin), and the switch perturbation on the first step of a phase.
+// Phase i starts at step round(t_start / dt). The formation origin is a closed-form function of
+// the step index, not an accumulated sum, so a distributed agent computes it identically.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "swarm/guidance/metrics.hpp"
+#include "swarm/guidance/neighbours.hpp"
+#include "swarm/plant/vehicle.hpp"
+#include "swarm/sim/node.hpp"
+#include "swarm/sim/scenario.hpp"
+
+namespace swarm::sim {
+
+/// Seeded initial states from `agents.init` (uniform in the box, rejection sampling against
+/// min_separation, seed = scenario.init_seed()). Throws ConfigError if the box cannot hold the
+/// agents at that separation.
+[[nodiscard]] std::vector<plant::VehicleState> initial_states(const Scenario& scenario);
+
+/// Step schedule derived from a scenario: which phase is in force at each step, where the
+/// formation origin is. Shared by the in-process engine and the distributed agent.
+class Schedule {
+public:
+    explicit Schedule(const Scenario& scenario);
+    [[nodiscard]] double dt() const noexcept { return dt_; }
+    [[nodiscard]] std::int64_t total_steps() const noexcept { return total_steps_; }
+    /// t_k = k dt [s].
+    [[nodiscard]] double time(std::int64_t k) const noexcept { return static_cast<double>(k) * dt_; }
+    /// Index of the phase in force during step k.
+    [[nodiscard]] std::size_t phase_at(std::int64_t k) const noexcept;
+    /// True if step k is the first step of phase i > 0 (a switch).
+    [[nodiscard]] bool is_switch(std::int64_t k) const noexcept;
+    /// Formation origin at t_k, world frame [m]: integral of u_c over the phases so far.
+    [[nodiscard]] Eigen::Vector3d formation_origin(std::int64_t k) const noexcept;
+    /// First step of phase i.
+    [[nodiscard]] std::int64_t start_step(std::size_t i) const noexcept { return start_[i]; }
+
+private:
+    double dt_;
+    std::int64_t total_steps_;
+    std::vector<std::int64_t> start_;   // first step of each phase
+    std::vector<double> u_x_;           // per phase [m/s]
+};
+
+enum class NeighbourSearch {
+    kKdTree,      ///< guidance::NeighbourIndex (nanoflann)
+    kBruteForce,  ///< linear scan (reference and benchmark baseline)
+};
+
+class Engine {
+public:
+    /// Builds the vehicles at the seeded initial states (scenario.seed is the run seed).
+    explicit Engine(const Scenario& scenario, NeighbourSearch search = NeighbourSearch::kKdTree);
+    /// As above, from explicit initial states (one per agent).
+    Engine(const Scenario& scenario, std::vector<plant::VehicleState> initial,
+           NeighbourSearch search = NeighbourSearch::kKdTree);
+
+    /// Advances every agent by one step. No allocation after the first step. Never throws.
+    void step() noexcept;
+
+    [[nodiscard]] std::int64_t step_index() const noexcept { return k_; }
+    [[nodiscard]] double time() const noexcept { return schedule_.time(k_); }
+    [[nodiscard]] bool done() const noexcept { return k_ >= schedule_.total_steps(); }
+    [[nodiscard]] const Schedule& schedule() const noexcept { return schedule_; }
+    [[nodiscard]] std::size_t size() const noexcept { return vehicles_.size(); }
+    [[nodiscard]] const plant::Vehicle& vehicle(std::size_t i) const { return *vehicles_[i]; }
+
+    /// The current state of all agents as a metrics frame (ids 0..N-1).
+    void snapshot(guidance::Frame& frame) const;
+
+    /// Sum over agents of the neighbour counts of the last step (benchmark statistics).
+    [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
+
+private:
+    Scenario scenario_;  // a copy: the engine owns its configuration
+    Schedule schedule_;
+    NeighbourSearch search_;
+    std::vector<std::unique_ptr<plant::Vehicle>> vehicles_;
+    std::int64_t k_ = 0;
+    // Per-step buffers, reused.
+    std::vector<Eigen::Vector3d> positions_;
+    std::vector<Eigen::Vector3d> neighbours_;
+    std::vector<std::size_t> index_buffer_;
+    guidance::NeighbourIndex index_;
+    std::size_t neighbour_count_ = 0;
+};
+
+/// Output of a run.
+struct RunOutput {
+    std::vector<guidance::Frame> frames;  ///< every output_interval, first at t = 0
+    /// Telemetry rows per frame (empty if the vehicle has no telemetry): [frame][agent][value].
+    std::vector<std::vector<std::vector<double>>> telemetry;
+    std::vector<std::string> telemetry_names;
+    /// Vehicle::statistics() of every agent at the end.
+    std::vector<std::vector<std::pair<std::string, double>>> vehicle_statistics;
+    bool interrupted = false;  ///< stopped early by the stop predicate
+};
+
+struct RunHooks {
+    /// Polled every step; returning true stops the run (the frames so far are kept).
+    std::function<bool()> stop;
+    /// Called about every `progress_interval_steps` steps with the fraction done.
+    std::function<void(double fraction, double t)> progress;
+    std::int64_t progress_interval_steps = 1000;
+};
+
+/// Runs the engine to the end of the schedule, recording frames every output_interval.
+[[nodiscard]] RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks = {});
+
+}  // namespace swarm::sim

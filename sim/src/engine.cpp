@@ -1,0 +1,200 @@
+#include "swarm/sim/engine.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "swarm/common/error.hpp"
+#include "swarm/plant/factory.hpp"
+#include "swarm/sim/random.hpp"
+
+namespace swarm::sim {
+
+std::vector<plant::VehicleState> initial_states(const Scenario& scenario) {
+    const auto& init = scenario.agents.init;
+    const auto n = static_cast<std::size_t>(scenario.agents.count);
+    Rng rng(derive_seed(scenario.init_seed(), 0x1417ULL));
+    std::vector<plant::VehicleState> out;
+    out.reserve(n);
+    const double sep2 = init.min_separation * init.min_separation;
+    constexpr int kMaxAttempts = 100000;
+    for (std::size_t i = 0; i < n; ++i) {
+        bool placed = false;
+        for (int attempt = 0; attempt < kMaxAttempts && !placed; ++attempt) {
+            Eigen::Vector3d p;
+            for (int c = 0; c < 3; ++c) p[c] = rng.uniform(init.box_min[c], init.box_max[c]);
+            placed = true;
+            for (const auto& q : out) {
+                if ((q.position - p).squaredNorm() < sep2) {
+                    placed = false;
+                    break;
+                }
+            }
+            if (placed) {
+                plant::VehicleState s;
+                s.position = p;
+                s.velocity = init.velocity;
+                const double horizontal = std::hypot(init.velocity.x(), init.velocity.y());
+                s.euler = Eigen::Vector3d(0.0, std::atan2(init.velocity.z(), horizontal),
+                                          std::atan2(init.velocity.y(), init.velocity.x()));
+                out.push_back(s);
+            }
+        }
+        if (!placed) {
+            throw ConfigError("agents.init: cannot place agent " + std::to_string(i) + " of " +
+                              std::to_string(n) + " at least " +
+                              std::to_string(init.min_separation) +
+                              " m from the others inside the box; enlarge the box or reduce "
+                              "agents.count or agents.init.min_separation");
+        }
+    }
+    return out;
+}
+
+Schedule::Schedule(const Scenario& scenario)
+    : dt_(scenario.time.dt),
+      total_steps_(std::llround(scenario.time.duration / scenario.time.dt)) {
+    for (const auto& p : scenario.phases) {
+        start_.push_back(std::llround(p.t_start / dt_));
+        u_x_.push_back(p.params.u_x);
+    }
+}
+
+std::size_t Schedule::phase_at(std::int64_t k) const noexcept {
+    std::size_t i = 0;
+    while (i + 1 < start_.size() && k >= start_[i + 1]) ++i;
+    return i;
+}
+
+bool Schedule::is_switch(std::int64_t k) const noexcept {
+    for (std::size_t i = 1; i < start_.size(); ++i) {
+        if (start_[i] == k) return true;
+    }
+    return false;
+}
+
+Eigen::Vector3d Schedule::formation_origin(std::int64_t k) const noexcept {
+    // Sum of u_x * (steps in phase) * dt over the completed phases plus the current one, each
+    // product formed from integers so both engines get the same rounding.
+    double x = 0.0;
+    for (std::size_t i = 0; i < start_.size(); ++i) {
+        const std::int64_t begin = start_[i];
+        const std::int64_t end = i + 1 < start_.size() ? start_[i + 1] : k;
+        const std::int64_t steps = std::min(end, k) - begin;
+        if (steps <= 0) break;
+        x += u_x_[i] * (static_cast<double>(steps) * dt_);
+    }
+    return {x, 0.0, 0.0};
+}
+
+Engine::Engine(const Scenario& scenario, NeighbourSearch search)
+    : Engine(scenario, initial_states(scenario), search) {}
+
+Engine::Engine(const Scenario& scenario, std::vector<plant::VehicleState> initial,
+               NeighbourSearch search)
+    : scenario_(scenario), schedule_(scenario), search_(search) {
+    vehicles_.reserve(initial.size());
+    for (const auto& s : initial) vehicles_.push_back(plant::make_vehicle(scenario.vehicle, s));
+    positions_.resize(vehicles_.size());
+    neighbours_.reserve(vehicles_.size());
+    index_buffer_.reserve(vehicles_.size());
+}
+
+void Engine::step() noexcept {
+    if (done()) return;
+    const std::size_t n = vehicles_.size();
+    for (std::size_t i = 0; i < n; ++i) positions_[i] = vehicles_[i]->state().position;
+
+    const double radius = scenario_.network.sensing_radius;
+    const bool everyone = std::isinf(radius);
+    if (!everyone && search_ == NeighbourSearch::kKdTree) index_.rebuild(positions_);
+
+    const std::size_t phase = schedule_.phase_at(k_);
+    StepContext ctx;
+    ctx.t = schedule_.time(k_);
+    ctx.dt = schedule_.dt();
+    ctx.origin = schedule_.formation_origin(k_);
+    ctx.params = scenario_.phases[phase].params;
+    const bool kick = scenario_.perturbation.enabled && scenario_.perturbation.amplitude > 0.0 &&
+                      phase > 0 && schedule_.start_step(phase) == k_;
+
+    neighbour_count_ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        neighbours_.clear();
+        if (everyone) {
+            for (std::size_t j = 0; j < n; ++j) {
+                if (j != i) neighbours_.push_back(positions_[j]);
+            }
+        } else {
+            if (search_ == NeighbourSearch::kKdTree) {
+                index_.radius_query(positions_[i], radius, index_buffer_);
+            } else {
+                guidance::brute_force_radius(positions_, positions_[i], radius, index_buffer_);
+            }
+            for (const std::size_t j : index_buffer_) {  // ascending id
+                if (j != i) neighbours_.push_back(positions_[j]);
+            }
+        }
+        neighbour_count_ += neighbours_.size();
+        ctx.kick = kick ? Eigen::Vector3d(switch_perturbation(scenario_.seed,
+                                                              static_cast<std::uint32_t>(i),
+                                                              phase,
+                                                              scenario_.perturbation.amplitude) /
+                                          ctx.dt)
+                        : Eigen::Vector3d::Zero();
+        (void)step_agent(*vehicles_[i], neighbours_, ctx);
+    }
+    ++k_;
+}
+
+void Engine::snapshot(guidance::Frame& frame) const {
+    const std::size_t n = vehicles_.size();
+    frame.t = time();
+    frame.origin = schedule_.formation_origin(k_);
+    frame.ids.resize(n);
+    frame.position.resize(n);
+    frame.velocity.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto s = vehicles_[i]->state();
+        frame.ids[i] = static_cast<std::uint32_t>(i);
+        frame.position[i] = s.position;
+        frame.velocity[i] = s.velocity;
+    }
+}
+
+RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
+    RunOutput out;
+    const auto every = std::max<std::int64_t>(
+        1, std::llround(scenario.time.output_interval / scenario.time.dt));
+    const bool has_telemetry = engine.size() > 0 && !engine.vehicle(0).telemetry_names().empty();
+    if (has_telemetry) out.telemetry_names = engine.vehicle(0).telemetry_names();
+    const auto total = engine.schedule().total_steps();
+    out.frames.reserve(static_cast<std::size_t>(total / every + 2));
+
+    auto record = [&] {
+        out.frames.emplace_back();
+        engine.snapshot(out.frames.back());
+        if (has_telemetry) {
+            auto& rows = out.telemetry.emplace_back(engine.size());
+            for (std::size_t i = 0; i < engine.size(); ++i) engine.vehicle(i).telemetry(rows[i]);
+        }
+    };
+    while (!engine.done()) {
+        if (engine.step_index() % every == 0) record();
+        if (hooks.stop && hooks.stop()) {
+            out.interrupted = true;
+            break;
+        }
+        engine.step();
+        if (hooks.progress && engine.step_index() % hooks.progress_interval_steps == 0) {
+            hooks.progress(static_cast<double>(engine.step_index()) / static_cast<double>(total),
+                           engine.time());
+        }
+    }
+    if (!out.interrupted && (out.frames.empty() || out.frames.back().t < engine.time())) record();
+    for (std::size_t i = 0; i < engine.size(); ++i) {
+        out.vehicle_statistics.push_back(engine.vehicle(i).statistics());
+    }
+    return out;
+}
+
+}  // namespace swarm::sim
