@@ -7,11 +7,13 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "swarm/mw/messages.hpp"
+#include "swarm/qos/profiles.hpp"
 
 namespace swarm::mw {
 
@@ -52,6 +54,9 @@ public:
     [[nodiscard]] virtual bool write(const T& sample) noexcept = 0;
     /// Number of matched readers.
     [[nodiscard]] virtual int matched() const noexcept = 0;
+    /// The QoS the vendor entity actually has, read back from it (for tests and diagnostics);
+    /// nullopt if the implementation has no DDS entity (e.g. a test fake).
+    [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const { return std::nullopt; }
 };
 
 template <class T>
@@ -63,6 +68,8 @@ public:
     /// Block until data is available or the timeout expires. Returns true if data is available.
     virtual bool wait(std::chrono::milliseconds timeout) noexcept = 0;
     [[nodiscard]] virtual int matched() const noexcept = 0;
+    /// See Writer::effective_qos().
+    [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const { return std::nullopt; }
 };
 
 /// One DDS participant. Topic names and QoS profile names are the project's (qos/profiles.hpp).

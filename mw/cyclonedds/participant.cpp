@@ -1,0 +1,309 @@
+// Cyclone DDS participant, typed writers and readers over the C API. Entities hold a shared_ptr
+// to the participant core, so a writer or reader outliving its Participant is still safe.
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "backend.hpp"
+#include "convert.hpp"
+#include "qos_map.hpp"
+#include "swarm/common/error.hpp"
+
+namespace swarm::mw::cyclonedds {
+namespace {
+
+std::string error_text(dds_return_t rc) { return dds_strretcode(rc); }
+
+std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError("cannot read Cyclone DDS configuration '" + path + "'");
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+}
+
+// A Cyclone domain can be configured only once per process: the first participant on a domain
+// id creates it with its configuration, later ones share it (their configuration is ignored).
+class DomainRegistry {
+  public:
+    static DomainRegistry& instance() {
+        static DomainRegistry r;
+        return r;
+    }
+    void acquire(std::uint32_t id, const std::string& config_path) {
+        std::lock_guard lock(m_);
+        auto& d = domains_[id];
+        if (d.refs++ > 0) return;
+        const std::string xml = read_file(config_path);
+        d.handle = dds_create_domain(id, xml.c_str());
+        if (d.handle < 0) {
+            const auto rc = d.handle;
+            domains_.erase(id);
+            throw RuntimeError("Cyclone could not create domain " + std::to_string(id) + " from '" +
+                               config_path + "': " + error_text(rc));
+        }
+    }
+    void release(std::uint32_t id) noexcept {
+        std::lock_guard lock(m_);
+        auto it = domains_.find(id);
+        if (it == domains_.end() || --it->second.refs > 0) return;
+        dds_delete(it->second.handle);
+        domains_.erase(it);
+    }
+
+  private:
+    struct Domain {
+        dds_entity_t handle = 0;
+        int refs = 0;
+    };
+    std::mutex m_;
+    std::map<std::uint32_t, Domain> domains_;
+};
+
+class Core {
+  public:
+    explicit Core(const ParticipantConfig& config) : domain_(config.domain) {
+        const std::string path = config.network_config.empty()
+                                     ? qos::config_file(qos::kCycloneConfigFile)
+                                     : config.network_config;
+        DomainRegistry::instance().acquire(domain_, path);
+        QosPtr pqos(dds_create_qos());
+        dds_qset_entity_name(pqos.get(), config.name.c_str());
+        participant_ = dds_create_participant(domain_, pqos.get(), nullptr);
+        if (participant_ < 0) {
+            DomainRegistry::instance().release(domain_);
+            throw RuntimeError("Cyclone could not create a participant on domain " +
+                               std::to_string(domain_) + ": " + error_text(participant_));
+        }
+    }
+    ~Core() {
+        dds_delete(participant_);
+        DomainRegistry::instance().release(domain_);
+    }
+    Core(const Core&) = delete;
+    Core& operator=(const Core&) = delete;
+
+    dds_entity_t topic(const std::string& name, const dds_topic_descriptor_t* desc) {
+        std::lock_guard lock(m_);
+        if (auto it = topics_.find(name); it != topics_.end()) {
+            if (it->second.first != desc) {
+                throw ConfigError("topic '" + name + "' already has type " +
+                                  it->second.first->m_typename + ", not " + desc->m_typename);
+            }
+            return it->second.second;
+        }
+        const dds_entity_t t = dds_create_topic(participant_, desc, name.c_str(), nullptr, nullptr);
+        if (t < 0)
+            throw RuntimeError("Cyclone could not create topic " + name + ": " + error_text(t));
+        topics_.emplace(name, std::make_pair(desc, t));
+        return t;
+    }
+    dds_entity_t participant() const { return participant_; }
+
+  private:
+    std::uint32_t domain_;
+    dds_entity_t participant_ = 0;
+    std::mutex m_;
+    std::map<std::string, std::pair<const dds_topic_descriptor_t*, dds_entity_t>> topics_;
+};
+
+template <class Msg>
+struct WireOf;
+template <>
+struct WireOf<msg::AgentState> {
+    using type = swarm_State;
+    static const dds_topic_descriptor_t* desc() { return &swarm_State_desc; }
+};
+template <>
+struct WireOf<msg::FormationCommand> {
+    using type = swarm_FormationCommand;
+    static const dds_topic_descriptor_t* desc() { return &swarm_FormationCommand_desc; }
+};
+template <>
+struct WireOf<msg::RunControl> {
+    using type = swarm_RunControl;
+    static const dds_topic_descriptor_t* desc() { return &swarm_RunControl_desc; }
+};
+template <>
+struct WireOf<msg::ClockGrant> {
+    using type = swarm_ClockGrant;
+    static const dds_topic_descriptor_t* desc() { return &swarm_ClockGrant_desc; }
+};
+template <>
+struct WireOf<msg::LinkStats> {
+    using type = swarm_LinkStats;
+    static const dds_topic_descriptor_t* desc() { return &swarm_LinkStats_desc; }
+};
+
+template <class Msg>
+class CycloneWriter final : public Writer<Msg> {
+  public:
+    CycloneWriter(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+        : core_(std::move(core)), profile_(p.name) {
+        const dds_entity_t t = core_->topic(topic, WireOf<Msg>::desc());
+        writer_ = dds_create_writer(core_->participant(), t, to_qos(p).get(), nullptr);
+        if (writer_ < 0) {
+            throw RuntimeError("Cyclone could not create a writer on " + topic + ": " +
+                               error_text(writer_) + " (QoS " + qos::describe(p) + ")");
+        }
+    }
+    ~CycloneWriter() override { dds_delete(writer_); }
+    CycloneWriter(const CycloneWriter&) = delete;
+    CycloneWriter& operator=(const CycloneWriter&) = delete;
+
+    bool write(const Msg& sample) noexcept override {
+        typename WireOf<Msg>::type wire{};
+        to_wire(sample, wire);
+        return dds_write(writer_, &wire) == DDS_RETCODE_OK;
+    }
+    int matched() const noexcept override {
+        dds_publication_matched_status_t st{};
+        if (dds_get_publication_matched_status(writer_, &st) != DDS_RETCODE_OK) return 0;
+        return static_cast<int>(st.current_count);
+    }
+    std::optional<qos::Profile> effective_qos() const override {
+        return read_back(writer_, profile_);
+    }
+
+  private:
+    std::shared_ptr<Core> core_;
+    std::string profile_;
+    dds_entity_t writer_ = 0;
+};
+
+template <class Msg>
+class CycloneReader final : public Reader<Msg> {
+  public:
+    CycloneReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+        : core_(std::move(core)), profile_(p.name) {
+        const dds_entity_t t = core_->topic(topic, WireOf<Msg>::desc());
+        reader_ = dds_create_reader(core_->participant(), t, to_qos(p).get(), nullptr);
+        if (reader_ < 0) {
+            throw RuntimeError("Cyclone could not create a reader on " + topic + ": " +
+                               error_text(reader_) + " (QoS " + qos::describe(p) + ")");
+        }
+        waitset_ = dds_create_waitset(core_->participant());
+        condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
+        if (waitset_ < 0 || condition_ < 0 ||
+            dds_waitset_attach(waitset_, condition_, condition_) != DDS_RETCODE_OK) {
+            dds_delete(reader_);
+            throw RuntimeError("Cyclone could not create a waitset for " + topic);
+        }
+    }
+    ~CycloneReader() override {
+        dds_delete(waitset_);
+        dds_delete(reader_);  // also deletes the read condition
+    }
+    CycloneReader(const CycloneReader&) = delete;
+    CycloneReader& operator=(const CycloneReader&) = delete;
+
+    std::size_t take(std::vector<Received<Msg>>& out) noexcept override {
+        constexpr std::size_t kBatch = 64;
+        std::size_t total = 0;
+        try {
+            for (;;) {
+                void* samples[kBatch] = {nullptr};  // null first entry: Cyclone loans the buffers
+                dds_sample_info_t infos[kBatch];
+                const dds_return_t n = dds_take(reader_, samples, infos, kBatch, kBatch);
+                if (n <= 0) break;
+                const std::int64_t now = now_ns();
+                for (dds_return_t i = 0; i < n; ++i) {
+                    if (!infos[i].valid_data) continue;
+                    Received<Msg> r;
+                    from_wire(*static_cast<const typename WireOf<Msg>::type*>(samples[i]), r.data);
+                    r.info.source_timestamp_ns = infos[i].source_timestamp;
+                    r.info.reception_timestamp_ns = now;
+                    r.info.writer_guid = writer_guid(infos[i].publication_handle);
+                    r.info.writer_seq = 0;  // Cyclone 0.10 does not expose the RTPS number
+                    out.push_back(std::move(r));
+                    ++total;
+                }
+                dds_return_loan(reader_, samples, n);
+                if (static_cast<std::size_t>(n) < kBatch) break;
+            }
+        } catch (...) {
+            // Never let an allocation failure escape into the caller's step loop.
+        }
+        return total;
+    }
+    bool wait(std::chrono::milliseconds timeout) noexcept override {
+        const dds_return_t rc =
+            dds_waitset_wait(waitset_, nullptr, 0,
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count());
+        return rc > 0;
+    }
+    int matched() const noexcept override {
+        dds_subscription_matched_status_t st{};
+        if (dds_get_subscription_matched_status(reader_, &st) != DDS_RETCODE_OK) return 0;
+        return static_cast<int>(st.current_count);
+    }
+    std::optional<qos::Profile> effective_qos() const override {
+        return read_back(reader_, profile_);
+    }
+
+  private:
+    // The writer's GUID from discovery data, cached per publication handle.
+    std::array<std::uint8_t, 16> writer_guid(dds_instance_handle_t h) {
+        if (auto it = guids_.find(h); it != guids_.end()) return it->second;
+        std::array<std::uint8_t, 16> g{};
+        if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, h)) {
+            std::copy(std::begin(ep->key.v), std::end(ep->key.v), g.begin());
+            dds_builtintopic_free_endpoint(ep);
+            guids_.emplace(h, g);  // only cache what discovery actually knew
+        }
+        return g;
+    }
+
+    std::shared_ptr<Core> core_;
+    std::string profile_;
+    dds_entity_t reader_ = 0;
+    dds_entity_t waitset_ = 0;
+    dds_entity_t condition_ = 0;
+    std::map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
+};
+
+class CycloneParticipant final : public Participant {
+  public:
+    explicit CycloneParticipant(const ParticipantConfig& config)
+        : core_(std::make_shared<Core>(config)) {}
+
+    Vendor vendor() const noexcept override { return Vendor::kCycloneDds; }
+
+#define SWARM_CYCLONE_ENDPOINTS(prefix, Msg)                                                   \
+    std::unique_ptr<Writer<Msg>> prefix##_writer(const std::string& topic, std::string_view q) \
+        override {                                                                             \
+        return std::make_unique<CycloneWriter<Msg>>(core_, topic, qos::profile(q));            \
+    }                                                                                          \
+    std::unique_ptr<Reader<Msg>> prefix##_reader(const std::string& topic, std::string_view q) \
+        override {                                                                             \
+        return std::make_unique<CycloneReader<Msg>>(core_, topic, qos::profile(q));            \
+    }
+    SWARM_CYCLONE_ENDPOINTS(state, msg::AgentState)
+    SWARM_CYCLONE_ENDPOINTS(command, msg::FormationCommand)
+    SWARM_CYCLONE_ENDPOINTS(run, msg::RunControl)
+    SWARM_CYCLONE_ENDPOINTS(clock, msg::ClockGrant)
+    SWARM_CYCLONE_ENDPOINTS(stats, msg::LinkStats)
+#undef SWARM_CYCLONE_ENDPOINTS
+
+  private:
+    std::shared_ptr<Core> core_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> make_participant(const ParticipantConfig& config) {
+    return std::make_unique<CycloneParticipant>(config);
+}
+
+}  // namespace swarm::mw::cyclonedds

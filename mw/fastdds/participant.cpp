@@ -1,0 +1,269 @@
+// Fast DDS participant, typed writers and readers. Entities hold a shared_ptr to the participant
+// core, so a writer or reader outliving its Participant object is still deleted safely.
+
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "backend.hpp"
+#include "convert.hpp"
+#include "qos_map.hpp"
+#include "swarm/common/error.hpp"
+#include "swarm_idl_fastdds/swarmPubSubTypes.h"
+
+namespace swarm::mw::fastdds {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+    return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + t.nanosec();
+}
+
+std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+// Loads the network XML once per process and path (Fast DDS keeps profiles globally).
+void load_profiles_once(const std::string& path) {
+    static std::mutex m;
+    static std::set<std::string> loaded;
+    std::lock_guard lock(m);
+    if (loaded.contains(path)) return;
+    if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) !=
+        ReturnCode::RETCODE_OK) {
+        throw ConfigError("Fast DDS could not load the profiles XML '" + path + "'");
+    }
+    loaded.insert(path);
+}
+
+class Core {
+  public:
+    explicit Core(const ParticipantConfig& config) {
+        const std::string path = config.network_config.empty()
+                                     ? qos::config_file(qos::kFastDdsConfigFile)
+                                     : config.network_config;
+        load_profiles_once(path);
+        auto* factory = dds::DomainParticipantFactory::get_instance();
+        dds::DomainParticipantQos pqos;
+        if (factory->get_participant_qos_from_profile(std::string(qos::kFastDdsParticipantProfile),
+                                                      pqos) != ReturnCode::RETCODE_OK) {
+            throw ConfigError("Fast DDS profiles XML '" + path + "' has no participant profile '" +
+                              std::string(qos::kFastDdsParticipantProfile) + "'");
+        }
+        pqos.name(config.name);
+        participant_ =
+            factory->create_participant(static_cast<dds::DomainId_t>(config.domain), pqos);
+        if (participant_ == nullptr) {
+            throw RuntimeError("Fast DDS could not create a participant on domain " +
+                               std::to_string(config.domain));
+        }
+        publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+        subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+        if (publisher_ == nullptr || subscriber_ == nullptr) {
+            destroy();
+            throw RuntimeError("Fast DDS could not create a publisher/subscriber");
+        }
+    }
+    ~Core() { destroy(); }
+    Core(const Core&) = delete;
+    Core& operator=(const Core&) = delete;
+
+    template <class PubSubType>
+    dds::Topic* topic(const std::string& name) {
+        std::lock_guard lock(m_);
+        dds::TypeSupport type(new PubSubType());
+        // No type information in discovery: Cyclone 0.10 rejects PID_TYPE_INFORMATION.
+        type->auto_fill_type_information(false);
+        type->auto_fill_type_object(false);
+        const std::string type_name = type.get_type_name();
+        if (participant_->find_type(type_name).empty() &&
+            type.register_type(participant_) != ReturnCode::RETCODE_OK) {
+            throw RuntimeError("Fast DDS could not register type " + type_name);
+        }
+        if (auto it = topics_.find(name); it != topics_.end()) {
+            if (it->second->get_type_name() != type_name) {
+                throw ConfigError("topic '" + name + "' already has type " +
+                                  it->second->get_type_name() + ", not " + type_name);
+            }
+            return it->second;
+        }
+        dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+        if (t == nullptr) throw RuntimeError("Fast DDS could not create topic " + name);
+        topics_.emplace(name, t);
+        return t;
+    }
+
+    dds::Publisher* publisher() const { return publisher_; }
+    dds::Subscriber* subscriber() const { return subscriber_; }
+
+  private:
+    void destroy() {
+        if (participant_ == nullptr) return;
+        participant_->delete_contained_entities();
+        dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+        participant_ = nullptr;
+    }
+
+    std::mutex m_;
+    dds::DomainParticipant* participant_ = nullptr;
+    dds::Publisher* publisher_ = nullptr;
+    dds::Subscriber* subscriber_ = nullptr;
+    std::map<std::string, dds::Topic*> topics_;
+};
+
+template <class Msg, class Wire, class PubSubType>
+class FastWriter final : public Writer<Msg> {
+  public:
+    FastWriter(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+        : core_(std::move(core)), profile_(p.name) {
+        writer_ =
+            core_->publisher()->create_datawriter(core_->topic<PubSubType>(topic), writer_qos(p));
+        if (writer_ == nullptr) {
+            throw RuntimeError("Fast DDS could not create a writer on " + topic + " (QoS " +
+                               qos::describe(p) + ")");
+        }
+    }
+    ~FastWriter() override { core_->publisher()->delete_datawriter(writer_); }
+    FastWriter(const FastWriter&) = delete;
+    FastWriter& operator=(const FastWriter&) = delete;
+
+    bool write(const Msg& sample) noexcept override {
+        try {
+            Wire wire;
+            to_wire(sample, wire);
+            return writer_->write(&wire);
+        } catch (...) {
+            return false;
+        }
+    }
+    int matched() const noexcept override {
+        dds::PublicationMatchedStatus st;
+        if (writer_->get_publication_matched_status(st) != ReturnCode::RETCODE_OK) return 0;
+        return st.current_count;
+    }
+    std::optional<qos::Profile> effective_qos() const override {
+        return read_back(writer_->get_qos(), profile_);
+    }
+
+  private:
+    std::shared_ptr<Core> core_;
+    std::string profile_;
+    dds::DataWriter* writer_ = nullptr;
+};
+
+template <class Msg, class Wire, class PubSubType>
+class FastReader final : public Reader<Msg> {
+  public:
+    FastReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+        : core_(std::move(core)), profile_(p.name) {
+        reader_ =
+            core_->subscriber()->create_datareader(core_->topic<PubSubType>(topic), reader_qos(p));
+        if (reader_ == nullptr) {
+            throw RuntimeError("Fast DDS could not create a reader on " + topic + " (QoS " +
+                               qos::describe(p) + ")");
+        }
+    }
+    ~FastReader() override { core_->subscriber()->delete_datareader(reader_); }
+    FastReader(const FastReader&) = delete;
+    FastReader& operator=(const FastReader&) = delete;
+
+    std::size_t take(std::vector<Received<Msg>>& out) noexcept override {
+        std::size_t n = 0;
+        try {
+            dds::SampleInfo info;
+            while (reader_->take_next_sample(&wire_, &info) == ReturnCode::RETCODE_OK) {
+                if (!info.valid_data) continue;  // dispose/unregister notifications
+                Received<Msg> r;
+                from_wire(wire_, r.data);
+                r.info.source_timestamp_ns = to_ns(info.source_timestamp);
+                r.info.reception_timestamp_ns = now_ns();
+                const auto& guid = info.sample_identity.writer_guid();
+                std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
+                          r.info.writer_guid.begin());
+                std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
+                          r.info.writer_guid.begin() + 12);
+                r.info.writer_seq =
+                    static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+                out.push_back(std::move(r));
+                ++n;
+            }
+        } catch (...) {
+            // Never let a vendor or allocation failure escape into the agent's step loop.
+        }
+        return n;
+    }
+    bool wait(std::chrono::milliseconds timeout) noexcept override {
+        try {
+            const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+            return reader_->wait_for_unread_message(
+                eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
+                                               static_cast<std::uint32_t>(ns % 1'000'000'000)));
+        } catch (...) {
+            return false;
+        }
+    }
+    int matched() const noexcept override {
+        dds::SubscriptionMatchedStatus st;
+        if (reader_->get_subscription_matched_status(st) != ReturnCode::RETCODE_OK) return 0;
+        return st.current_count;
+    }
+    std::optional<qos::Profile> effective_qos() const override {
+        return read_back(reader_->get_qos(), profile_);
+    }
+
+  private:
+    std::shared_ptr<Core> core_;
+    std::string profile_;
+    dds::DataReader* reader_ = nullptr;
+    Wire wire_;
+};
+
+class FastParticipant final : public Participant {
+  public:
+    explicit FastParticipant(const ParticipantConfig& config)
+        : core_(std::make_shared<Core>(config)) {}
+
+    Vendor vendor() const noexcept override { return Vendor::kFastDds; }
+
+#define SWARM_FAST_ENDPOINTS(prefix, Msg, Wire, Type)                                          \
+    std::unique_ptr<Writer<Msg>> prefix##_writer(const std::string& topic, std::string_view q) \
+        override {                                                                             \
+        return std::make_unique<FastWriter<Msg, Wire, Type>>(core_, topic, qos::profile(q));   \
+    }                                                                                          \
+    std::unique_ptr<Reader<Msg>> prefix##_reader(const std::string& topic, std::string_view q) \
+        override {                                                                             \
+        return std::make_unique<FastReader<Msg, Wire, Type>>(core_, topic, qos::profile(q));   \
+    }
+    SWARM_FAST_ENDPOINTS(state, msg::AgentState, ::swarm::State, ::swarm::StatePubSubType)
+    SWARM_FAST_ENDPOINTS(command, msg::FormationCommand, ::swarm::FormationCommand,
+                         ::swarm::FormationCommandPubSubType)
+    SWARM_FAST_ENDPOINTS(run, msg::RunControl, ::swarm::RunControl, ::swarm::RunControlPubSubType)
+    SWARM_FAST_ENDPOINTS(clock, msg::ClockGrant, ::swarm::ClockGrant, ::swarm::ClockGrantPubSubType)
+    SWARM_FAST_ENDPOINTS(stats, msg::LinkStats, ::swarm::LinkStats, ::swarm::LinkStatsPubSubType)
+#undef SWARM_FAST_ENDPOINTS
+
+  private:
+    std::shared_ptr<Core> core_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> make_participant(const ParticipantConfig& config) {
+    return std::make_unique<FastParticipant>(config);
+}
+
+}  // namespace swarm::mw::fastdds
