@@ -48,6 +48,12 @@ QosPtr to_qos(const qos::Profile& p) {
         p.depth);
     dds_qset_resource_limits(q.get(), p.limits.max_samples, p.limits.max_instances,
                              p.limits.max_samples_per_instance);
+    // Cyclone keeps a TRANSIENT_LOCAL writer's history for late joiners by the DURABILITY_SERVICE
+    // history (default KEEP_LAST 1), unlike Fast DDS, which uses the writer history: mirror it.
+    dds_qset_durability_service(
+        q.get(), 0,
+        p.history == qos::History::kKeepLast ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL,
+        p.depth, p.limits.max_samples, p.limits.max_instances, p.limits.max_samples_per_instance);
     dds_qset_liveliness(q.get(), to_cyclone(p.liveliness), to_duration(p.lease_ns));
     dds_qset_deadline(q.get(), to_duration(p.deadline_ns));
     return q;
@@ -82,6 +88,16 @@ qos::Profile read_back(dds_entity_t entity, const std::string& name) {
     p.history = hist == DDS_HISTORY_KEEP_LAST ? qos::History::kKeepLast : qos::History::kKeepAll;
     p.depth = depth;
     p.limits = {ms, mi, mspi};
+    // What a late joiner gets from a TRANSIENT_LOCAL writer is bounded by the durability service.
+    dds_duration_t cleanup = 0;
+    dds_history_kind_t ds_hist{};
+    int32_t ds_depth = 0, ds_ms = 0, ds_mi = 0, ds_mspi = 0;
+    if (p.durability == qos::Durability::kTransientLocal &&
+        dds_qget_durability_service(q.get(), &cleanup, &ds_hist, &ds_depth, &ds_ms, &ds_mi,
+                                    &ds_mspi) &&
+        (ds_hist != hist || ds_depth < depth)) {
+        p.depth = ds_hist != hist ? -1 : ds_depth;
+    }
     p.liveliness = from_cyclone(live);
     p.lease_ns = from_duration(lease);
     p.deadline_ns = from_duration(deadline);

@@ -1,0 +1,26 @@
+# Middleware integration tests (label integration, own DDS domain per test in the mw range
+# 10-29, loopback-only network configs from qos/, always a TIMEOUT).
+set(mw_it_dir ${CMAKE_CURRENT_SOURCE_DIR}/mw)
+
+# Every vendor pair in one process (two participants): all types, >10 instances, late joiners.
+add_executable(mw_pubsub_test ${mw_it_dir}/pubsub_test.cpp)
+target_link_libraries(mw_pubsub_test PRIVATE swarm::mw GTest::gtest GTest::gtest_main
+                      swarm::warnings swarm::sanitizers)
+gtest_discover_tests(mw_pubsub_test PROPERTIES LABELS integration TIMEOUT 60
+                     DISCOVERY_TIMEOUT 30)
+
+# Separate processes across vendors (and a latency probe: `mw_probe ping/pong`, see
+# docs/middleware.md; a benchmark, not a test).
+add_executable(mw_probe ${mw_it_dir}/mw_probe.cpp)
+target_link_libraries(mw_probe PRIVATE swarm::mw CLI11::CLI11 swarm::warnings swarm::sanitizers)
+
+set(mw_domain 18)
+foreach(pair "fastdds;cyclonedds" "cyclonedds;fastdds")
+  list(GET pair 0 pub)
+  list(GET pair 1 sub)
+  add_test(NAME mw_two_process_${pub}_to_${sub}
+           COMMAND ${mw_it_dir}/two_process.sh $<TARGET_FILE:mw_probe> ${pub} ${sub}
+                   ${mw_domain} 25)
+  set_tests_properties(mw_two_process_${pub}_to_${sub} PROPERTIES LABELS integration TIMEOUT 60)
+  math(EXPR mw_domain "${mw_domain} + 1")
+endforeach()
