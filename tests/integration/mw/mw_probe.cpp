@@ -8,6 +8,7 @@
 //       `pub` wrote, the run control and a state of every one of the N agents; 1 on timeout.
 //   mw_probe pong --dds V --domain D [--seconds S]     echoes probe_ping states to probe_pong
 //   mw_probe ping --dds V --domain D [--count N]       round trips; prints latency statistics
+//   (ping/pong: --qos PROFILE, default state_lockstep)
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -31,6 +32,7 @@ struct Options {
     std::uint32_t agents = 20;
     double seconds = 20.0;
     int count = 2000;
+    std::string qos = "state_lockstep";  ///< profile of the ping/pong topics
 };
 
 msg::FormationCommand command(std::uint64_t seq) {
@@ -121,8 +123,8 @@ int run_sub(mw::Participant& p, const Options& o) {
 }
 
 int run_pong(mw::Participant& p, const Options& o) {
-    auto r = p.state_reader("probe_ping", "state_lockstep");
-    auto w = p.state_writer("probe_pong", "state_lockstep");
+    auto r = p.state_reader("probe_ping", o.qos);
+    auto w = p.state_writer("probe_pong", o.qos);
     const auto t0 = Clock::now();
     std::vector<mw::Received<msg::AgentState>> got;
     bool seen = false;
@@ -139,8 +141,8 @@ int run_pong(mw::Participant& p, const Options& o) {
 }
 
 int run_ping(mw::Participant& p, const Options& o) {
-    auto w = p.state_writer("probe_ping", "state_lockstep");
-    auto r = p.state_reader("probe_pong", "state_lockstep");
+    auto w = p.state_writer("probe_ping", o.qos);
+    auto r = p.state_reader("probe_pong", o.qos);
     const auto t0 = Clock::now();
     while (w->matched() == 0 || r->matched() == 0) {
         if (expired(t0, 15.0)) {
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
     app.add_option("--agents", o.agents, "keyed state instances (pub/sub)");
     app.add_option("--seconds", o.seconds, "run time limit [s]");
     app.add_option("--count", o.count, "round trips (ping)");
+    app.add_option("--qos", o.qos, "QoS profile of the ping/pong topics");
     CLI11_PARSE(app, argc, argv);
     try {
         mw::ParticipantConfig cfg;

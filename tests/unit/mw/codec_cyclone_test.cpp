@@ -4,6 +4,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -72,6 +73,10 @@ class CodecCyclone : public ::testing::Test {
         // Cyclone pads the payload to a multiple of 4 and records the padding in the low bits of
         // the encapsulation options (XTypes 7.6.3.1.2); the data bytes must be identical.
         const std::size_t pad = cyc[3] & 0x3u;
+        if (pad != 0) {
+            std::printf("%s: Cyclone payload %zu bytes = %zu data + %zu padding\n",
+                        std::string(codec::type_name<Msg>()).c_str(), cyc.size(), ours.size(), pad);
+        }
         ASSERT_EQ(cyc.size(), ours.size() + pad) << codec::type_name<Msg>();
         EXPECT_EQ(
             codec::Bytes(cyc.begin() + 4, cyc.begin() + 4 + static_cast<long>(ours.size()) - 4),
