@@ -27,3 +27,7 @@ if(fastrtps_FOUND)
   swarm_deploy_test(deploy_netns_fastdds 120
     ${SWARM_DEPLOY_TESTS}/netns_fastdds.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:deploy_fastdds_probe> 84)
 endif()
+
+# Link cut and restore between namespace hosts (stand-in participants).
+swarm_deploy_test(deploy_netns_partition 90
+  ${SWARM_DEPLOY_TESTS}/netns_partition.sh ${PROJECT_SOURCE_DIR} 86)

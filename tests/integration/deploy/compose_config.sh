@@ -27,15 +27,16 @@ grep -qE '^      replicas: 13$' <<<"$out" || fail "SWARM_AGENTS=13 not applied"
 [ "$(grep -cE "SWARM_DOMAIN: '87'" <<<"$out")" -eq 3 ] || fail "SWARM_DOMAIN not on all 3 services"
 grep -qE "SWARM_LOSS: '0.2'" <<<"$out" || fail "SWARM_LOSS not passed to the agents"
 
-# Mixed: two agent services, the second's ids start after the first's.
-out="$(SWARM_CYCLONE_AGENTS=6 SWARM_FASTDDS_AGENTS=3 cfg -f compose.yaml -f compose.mixed.yaml)" \
-  || fail "compose.mixed.yaml does not validate"
+# Mixed, with the example env file: two agent services, the second's ids start after the first's.
+out="$(docker-compose --env-file env.example -f compose.yaml -f compose.mixed.yaml config)" \
+  || fail "compose.mixed.yaml with env.example does not validate"
 grep -qE '^  agent-fastdds:' <<<"$out" || fail "mixed variant has no agent-fastdds service"
-awk '/^  agent:/,/^  agent-fastdds:/' <<<"$out" | grep -qE 'replicas: 6$' || fail "cyclone replicas"
+awk '/^  agent:/,/^  agent-fastdds:/' <<<"$out" | grep -qE 'replicas: 5$' || fail "cyclone replicas"
 fast="$(awk '/^  agent-fastdds:/,/^  recorder:/' <<<"$out")"
-grep -qE 'replicas: 3$' <<<"$fast" || fail "fastdds replicas not 3"
-grep -qE "SWARM_AGENT_ID_BASE: '6'" <<<"$fast" || fail "fastdds id base is not the cyclone count"
+grep -qE 'replicas: 4$' <<<"$fast" || fail "fastdds replicas not 4"
+grep -qE "SWARM_AGENT_ID_BASE: '5'" <<<"$fast" || fail "fastdds id base is not the cyclone count"
 grep -qE 'SWARM_DDS: fastdds' <<<"$fast" || fail "agent-fastdds is not on fastdds"
+grep -qE "SWARM_PEER_COUNT: '11'" <<<"$out" || fail "env.example values not applied"
 
 # Discovery server: a server service, every other service a client of it.
 out="$(cfg -f compose.yaml -f compose.discovery.yaml)" || fail "compose.discovery.yaml does not validate"
@@ -43,8 +44,4 @@ grep -qE '^  discovery:' <<<"$out" || fail "no discovery service"
 [ "$(grep -cE 'SWARM_DISCOVERY_SERVER: discovery:11811' <<<"$out")" -eq 3 ] \
   || fail "not every service is a discovery-server client"
 
-# The example env file is valid input too.
-out="$(docker-compose --env-file env.example -f compose.yaml -f compose.mixed.yaml config)" \
-  || fail "env.example does not validate"
-grep -qE "SWARM_PEER_COUNT: '11'" <<<"$out" || fail "env.example values not applied"
 echo "compose files validate"

@@ -12,7 +12,7 @@ work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 launch="$src/scripts/netns-launch.sh"
 for mode in multicast unicast server; do
   out="$work/$mode"
-  p() { echo "$1:$probe --xml \$SWARM_DDS_CONFIG_DIR/fastdds_loopback.xml --domain $domain --name $2 --expect 3 --duration 5"; }
+  p() { echo "$1:$probe --xml \$SWARM_DDS_CONFIG_DIR/fastdds_loopback.xml --domain $domain --name $2 --expect 3 --duration 3"; }
   "$launch" --hosts 3 --discovery "$mode" --out "$out" --timeout 40 \
     --run "$(p 1 a)" --run "$(p 2 b)" --run "$(p 3 c)" --run "$(p 3 d)" \
     || { tail -n 8 "$out"/logs/*; fail "$mode: not every probe heard the 3 others"; }
