@@ -26,6 +26,7 @@ x-swarm-env: &swarm-env
   SWARM_PEER_COUNT: ${SWARM_PEER_COUNT:-0}
   SWARM_DISCOVERY_SERVER: ${SWARM_DISCOVERY_SERVER:-}
   SWARM_IFACE: ${SWARM_IFACE:-}
+  SWARM_SET: ${SWARM_SET:-}
 
 x-swarm: &swarm
   image: ${SWARM_IMAGE:-swarmfield:latest}
@@ -46,8 +47,8 @@ services:
       <<: *swarm-env
       SWARM_AGENT_ID_BASE: "0"
       SWARM_LOSS: ${SWARM_LOSS:-}
-      SWARM_LATENCY_MS: ${SWARM_LATENCY_MS:-}
-      SWARM_JITTER_MS: ${SWARM_JITTER_MS:-}
+      SWARM_LATENCY: ${SWARM_LATENCY:-}
+      SWARM_JITTER: ${SWARM_JITTER:-}
       SWARM_ARGS: ${SWARM_AGENT_ARGS:-}
     deploy:
       replicas: ${SWARM_AGENTS:-9}

@@ -15,7 +15,10 @@
 #   SWARM_DISCOVERY_SERVER  server: HOST:PORT of the Fast DDS Discovery Server
 #   SWARM_AGENT_ID      agent id; when unset: SWARM_AGENT_ID_BASE (default 0) + replica index - 1,
 #                       the replica index read from the container's DNS name (<project>-agent-3)
-#   SWARM_LOSS, SWARM_LATENCY_MS, SWARM_JITTER_MS   link impairments for agents (empty: scenario's)
+#   SWARM_LOSS, SWARM_LATENCY, SWARM_JITTER   link impairments for agents: Bernoulli loss
+#                       probability, fixed latency [s], jitter scale [s] (empty: the scenario's);
+#                       passed as --set network.links.{loss,latency,jitter}=VALUE
+#   SWARM_SET           further scenario overrides "FIELD=VALUE FIELD=VALUE" (each one --set)
 #   SWARM_ARGS          extra arguments for the swarm command
 #   SWARM_OUT           recorder output directory (default /out)
 #   SWARM_DRY_RUN=1     print the command instead of running it (used by the tests)
@@ -86,6 +89,7 @@ replica_index() {
 }
 
 extra=()
+for kv in ${SWARM_SET:-}; do extra+=(--set "$kv"); done
 # SWARM_ARGS is split on whitespace on purpose: it is a list of command-line arguments.
 # shellcheck disable=SC2206
 [ -z "${SWARM_ARGS:-}" ] || extra=(${SWARM_ARGS})
@@ -98,9 +102,9 @@ case "$role" in
       id=$(( ${SWARM_AGENT_ID_BASE:-0} + idx - 1 ))
     fi
     [[ "$id" =~ ^[0-9]+$ ]] || die "SWARM_AGENT_ID must be a non-negative integer, got '$id'"
-    [ -z "${SWARM_LOSS:-}" ] || extra+=(--loss "$SWARM_LOSS")
-    [ -z "${SWARM_LATENCY_MS:-}" ] || extra+=(--latency-ms "$SWARM_LATENCY_MS")
-    [ -z "${SWARM_JITTER_MS:-}" ] || extra+=(--jitter-ms "$SWARM_JITTER_MS")
+    [ -z "${SWARM_LOSS:-}" ] || extra+=(--set "network.links.loss=$SWARM_LOSS")
+    [ -z "${SWARM_LATENCY:-}" ] || extra+=(--set "network.links.latency=$SWARM_LATENCY")
+    [ -z "${SWARM_JITTER:-}" ] || extra+=(--set "network.links.jitter=$SWARM_JITTER")
     cmd=("$swarm" agent --id "$id" --scenario "$scenario" --dds "$vendor" --domain "$domain") ;;
   supervisor)
     cmd=("$swarm" supervisor --scenario "$scenario" --dds "$vendor" --domain "$domain") ;;
@@ -112,8 +116,9 @@ case "$role" in
     # UDP only, on this container's address (no shared-memory or loopback locators).
     dds-netconfig.sh --vendor fastdds --address "$addr" --iface "$iface" --discovery serve \
       --server "$addr:${SWARM_DISCOVERY_PORT:-11811}" --out "$conf_dir/fastdds_server.xml"
-    cmd=(fast-discovery-server -x "$conf_dir/fastdds_server.xml") ;;
-  *) cmd=("$role") ;;   # anything else: run it as given (e.g. bash), with the DDS settings written
+    cmd=(fast-discovery-server -x "$conf_dir/fastdds_server.xml"); extra=() ;;
+  # anything else: run it as given (e.g. bash), with the DDS settings written
+  *) cmd=("$role"); extra=() ;;
 esac
 cmd+=("${extra[@]}" "$@")
 log "$role on $iface $addr, dds=$vendor domain=$domain discovery=$discovery: ${cmd[*]}"

@@ -28,11 +28,13 @@ run() {
 }
 
 # Scaled agent: replica 4 with id base 5 -> id 8; the scenario and vendor pass through.
-cmd="$(run SWARM_AGENT_ID_BASE=5 SWARM_DDS=fastdds SWARM_DOMAIN=91 SWARM_LOSS=0.1)" \
+cmd="$(run SWARM_AGENT_ID_BASE=5 SWARM_DDS=fastdds SWARM_DOMAIN=91 SWARM_LOSS=0.1 \
+       SWARM_SET="time.duration=30 seed=4")" \
   || fail "agent dry run failed: $(cat "$work/err")"
 grep -q -- '--id 8 ' <<<"$cmd" || fail "id not derived from the replica index: $cmd"
 grep -q -- '--dds fastdds --domain 91' <<<"$cmd" || fail "vendor/domain not passed: $cmd"
-grep -q -- '--loss 0.1' <<<"$cmd" || fail "SWARM_LOSS not passed: $cmd"
+grep -q -- '--set network.links.loss=0.1' <<<"$cmd" || fail "SWARM_LOSS not passed: $cmd"
+grep -q -- '--set time.duration=30 --set seed=4' <<<"$cmd" || fail "SWARM_SET not passed: $cmd"
 grep -q 'name="lo"' "$work/dds/cyclonedds_loopback.xml" || fail "cyclone XML not bound to lo"
 grep -q '<AllowMulticast>true' "$work/dds/cyclonedds_loopback.xml" || fail "multicast default"
 grep -q '<address>127.0.0.1</address>' "$work/dds/fastdds_loopback.xml" || fail "fast whitelist"
