@@ -32,7 +32,8 @@
 #   --timeout S         stop everything after S s (default 600); exit 1 then
 #   --grace S           after the supervisor ends, wait S s for agents to exit (default 10)
 # Output in DIR: logs/<host>-<name>.log, dds/<host>/<vendor>_loopback.xml, events.log (start,
-# link cuts, exits; CLOCK_REALTIME ns), hosts.txt (host address and placement), record/.
+# link cuts, exits; CLOCK_REALTIME ns), hosts.txt (host address and placement),
+# record.swrec (the recording).
 set -euo pipefail
 
 die() { echo "netns-launch: $*" >&2; exit 2; }
@@ -61,7 +62,7 @@ while [ $# -gt 0 ]; do
     --cut) cuts+=("${2:?}"); shift 2 ;;
     --timeout) timeout_s="${2:?}"; shift 2 ;;
     --grace) grace_s="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -215,9 +216,8 @@ if [ -n "$scenario" ]; then
   if [ "$record" != no ] && "$swarm" --help 2>/dev/null | grep -qE '^\s+record\b'; then have_record=yes; fi
   sup_vendor="$dds"; [ "$dds" = mixed ] && sup_vendor=cyclonedds
   if [ "$have_record" = yes ]; then
-    mkdir -p "$out/record"
     spawn 1 recorder "$sup_vendor" "$swarm" record --dds "$sup_vendor" --domain "$domain" \
-      --scenario "$scenario" --out "$out/record" "${rec_args[@]}"
+      --scenario "$scenario" --out "$out/record.swrec" "${rec_args[@]}"
     rec_idx=$(( ${#pids[@]} - 1 ))
   fi
   for i in $(seq 0 $((agents - 1))); do
@@ -228,8 +228,13 @@ if [ -n "$scenario" ]; then
       --domain "$domain" "${agent_args[@]}"
     main_idx+=($(( ${#pids[@]} - 1 )))
   done
+  # Start the clock only once every agent has announced itself (when the supervisor can).
+  wait_args=()
+  if "$swarm" supervisor --help 2>/dev/null | grep -q -- '--wait-agents'; then
+    wait_args=(--wait-agents "$agents")
+  fi
   spawn 1 supervisor "$sup_vendor" "$swarm" supervisor --scenario "$scenario" --dds "$sup_vendor" \
-    --domain "$domain" "${sup_args[@]}"
+    --domain "$domain" "${wait_args[@]}" "${sup_args[@]}"
   sup_idx=$(( ${#pids[@]} - 1 ))
   main_idx+=("$sup_idx")
 else
@@ -285,8 +290,9 @@ while :; do
   sleep 0.2
 done
 
-# Stop what is left: the recorder after the swarm, then everything (cleanup).
-if [ -n "${rec_idx:-}" ] && kill -0 "${pids[$rec_idx]}" 2>/dev/null; then
+# The recorder ends by itself after the run's stop; give it the grace period, then SIGINT.
+if [ -n "${rec_idx:-}" ]; then
+  for _ in $(seq 1 $(( grace_s * 10 ))); do kill -0 "${pids[$rec_idx]}" 2>/dev/null || break; sleep 0.1; done
   kill -INT "${pids[$rec_idx]}" 2>/dev/null || true
   for _ in $(seq 1 50); do kill -0 "${pids[$rec_idx]}" 2>/dev/null || break; sleep 0.1; done
   rrc=0; wait "${pids[$rec_idx]}" 2>/dev/null || rrc=$?
