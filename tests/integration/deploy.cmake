@@ -31,3 +31,9 @@ endif()
 # Link cut and restore between namespace hosts (stand-in participants).
 swarm_deploy_test(deploy_netns_partition 90
   ${SWARM_DEPLOY_TESTS}/netns_partition.sh ${PROJECT_SOURCE_DIR} 86)
+
+# The swarm's own backends (mw_probe from mw.cmake) across namespaces, both vendor directions.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mw/mw_probe.cpp)
+  swarm_deploy_test(deploy_netns_mixed 90
+    ${SWARM_DEPLOY_TESTS}/netns_mixed.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mw_probe> 87 88)
+endif()
