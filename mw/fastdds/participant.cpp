@@ -27,6 +27,8 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
+constexpr std::size_t kMaxTakePerCall = 1 << 16;  // samples per take() call
+
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
     return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + t.nanosec();
 }
@@ -49,6 +51,21 @@ void load_profiles_once(const std::string& path) {
     }
     loaded.insert(path);
 }
+
+// The generated deserialize() catches only NotEnoughMemoryException; any other fastcdr exception
+// (e.g. BadParamException for an unknown encapsulation) would escape from take_next_sample and
+// leave the sample at the head of the history, blocking the reader for good.
+template <class Generated>
+class SafePubSubType final : public Generated {
+  public:
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+        try {
+            return Generated::deserialize(payload, data);
+        } catch (...) {
+            return false;
+        }
+    }
+};
 
 class Core {
   public:
@@ -85,7 +102,7 @@ class Core {
     template <class PubSubType>
     dds::Topic* topic(const std::string& name) {
         std::lock_guard lock(m_);
-        dds::TypeSupport type(new PubSubType());
+        dds::TypeSupport type(new SafePubSubType<PubSubType>());
         // No type information in discovery: Cyclone 0.10 rejects PID_TYPE_INFORMATION.
         type->auto_fill_type_information(false);
         type->auto_fill_type_object(false);
@@ -185,7 +202,13 @@ class FastReader final : public Reader<Msg> {
         std::size_t n = 0;
         try {
             dds::SampleInfo info;
-            while (reader_->take_next_sample(&wire_, &info) == ReturnCode::RETCODE_OK) {
+            // Samples that fail to deserialize (SafePubSubType) are dropped by Fast DDS; an
+            // error return is skipped rather than ending the take, and the loop is bounded so
+            // that no vendor behaviour can spin it forever.
+            for (std::size_t guard = 0; guard < kMaxTakePerCall; ++guard) {
+                const ReturnCode rc = reader_->take_next_sample(&wire_, &info);
+                if (rc == ReturnCode::RETCODE_NO_DATA) break;
+                if (rc != ReturnCode::RETCODE_OK) continue;
                 if (!info.valid_data) continue;  // dispose/unregister notifications
                 Received<Msg> r;
                 from_wire(wire_, r.data);

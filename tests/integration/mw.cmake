@@ -24,3 +24,12 @@ foreach(pair "fastdds;cyclonedds" "cyclonedds;fastdds")
   set_tests_properties(mw_two_process_${pub}_to_${sub} PROPERTIES LABELS integration TIMEOUT 60)
   math(EXPR mw_domain "${mw_domain} + 1")
 endforeach()
+
+# Malformed payloads from a raw Fast DDS writer: readers of both vendors survive.
+if(SWARM_WITH_FASTDDS)
+  add_executable(mw_hostile_test ${mw_it_dir}/hostile_test.cpp)
+  target_link_libraries(mw_hostile_test PRIVATE swarm::mw swarm_mw_fastdds GTest::gtest
+                        GTest::gtest_main swarm::warnings swarm::sanitizers)
+  gtest_discover_tests(mw_hostile_test PROPERTIES LABELS integration TIMEOUT 60
+                       DISCOVERY_TIMEOUT 30)
+endif()
