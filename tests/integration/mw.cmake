@@ -33,3 +33,8 @@ if(SWARM_WITH_FASTDDS)
   gtest_discover_tests(mw_hostile_test PROPERTIES LABELS integration TIMEOUT 60
                        DISCOVERY_TIMEOUT 30)
 endif()
+
+# 16 participants on one host, mixed vendors (Cyclone's default index range allows 10).
+add_test(NAME mw_many_participants
+         COMMAND ${mw_it_dir}/many_participants.sh $<TARGET_FILE:mw_probe> 20 12 3)
+set_tests_properties(mw_many_participants PROPERTIES LABELS integration TIMEOUT 90)

@@ -2,7 +2,7 @@
 # Round-trip latency of a state sample over loopback for every vendor pair (a benchmark: prints
 # numbers, never fails on time). Usage: latency.sh PROBE [COUNT] [QOS] [DOMAIN]
 set -u
-probe=$1 count=${2:-1000} qos=${3:-state_lockstep} domain=${4:-20}
+probe=$1 count=${2:-1000} qos=${3:-state_lockstep} domain=${4:-21}
 for ping in fastdds cyclonedds; do
   for pong in fastdds cyclonedds; do
     "$probe" pong --dds "$pong" --domain "$domain" --qos "$qos" --seconds 120 &
