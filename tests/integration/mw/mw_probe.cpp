@@ -32,6 +32,7 @@ struct Options {
     std::uint32_t agents = 20;
     double seconds = 20.0;
     int count = 2000;
+    std::string config;  ///< vendor network XML (empty: the loopback default of qos/)
     std::string qos = "state_lockstep";  ///< profile of the ping/pong topics
 };
 
@@ -202,12 +203,14 @@ int main(int argc, char** argv) {
     app.add_option("--seconds", o.seconds, "run time limit [s]");
     app.add_option("--count", o.count, "round trips (ping)");
     app.add_option("--qos", o.qos, "QoS profile of the ping/pong topics");
+    app.add_option("--config", o.config, "vendor network XML (default: qos/ loopback)");
     CLI11_PARSE(app, argc, argv);
     try {
         mw::ParticipantConfig cfg;
         cfg.vendor = mw::parse_vendor(o.dds);
         cfg.domain = o.domain;
         cfg.name = "mw_probe_" + o.mode;
+        cfg.network_config = o.config;
         auto p = mw::make_participant(cfg);
         if (o.mode == "pub") return run_pub(*p, o);
         if (o.mode == "sub") return run_sub(*p, o);
