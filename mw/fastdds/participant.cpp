@@ -290,3 +290,11 @@ std::unique_ptr<Participant> make_participant(const ParticipantConfig& config) {
 }
 
 }  // namespace swarm::mw::fastdds
+
+#if defined(__SANITIZE_ADDRESS__)
+// Debian's libfastrtps 2.9 deletes RTPSWriter objects with a mismatched sized delete (inside the
+// library, ~RTPSWriter), which AddressSanitizer reports as new-delete-type-mismatch and aborts on
+// the first writer deletion. Every executable that links this backend gets this default in
+// sanitizer builds (ASAN_OPTIONS in the environment still overrides it).
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+#endif
