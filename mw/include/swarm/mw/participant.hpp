@@ -28,7 +28,8 @@ struct ParticipantConfig {
     std::uint32_t domain = 0;
     std::string name = "swarm";       ///< participant name (shows in discovery tools)
     /// Vendor network configuration file (Fast DDS profiles XML / Cyclone XML). Empty = the
-    /// project's loopback-only defaults in qos/.
+    /// project's loopback-only defaults: qos/fastdds_loopback.xml or qos/cyclonedds_loopback.xml
+    /// in $SWARM_DDS_CONFIG_DIR, else in the source tree (docs/middleware.md).
     std::string network_config;
 };
 
