@@ -228,6 +228,11 @@ RunMetrics compute_metrics(std::span<const Frame> frames, std::span<const PhaseW
                                         std::to_string(fr.t) +
                                         "): ids/position/velocity sizes differ");
     }
+    for (const auto& w : phases)
+        if (!(w.t_end >= w.t_start))
+            throw std::invalid_argument("compute_metrics: phase '" + w.name + "' has t_end " +
+                                        std::to_string(w.t_end) + " < t_start " +
+                                        std::to_string(w.t_start));
     RunMetrics run;
     NeighbourIndex index;
     std::vector<std::size_t> scratch;

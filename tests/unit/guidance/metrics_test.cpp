@@ -207,6 +207,8 @@ TEST(Metrics, PhaseWindowsSeparationAndGlobals) {
     bad.velocity.pop_back();
     const std::vector<Frame> bad_frames = {bad};
     EXPECT_THROW((void)compute_metrics(bad_frames, phases, o), std::invalid_argument);
+    const std::vector<PhaseWindow> backwards = {{"X", 5.0, 1.0, a}};
+    EXPECT_THROW((void)compute_metrics(frames, backwards, o), std::invalid_argument);
 }
 
 TEST(Metrics, SphereUsesSingleAgentRadii) {

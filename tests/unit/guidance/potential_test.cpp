@@ -80,4 +80,35 @@ TEST(Repulsion, VelocityIsMinusGradientOfPairSum) {
     }
 }
 
+TEST(SwarmEnergy, MovingFrameVelocityIsMinusGradientSoEnergyDecreases) {
+    // Errata item 1: with x_n in every steering term, xdot_n,i = xdot_i - u_c = -grad_i E, hence
+    // dE/dt = -sum_i |xdot_n,i|^2. Checked by a central difference of E along xdot_n.
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> u(-9.0, 9.0);
+    for (const auto& p : {table1_a(), table2_a()}) {
+        for (int trial = 0; trial < 20; ++trial) {
+            std::vector<Vector3d> x(8);
+            for (auto& xi : x) xi = Vector3d(u(rng), u(rng), u(rng));
+            const Vector3d origin(3.0 * trial, 0.0, 0.0);
+            std::vector<Vector3d> vn(x.size());
+            double rate = 0.0;
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                vn[i] = swarm::guidance::velocity_field(x[i], origin, x, p) -
+                        Vector3d(p.u_x, 0.0, 0.0);
+                rate -= vn[i].squaredNorm();
+            }
+            const double h = 1e-6;
+            std::vector<Vector3d> xp = x, xm = x;
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                xp[i] += h * vn[i];
+                xm[i] -= h * vn[i];
+            }
+            const double fd = (swarm::guidance::swarm_energy(xp, origin, p) -
+                               swarm::guidance::swarm_energy(xm, origin, p)) / (2 * h);
+            EXPECT_NEAR(fd, rate, 1e-5 * std::max(1.0, std::abs(rate)));
+            EXPECT_LE(rate, 0.0);
+        }
+    }
+}
+
 }  // namespace

@@ -141,7 +141,8 @@ struct RunMetrics {
 
 /// Computes per-phase and global metrics. Frames must be sorted by time; frames outside every
 /// window count only towards the global metrics (max_speed_dev then uses u_c = 0).
-/// @throws std::invalid_argument if a frame's vectors have different sizes.
+/// @throws std::invalid_argument if a frame's vectors have different sizes or a window ends
+///         before it starts.
 [[nodiscard]] RunMetrics compute_metrics(std::span<const Frame> frames,
                                          std::span<const PhaseWindow> phases,
                                          const MetricsOptions& options);
