@@ -1,5 +1,6 @@
 #include "swarm/guidance/analysis.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -297,6 +298,46 @@ double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0) {
     return kNaN;
 }
 
+RingStability uniform_ring_stability(const PhaseParams& p, std::size_t n) {
+    RingStability st;
+    st.radius = uniform_ring_radius(p, n);
+    if (n < 2 || p.k.norm() == 0.0 || !std::isfinite(st.radius)) {
+        st.growth_rate = kNaN;
+        return st;
+    }
+    PhaseParams q = p;
+    q.u_x = 0.0;
+    const Eigen::Vector3d k = p.k.normalized();
+    const Eigen::Vector3d e1 = k.unitOrthogonal(), e2 = k.cross(e1);
+    std::vector<Eigen::Vector3d> x(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+        x[i] = st.radius * (std::cos(a) * e1 + std::sin(a) * e2);
+    }
+    const auto dim = static_cast<Eigen::Index>(3 * n);
+    Eigen::MatrixXd jac(dim, dim);
+    const double h = 1e-5;  // [m]
+    for (std::size_t j = 0; j < n; ++j) {
+        for (int c = 0; c < 3; ++c) {
+            std::vector<Eigen::Vector3d> xp = x, xm = x;
+            xp[j][c] += h;
+            xm[j][c] -= h;
+            for (std::size_t i = 0; i < n; ++i) {
+                const Eigen::Vector3d dv = (velocity_field(xp[i], Eigen::Vector3d::Zero(), xp, q) -
+                                            velocity_field(xm[i], Eigen::Vector3d::Zero(), xm, q)) /
+                                           (2.0 * h);
+                jac.block<3, 1>(static_cast<Eigen::Index>(3 * i),
+                                static_cast<Eigen::Index>(3 * j) + c) = dv;
+            }
+        }
+    }
+    const Eigen::MatrixXd sym = 0.5 * (jac + jac.transpose());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sym, Eigen::EigenvaluesOnly);
+    st.growth_rate = solver.eigenvalues().maxCoeff();
+    st.stable = st.growth_rate <= 1e-6;
+    return st;
+}
+
 namespace {
 
 template <class... Args>
@@ -317,6 +358,10 @@ PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
     bool zero_stable = false;
     for (const auto& e : a.equilibria) zero_stable = zero_stable || (e.d == 0.0 && e.stable);
     a.ring_radius = zero_stable ? uniform_ring_radius(p, n_agents, 0.0) : kNaN;
+    a.ring_stability.growth_rate = kNaN;
+    if (zero_stable && p.k.norm() > 0.0 && n_agents >= 2 && n_agents <= 200 &&
+        std::isfinite(a.ring_radius))
+        a.ring_stability = uniform_ring_stability(p, n_agents);
     auto& w = a.warnings;
     const auto& b = a.bounds;
     const auto& bf = a.bifurcation;
@@ -360,6 +405,10 @@ PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
                         "pair): with steering up to %.4f m/s",
                         limits.min_separation, b.repulsion_planar3,
                         b.eq32_numeric + b.repulsion_planar3));
+    if (std::isfinite(a.ring_stability.growth_rate) && !a.ring_stability.stable)
+        w.push_back(fmt("a uniform ring of %zu agents (radius %.4f m) is unstable (growth rate "
+                        "%.3g 1/s): repulsion makes it buckle, expect no single ring",
+                        n_agents, a.ring_stability.radius, a.ring_stability.growth_rate));
     if (zero_stable && kn > 0.0 && !std::isfinite(a.ring_radius))
         w.push_back(fmt("no force balance for a uniform ring of %zu agents: repulsion exceeds "
                         "the steering pull", n_agents));

@@ -269,3 +269,49 @@ TEST(AnalysePhase, WarnsWhereThePaperTablesBreakTheirBounds) {
 }
 
 }  // namespace
+
+namespace {
+
+// Relaxes a slightly perturbed uniform ring; returns the radial spread at the end.
+double relaxed_spread(const swarm::guidance::PhaseParams& p, std::size_t n) {
+    using namespace swarm::guidance;
+    const double radius = uniform_ring_radius(p, n);
+    const Eigen::Vector3d k = p.k.normalized();
+    const Eigen::Vector3d e1 = k.unitOrthogonal(), e2 = k.cross(e1);
+    std::mt19937_64 rng(4);
+    std::normal_distribution<double> kick(0.0, 1e-3);
+    std::vector<Eigen::Vector3d> x(n), v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / n;
+        x[i] = radius * (std::cos(a) * e1 + std::sin(a) * e2) +
+               Eigen::Vector3d(kick(rng), kick(rng), kick(rng));
+    }
+    PhaseParams q = p;
+    q.u_x = 0.0;
+    for (int step = 0; step < 20000; ++step) {
+        for (std::size_t i = 0; i < n; ++i)
+            v[i] = velocity_field(x[i], Eigen::Vector3d::Zero(), x, q);
+        for (std::size_t i = 0; i < n; ++i) x[i] += 0.02 * v[i];
+    }
+    double lo = 1e9, hi = 0.0;
+    for (const auto& xi : x) {
+        lo = std::min(lo, xi.norm());
+        hi = std::max(hi, xi.norm());
+    }
+    return hi - lo;
+}
+
+TEST(UniformRing, LinearStabilityPredictsBuckling) {
+    using namespace swarm::guidance;
+    const PhaseParams p = table2(0, Eigen::Vector3d::UnitZ());
+    const auto small = uniform_ring_stability(p, 9);
+    EXPECT_TRUE(small.stable);
+    EXPECT_LT(relaxed_spread(p, 9), 1e-3);
+    const auto big = uniform_ring_stability(p, 16);
+    EXPECT_FALSE(big.stable);
+    EXPECT_GT(relaxed_spread(p, 16), 1.0);  // the perturbation grew into two rings
+    EXPECT_TRUE(has_warning(analyse_phase(p, 16, {3.8, 2.0}), "unstable"));
+    EXPECT_FALSE(has_warning(analyse_phase(p, 9, {3.8, 2.0}), "unstable"));
+}
+
+}  // namespace

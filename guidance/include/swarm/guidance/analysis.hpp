@@ -115,12 +115,27 @@ struct Bounds {
                                                         std::span<const std::size_t> counts,
                                                         std::span<const double> d0);
 
+/// Linear stability of the uniform n-agent ring at its force-balance radius (u_x = 0 frame).
+struct RingStability {
+    double radius = 0;       ///< uniform_ring_radius(p, n) [m]
+    double growth_rate = 0;  ///< largest eigenvalue of d(xdot)/dx, rotation mode included [1/s]
+    bool stable = false;     ///< growth_rate <= 1e-6 (only the neutral rotation about k)
+};
+
+/// The field is a gradient flow, so d(xdot)/dx = -Hessian(E) is symmetric; its eigenvalues
+/// (central differences of velocity_field) say whether the ring survives perturbations. For
+/// enough agents the repulsion makes the planar ring buckle into two interleaved rings even
+/// where the single-agent analysis predicts one (Table 2's parameters: stable for 9 agents, not
+/// for 16). Requires k != 0 and n >= 2; costs O(n^3).
+[[nodiscard]] RingStability uniform_ring_stability(const PhaseParams& p, std::size_t n);
+
 /// Everything `swarm check` reports for one phase, plus human-readable warnings (no printing).
 struct PhaseAnalysis {
     std::vector<RadialEquilibrium> equilibria;  ///< radial equilibria, ascending radius
     Bifurcation bifurcation;
     Bounds bounds;
     double ring_radius = 0;  ///< uniform n-agent ring at the d = 0 equilibrium [m] (NaN: none)
+    RingStability ring_stability;  ///< of that ring (when it exists and k != 0, n <= 200)
     std::vector<std::string> warnings;  ///< violated bounds and regime notes, one line each
 };
 
