@@ -128,7 +128,7 @@ std::vector<double> expected_radii(const PhaseParams& p, std::span<const double>
     for (const auto& e : radial_equilibria(p))
         if (e.stable) stable.push_back(e);
     std::vector<double> out;
-    if (p.k.norm() == 0.0 || agent_radii.empty()) {
+    if (p.k.norm() == 0.0 || agent_radii.empty() || stable.empty()) {
         for (const auto& e : stable) out.push_back(e.radius);
         return out;
     }
