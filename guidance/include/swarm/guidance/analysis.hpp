@@ -86,8 +86,11 @@ struct Bounds {
     double eq34_c_r = 0;            ///< Eq. (34): C_r that meets Eq. (33) [m^2/s]
     double total_analytic = 0;      ///< 2 C_h + eq13_pair [m/s]
     double total_numeric = 0;       ///< eq32_numeric + eq13_pair [m/s]
-    double repulsion_planar3 = 0;   ///< 3 neighbours at |x_ij|min, 60 deg apart in a plane [m/s]
-    double repulsion_cap6 = 0;      ///< 6 neighbours at |x_ij|min, pole + 5 at 60 deg [m/s]
+    // Errata item 6: Eq. (13) bounds one pair; close neighbours add up. These are the repulsion
+    // speeds of two feasible arrangements (every neighbour at |x_ij|min from the agent and at
+    // least |x_ij|min from each other), i.e. lower bounds of the worst case, not its supremum:
+    double repulsion_planar3 = 0;   ///< 3 neighbours 60 deg apart in a plane (2 x Eq. 13) [m/s]
+    double repulsion_cap6 = 0;      ///< 6 on a cap: pole + 5 at 60 deg (3.5 x Eq. 13) [m/s]
 };
 
 [[nodiscard]] Bounds compute_bounds(const PhaseParams& p, const BoundLimits& limits);
