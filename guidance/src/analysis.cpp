@@ -62,8 +62,8 @@ std::vector<double> squared_offsets(const PhaseParams& p) {
 }  // namespace
 
 double radial_gradient(double d, const PhaseParams& p) noexcept {
-    return d * (p.c_h / std::sqrt(d * d + 1.0) -
-                2.0 * p.mu * p.c_e / p.l_e * std::exp(-d * d / p.l_e));
+    return d *
+           (p.c_h / std::sqrt(d * d + 1.0) - 2.0 * p.mu * p.c_e / p.l_e * std::exp(-d * d / p.l_e));
 }
 
 double radial_curvature(double d, const PhaseParams& p) noexcept {
@@ -120,8 +120,8 @@ Bifurcation classify_bifurcation(const PhaseParams& p) {
 Bounds compute_bounds(const PhaseParams& p, const BoundLimits& limits) {
     Bounds b;
     b.eq9_hyperbolic = p.c_h;
-    b.eq11_exponential = std::sqrt(2.0) * std::abs(p.mu) * std::exp(-0.5) * p.c_e /
-                         std::sqrt(p.l_e);
+    b.eq11_exponential =
+        std::sqrt(2.0) * std::abs(p.mu) * std::exp(-0.5) * p.c_e / std::sqrt(p.l_e);
     const double reach = 10.0 * std::sqrt(std::max(p.l_e, 1.0)) + 10.0;
 
     // In-plane radial profile: grid over |x_n| in [0, r + reach]; |U'| -> C_h beyond.
@@ -208,8 +208,8 @@ Bounds compute_bounds(const PhaseParams& p, const BoundLimits& limits) {
 double ring_repulsion(double radius, std::size_t n, const PhaseParams& p) noexcept {
     double f = 0.0;
     for (std::size_t j = 1; j < n; ++j) {
-        const double sj = std::sin(std::numbers::pi * static_cast<double>(j) /
-                                   static_cast<double>(n));
+        const double sj =
+            std::sin(std::numbers::pi * static_cast<double>(j) / static_cast<double>(n));
         f += p.c_r / p.l_r * std::exp(-2.0 * radius * sj / p.l_r) * sj;
     }
     return f;
@@ -246,15 +246,15 @@ double ring_on_ring_repulsion(double ra, double rb, std::size_t n_b,
     double sum = 0.0;
     for (int q = 0; q < kQuad; ++q) {
         const double th = 2.0 * std::numbers::pi * q / kQuad;
-        const double dist = std::sqrt(std::max(0.0, ra * ra + rb * rb - 2.0 * ra * rb * std::cos(th)));
+        const double dist =
+            std::sqrt(std::max(0.0, ra * ra + rb * rb - 2.0 * ra * rb * std::cos(th)));
         if (dist <= 0.0) continue;
         sum += p.c_r / p.l_r * std::exp(-dist / p.l_r) * (ra - rb * std::cos(th)) / dist;
     }
     return static_cast<double>(n_b) * sum / kQuad;
 }
 
-std::vector<double> concentric_ring_radii(const PhaseParams& p,
-                                          std::span<const std::size_t> counts,
+std::vector<double> concentric_ring_radii(const PhaseParams& p, std::span<const std::size_t> counts,
                                           std::span<const double> d0) {
     const std::size_t m = std::min(counts.size(), d0.size());
     std::vector<double> radius(m);
@@ -284,7 +284,7 @@ std::vector<double> concentric_ring_radii(const PhaseParams& p,
 double uniform_ring_radius(const PhaseParams& p, std::size_t n, double d0) {
     if (n < 2) return p.r + d0;
     auto g = [&](double d) { return radial_gradient(d, p) - ring_repulsion(p.r + d, n, p); };
-    constexpr double kStep = 1e-3;  // [m]
+    constexpr double kStep = 1e-3;       // [m]
     constexpr double kMaxShift = 100.0;  // [m]
     double lo = d0;
     double glo = g(lo);
@@ -349,8 +349,7 @@ std::string fmt(const char* f, Args... args) {
 
 }  // namespace
 
-PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
-                            const BoundLimits& limits) {
+PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents, const BoundLimits& limits) {
     PhaseAnalysis a;
     a.equilibria = radial_equilibria(p);
     a.bifurcation = classify_bifurcation(p);
@@ -366,52 +365,62 @@ PhaseAnalysis analyse_phase(const PhaseParams& p, std::size_t n_agents,
     const auto& b = a.bounds;
     const auto& bf = a.bifurcation;
     if (bf.subcritical && p.mu > 0.0)
-        w.push_back(fmt("subcritical pitchfork (L_e = %.3g > 2): double rings exist from "
-                        "mu_sn = %.4f, the d = 0 ring is stable up to mu_c = %.4f",
-                        p.l_e, bf.mu_sn, bf.mu_c));
+        w.push_back(
+            fmt("subcritical pitchfork (L_e = %.3g > 2): double rings exist from "
+                "mu_sn = %.4f, the d = 0 ring is stable up to mu_c = %.4f",
+                p.l_e, bf.mu_sn, bf.mu_c));
     if (bf.regime == Regime::kHysteresis)
-        w.push_back(fmt("mu = %.4g lies in the hysteresis interval (%.4f, %.4f): single and "
-                        "double ring are both stable, the pattern depends on the history",
-                        p.mu, bf.mu_sn, bf.mu_c));
+        w.push_back(
+            fmt("mu = %.4g lies in the hysteresis interval (%.4f, %.4f): single and "
+                "double ring are both stable, the pattern depends on the history",
+                p.mu, bf.mu_sn, bf.mu_c));
     if (p.mu > 0.0 && bf.regime == Regime::kSingleRing)
-        w.push_back(fmt("mu = %.4g > 0 but below the pitchfork (%s = %.4f): no double ring",
-                        p.mu, bf.subcritical ? "mu_sn" : "mu_c",
-                        bf.subcritical ? bf.mu_sn : bf.mu_c));
+        w.push_back(fmt("mu = %.4g > 0 but below the pitchfork (%s = %.4f): no double ring", p.mu,
+                        bf.subcritical ? "mu_sn" : "mu_c", bf.subcritical ? bf.mu_sn : bf.mu_c));
     for (const auto& s : squared_offsets(p))
         if (std::sqrt(s) > p.r)
-            w.push_back(fmt("the inner equilibrium r - %.4f m would have |x_n| < 0: "
-                            "no inner ring", std::sqrt(s)));
+            w.push_back(
+                fmt("the inner equilibrium r - %.4f m would have |x_n| < 0: "
+                    "no inner ring",
+                    std::sqrt(s)));
     const double kn = p.k.norm();
     if (kn > 0.0 && std::abs(kn - 1.0) > 1e-9)
-        w.push_back(fmt("|k| = %.4g != 1: Eq. (32) assumes |k| = 1 (limit C_h (1 + |k|) = "
-                        "%.4f m/s)", kn, b.eq32_limit));
+        w.push_back(
+            fmt("|k| = %.4g != 1: Eq. (32) assumes |k| = 1 (limit C_h (1 + |k|) = "
+                "%.4f m/s)",
+                kn, b.eq32_limit));
     if (!b.eq32_holds)
-        w.push_back(fmt("Eq. (32) violated: numerical sup |grad U^S| = %.4f m/s > 2 C_h = "
-                        "%.4f m/s (at |x_n| = %.3f m, |sigma| = %.3f m)",
-                        b.eq32_numeric, b.eq32_analytic, b.eq32_argmax.norm(),
-                        std::abs(p.k.dot(b.eq32_argmax))));
+        w.push_back(
+            fmt("Eq. (32) violated: numerical sup |grad U^S| = %.4f m/s > 2 C_h = "
+                "%.4f m/s (at |x_n| = %.3f m, |sigma| = %.3f m)",
+                b.eq32_numeric, b.eq32_analytic, b.eq32_argmax.norm(),
+                std::abs(p.k.dot(b.eq32_argmax))));
     if (b.eq33_allowed <= 0.0)
         w.push_back(fmt("Eq. (33): 2 C_h = %.4f m/s alone reaches |xdot_d|max = %.4f m/s",
                         2.0 * p.c_h, limits.max_speed_dev));
     if (p.c_r > b.eq34_c_r)
-        w.push_back(fmt("C_r = %.4g exceeds Eq. (34)'s %.4f: the pair bound Eq. (13) = %.4f m/s "
-                        "> Eq. (33) allowance %.4f m/s", p.c_r, b.eq34_c_r, b.eq13_pair,
-                        b.eq33_allowed));
+        w.push_back(
+            fmt("C_r = %.4g exceeds Eq. (34)'s %.4f: the pair bound Eq. (13) = %.4f m/s "
+                "> Eq. (33) allowance %.4f m/s",
+                p.c_r, b.eq34_c_r, b.eq13_pair, b.eq33_allowed));
     if (b.total_numeric > limits.max_speed_dev)
         w.push_back(fmt("sup |grad U^S| + Eq. (13) = %.4f m/s > |xdot_d|max = %.4f m/s",
                         b.total_numeric, limits.max_speed_dev));
     if (b.eq32_numeric + b.repulsion_planar3 > limits.max_speed_dev)
-        w.push_back(fmt("three neighbours at |x_ij|min = %.3g m push %.4f m/s (Eq. 13 bounds one "
-                        "pair): with steering up to %.4f m/s",
-                        limits.min_separation, b.repulsion_planar3,
-                        b.eq32_numeric + b.repulsion_planar3));
+        w.push_back(
+            fmt("three neighbours at |x_ij|min = %.3g m push %.4f m/s (Eq. 13 bounds one "
+                "pair): with steering up to %.4f m/s",
+                limits.min_separation, b.repulsion_planar3, b.eq32_numeric + b.repulsion_planar3));
     if (std::isfinite(a.ring_stability.growth_rate) && !a.ring_stability.stable)
-        w.push_back(fmt("a uniform ring of %zu agents (radius %.4f m) is unstable (growth rate "
-                        "%.3g 1/s): repulsion makes it buckle, expect no single ring",
-                        n_agents, a.ring_stability.radius, a.ring_stability.growth_rate));
+        w.push_back(
+            fmt("a uniform ring of %zu agents (radius %.4f m) is unstable (growth rate "
+                "%.3g 1/s): repulsion makes it buckle, expect no single ring",
+                n_agents, a.ring_stability.radius, a.ring_stability.growth_rate));
     if (zero_stable && kn > 0.0 && !std::isfinite(a.ring_radius))
-        w.push_back(fmt("no force balance for a uniform ring of %zu agents: repulsion exceeds "
-                        "the steering pull", n_agents));
+        w.push_back(
+            fmt("no force balance for a uniform ring of %zu agents: repulsion exceeds "
+                "the steering pull",
+                n_agents));
     return a;
 }
 

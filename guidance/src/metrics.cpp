@@ -72,8 +72,8 @@ void swarm_lab(const Frame& f, const MetricsOptions& o, const NeighbourIndex& in
     std::vector<Eigen::Vector3d> dir;
     for (const auto& v : f.velocity)
         if (v.norm() > 0.0) dir.push_back(v.normalized());
-    const Eigen::Vector3d sum = std::accumulate(dir.begin(), dir.end(),
-                                                Eigen::Vector3d(Eigen::Vector3d::Zero()));
+    const Eigen::Vector3d sum =
+        std::accumulate(dir.begin(), dir.end(), Eigen::Vector3d(Eigen::Vector3d::Zero()));
     // sum_{i != j} vi.vj = |sum vi|^2 - sum |vi|^2
     order = (sum.squaredNorm() - static_cast<double>(dir.size())) / pairs;
     m.order = order;
@@ -88,8 +88,9 @@ void swarm_lab(const Frame& f, const MetricsOptions& o, const NeighbourIndex& in
     double close_pairs = 0.0, degree_sum = 0.0;
     const bool dense = n <= kMaxDenseLaplacian;
     Eigen::MatrixXd adjacency;
-    if (dense) adjacency = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
-                                                 static_cast<Eigen::Index>(n));
+    if (dense)
+        adjacency =
+            Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {
         index.radius_query(f.position[i], o.safety_distance, nb);
         for (std::size_t j : nb)
@@ -100,8 +101,7 @@ void swarm_lab(const Frame& f, const MetricsOptions& o, const NeighbourIndex& in
             if (j == i) continue;
             degree_sum += 1.0;
             parent[find(i)] = find(j);
-            if (dense)
-                adjacency(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 1.0;
+            if (dense) adjacency(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 1.0;
         }
     }
     m.safety = 1.0 - close_pairs / pairs;
@@ -224,8 +224,8 @@ RunMetrics compute_metrics(std::span<const Frame> frames, std::span<const PhaseW
         const auto& fr = frames[f];
         if (fr.position.size() != fr.velocity.size() ||
             (!fr.ids.empty() && fr.ids.size() != fr.position.size()))
-            throw std::invalid_argument("compute_metrics: frame " + std::to_string(f) + " (t=" +
-                                        std::to_string(fr.t) +
+            throw std::invalid_argument("compute_metrics: frame " + std::to_string(f) +
+                                        " (t=" + std::to_string(fr.t) +
                                         "): ids/position/velocity sizes differ");
     }
     for (const auto& w : phases)
@@ -318,9 +318,9 @@ RunMetrics compute_metrics(std::span<const Frame> frames, std::span<const PhaseW
         g.min_separation = std::min(g.min_separation, sep[f].min_separation);
         if (fr.t >= t_settled)
             g.min_separation_after_1s = std::min(g.min_separation_after_1s, sep[f].min_separation);
-        const Eigen::Vector3d uc =
-            phase_of[f] >= 0 ? u_c(phases[static_cast<std::size_t>(phase_of[f])].params)
-                             : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d uc = phase_of[f] >= 0
+                                       ? u_c(phases[static_cast<std::size_t>(phase_of[f])].params)
+                                       : Eigen::Vector3d::Zero();
         for (const auto& v : fr.velocity) {
             g.max_speed = std::max(g.max_speed, v.norm());
             g.max_speed_dev = std::max(g.max_speed_dev, (v - uc).norm());

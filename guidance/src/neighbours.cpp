@@ -22,15 +22,15 @@ struct PointCloud {
     }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 3, std::uint32_t>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
+                                                 PointCloud, 3, std::uint32_t>;
 
 // Collects indices with squared distance <= r2 (closed ball). nanoflann accepts a leaf point only
 // when dist < worstDist() and prunes cells whose incrementally-updated squared distance exceeds
 // worstDist(); both are slightly inflated so that rounding never drops a boundary point, and the
 // exact test happens here.
 class ClosedBallResult {
-public:
+  public:
     ClosedBallResult(double r2, std::vector<std::size_t>& out)
         : r2_(r2), worst_(r2 * (1.0 + 1e-12) + std::numeric_limits<double>::min()), out_(out) {}
     void init() {}
@@ -43,7 +43,7 @@ public:
     }
     [[nodiscard]] double worstDist() const { return worst_; }
 
-private:
+  private:
     double r2_;
     double worst_;
     std::vector<std::size_t>& out_;

@@ -1,12 +1,13 @@
+#include "swarm/guidance/analysis.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
 
-#include "swarm/guidance/analysis.hpp"
 #include "swarm/guidance/potential.hpp"
 
 namespace {
@@ -16,23 +17,37 @@ using namespace swarm::guidance;
 
 PhaseParams table1(double mu, double r, const Vector3d& k) {
     PhaseParams p;
-    p.mu = mu; p.r = r; p.c_r = 10.0; p.l_r = 1.0; p.c_h = 1.0; p.c_e = 1.5; p.l_e = 1.5;
-    p.k = k; p.u_x = 1.0;
+    p.mu = mu;
+    p.r = r;
+    p.c_r = 10.0;
+    p.l_r = 1.0;
+    p.c_h = 1.0;
+    p.c_e = 1.5;
+    p.l_e = 1.5;
+    p.k = k;
+    p.u_x = 1.0;
     return p;
 }
 
 PhaseParams table2(double mu, const Vector3d& k) {
     PhaseParams p;
-    p.mu = mu; p.r = 8.0; p.c_r = 10.0; p.l_r = 1.8; p.c_h = 1.0; p.c_e = 5.0; p.l_e = 9.0;
-    p.k = k; p.u_x = 11.3;
+    p.mu = mu;
+    p.r = 8.0;
+    p.c_r = 10.0;
+    p.l_r = 1.8;
+    p.c_h = 1.0;
+    p.c_e = 5.0;
+    p.l_e = 9.0;
+    p.k = k;
+    p.u_x = 11.3;
     return p;
 }
 
 // Independent reference: sign changes of U'(d)/d on a fine grid, refined by bisection.
 std::vector<double> bracket_nonzero_roots(const PhaseParams& p) {
     auto g = [&](double d) {
-        return p.c_h / std::sqrt(d * d + 1.0) - 2.0 * p.mu * p.c_e / p.l_e *
-                                                    std::exp(-d * d / p.l_e);
+        return p.c_h / std::sqrt(d * d + 1.0) -
+               2.0 * p.mu * p.c_e / p.l_e * std::exp(-d * d / p.l_e);
     };
     std::vector<double> roots;
     const double h = 1e-3;
@@ -52,15 +67,15 @@ std::vector<double> bracket_nonzero_roots(const PhaseParams& p) {
 
 TEST(RadialEquilibria, AgreeWithIndependentGridBracket) {
     std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> mu(-1.0, 3.0), le(0.5, 12.0), ce(0.5, 6.0),
-        r(1.0, 10.0);
-    std::vector<PhaseParams> cases = {table1(2, 4, Vector3d::UnitX()),
-                                      table1(-1, 6, Vector3d::UnitX()),
-                                      table2(1, Vector3d::UnitZ()), table2(0, Vector3d::UnitZ()),
-                                      table2(0.7, Vector3d::UnitZ())};
+    std::uniform_real_distribution<double> mu(-1.0, 3.0), le(0.5, 12.0), ce(0.5, 6.0), r(1.0, 10.0);
+    std::vector<PhaseParams> cases = {
+        table1(2, 4, Vector3d::UnitX()), table1(-1, 6, Vector3d::UnitX()),
+        table2(1, Vector3d::UnitZ()), table2(0, Vector3d::UnitZ()), table2(0.7, Vector3d::UnitZ())};
     for (int n = 0; n < 40; ++n) {
         PhaseParams p = table2(mu(rng), Vector3d::UnitZ());
-        p.l_e = le(rng); p.c_e = ce(rng); p.r = r(rng);
+        p.l_e = le(rng);
+        p.c_e = ce(rng);
+        p.r = r(rng);
         cases.push_back(p);
     }
     int nontrivial = 0;
@@ -102,8 +117,7 @@ TEST(Bifurcation, Table1IsSupercriticalAndTable2Subcritical) {
     EXPECT_FALSE(b1.subcritical);
     EXPECT_TRUE(std::isnan(b1.mu_sn));
     EXPECT_EQ(b1.regime, Regime::kDoubleRing);
-    EXPECT_EQ(classify_bifurcation(table1(-1, 6, Vector3d::UnitX())).regime,
-              Regime::kSingleRing);
+    EXPECT_EQ(classify_bifurcation(table1(-1, 6, Vector3d::UnitX())).regime, Regime::kSingleRing);
 
     const auto b2 = classify_bifurcation(table2(1, Vector3d::UnitZ()));
     EXPECT_DOUBLE_EQ(b2.mu_c, 1.0 * 9.0 / (2 * 5.0));
@@ -142,13 +156,12 @@ TEST(Bounds, Eq32NumericSupremumVersusAnalytic) {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(-25.0, 25.0);
     const BoundLimits l1{4.0, 1.0}, l2{3.8, 2.0};
-    for (const auto& [p, lim, holds] :
-         {std::tuple{table1(2, 4, Vector3d::UnitX()), l1, false},
-          std::tuple{table1(-1, 6, Vector3d::UnitX()), l1, false},
-          std::tuple{table1(-1, 6, Vector3d::UnitZ()), l1, false},
-          std::tuple{table2(1, Vector3d::UnitZ()), l2, true},
-          std::tuple{table2(0, Vector3d::UnitZ()), l2, true},
-          std::tuple{table2(0, Vector3d::UnitX()), l2, true}}) {
+    for (const auto& [p, lim, holds] : {std::tuple{table1(2, 4, Vector3d::UnitX()), l1, false},
+                                        std::tuple{table1(-1, 6, Vector3d::UnitX()), l1, false},
+                                        std::tuple{table1(-1, 6, Vector3d::UnitZ()), l1, false},
+                                        std::tuple{table2(1, Vector3d::UnitZ()), l2, true},
+                                        std::tuple{table2(0, Vector3d::UnitZ()), l2, true},
+                                        std::tuple{table2(0, Vector3d::UnitX()), l2, true}}) {
         const Bounds b = compute_bounds(p, lim);
         EXPECT_EQ(b.eq32_holds, holds);
         EXPECT_GE(b.eq32_numeric, b.eq32_analytic - 1e-12);  // the limit is always approached
@@ -156,8 +169,8 @@ TEST(Bounds, Eq32NumericSupremumVersusAnalytic) {
             EXPECT_GT(b.eq32_numeric, 2.0 * p.c_h + 0.1);
         }
         // The grid supremum is attained (to grid accuracy) and bounds random samples.
-        EXPECT_NEAR(steering_gradient(b.eq32_argmax, p).norm(),
-                    std::max(b.eq32_numeric, 0.0), b.eq32_holds ? 1e-2 : 1e-6);
+        EXPECT_NEAR(steering_gradient(b.eq32_argmax, p).norm(), std::max(b.eq32_numeric, 0.0),
+                    b.eq32_holds ? 1e-2 : 1e-6);
         for (int n = 0; n < 2000; ++n) {
             const Vector3d x(u(rng), u(rng), u(rng));
             EXPECT_LE(steering_gradient(x, p).norm(), b.eq32_numeric + 1e-6);
@@ -165,8 +178,8 @@ TEST(Bounds, Eq32NumericSupremumVersusAnalytic) {
         // Eq. (11) with |mu| is the sup of the exponential term alone.
         double sup_e = 0.0;
         for (double d = -20; d < 20; d += 1e-4)
-            sup_e = std::max(sup_e, std::abs(2 * p.mu * p.c_e / p.l_e * d *
-                                             std::exp(-d * d / p.l_e)));
+            sup_e =
+                std::max(sup_e, std::abs(2 * p.mu * p.c_e / p.l_e * d * std::exp(-d * d / p.l_e)));
         EXPECT_NEAR(b.eq11_exponential, sup_e, 1e-6);
     }
 }
@@ -178,7 +191,7 @@ TEST(Bounds, RepulsionPairBoundAndClusters) {
     PhaseParams q = p;
     q.c_r = b.eq34_c_r;
     EXPECT_NEAR(compute_bounds(q, BoundLimits{3.8, 2.0}).eq13_pair, b.eq33_allowed, 1e-12);
-    EXPECT_LT(b.eq34_c_r, p.c_r);  // Table 2 rounds C_r up ...
+    EXPECT_LT(b.eq34_c_r, p.c_r);      // Table 2 rounds C_r up ...
     EXPECT_GT(b.total_analytic, 3.8);  // ... so the analytic total is marginally above 3.8
     EXPECT_LT(b.total_analytic, 3.9);
     // A single pair at the minimum separation gives exactly Eq. (13).
@@ -258,8 +271,7 @@ TEST(AnalysePhase, WarnsWhereThePaperTablesBreakTheirBounds) {
     EXPECT_TRUE(has_warning(t2a, "three neighbours"));
 
     const auto t2b = analyse_phase(table2(0, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});
-    EXPECT_NEAR(t2b.ring_radius, uniform_ring_radius(table2(0, Eigen::Vector3d::UnitZ()), 9),
-                0.0);
+    EXPECT_NEAR(t2b.ring_radius, uniform_ring_radius(table2(0, Eigen::Vector3d::UnitZ()), 9), 0.0);
     EXPECT_FALSE(has_warning(t2b, "subcritical"));  // mu = 0: no pitchfork to warn about
 
     const auto hyst = analyse_phase(table2(0.75, Eigen::Vector3d::UnitZ()), 9, {3.8, 2.0});

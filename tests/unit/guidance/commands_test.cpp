@@ -1,10 +1,10 @@
+#include "swarm/guidance/commands.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "swarm/guidance/commands.hpp"
 
 namespace {
 
@@ -27,13 +27,13 @@ TEST(GuidanceCommand, ReducesToPrintedEquationsInForwardFlight) {
 }
 
 TEST(GuidanceCommand, FrameSignsAndQuadrants) {
-    EXPECT_GT(guidance_command({11.3, 0, 1}).theta_d, 0.0);   // z up: climbing
-    EXPECT_LT(guidance_command({11.3, 0, -1}).theta_d, 0.0);  // descending
-    EXPECT_NEAR(guidance_command({0, 1, 0}).psi_d, kPi / 2, 1e-15);   // +y is left
+    EXPECT_GT(guidance_command({11.3, 0, 1}).theta_d, 0.0);          // z up: climbing
+    EXPECT_LT(guidance_command({11.3, 0, -1}).theta_d, 0.0);         // descending
+    EXPECT_NEAR(guidance_command({0, 1, 0}).psi_d, kPi / 2, 1e-15);  // +y is left
     EXPECT_NEAR(guidance_command({0, -1, 0}).psi_d, -kPi / 2, 1e-15);
-    EXPECT_NEAR(guidance_command({-1, 0, 0}).psi_d, kPi, 1e-15);      // flying backwards
-    EXPECT_NEAR(guidance_command({-1, 0, 1}).theta_d, kPi / 4, 1e-15); // not -pi/4 (printed)
-    EXPECT_NEAR(guidance_command({0, 0, 2}).theta_d, kPi / 2, 1e-15);  // v_x = 0: no singularity
+    EXPECT_NEAR(guidance_command({-1, 0, 0}).psi_d, kPi, 1e-15);        // flying backwards
+    EXPECT_NEAR(guidance_command({-1, 0, 1}).theta_d, kPi / 4, 1e-15);  // not -pi/4 (printed)
+    EXPECT_NEAR(guidance_command({0, 0, 2}).theta_d, kPi / 2, 1e-15);   // v_x = 0: no singularity
     const auto zero = guidance_command(Vector3d::Zero());
     EXPECT_EQ(zero.u_d, 0.0);
     EXPECT_EQ(zero.psi_d, 0.0);

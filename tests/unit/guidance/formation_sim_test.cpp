@@ -17,15 +17,29 @@ using namespace swarm::guidance;
 
 PhaseParams table1(double mu, double r, const Vector3d& k) {
     PhaseParams p;
-    p.mu = mu; p.r = r; p.c_r = 10.0; p.l_r = 1.0; p.c_h = 1.0; p.c_e = 1.5; p.l_e = 1.5;
-    p.k = k; p.u_x = 1.0;
+    p.mu = mu;
+    p.r = r;
+    p.c_r = 10.0;
+    p.l_r = 1.0;
+    p.c_h = 1.0;
+    p.c_e = 1.5;
+    p.l_e = 1.5;
+    p.k = k;
+    p.u_x = 1.0;
     return p;
 }
 
 PhaseParams table2(double mu, const Vector3d& k) {
     PhaseParams p;
-    p.mu = mu; p.r = 8.0; p.c_r = 10.0; p.l_r = 1.8; p.c_h = 1.0; p.c_e = 5.0; p.l_e = 9.0;
-    p.k = k; p.u_x = 11.3;
+    p.mu = mu;
+    p.r = 8.0;
+    p.c_r = 10.0;
+    p.l_r = 1.8;
+    p.c_h = 1.0;
+    p.c_e = 5.0;
+    p.l_e = 9.0;
+    p.k = k;
+    p.u_x = 11.3;
     return p;
 }
 
@@ -36,7 +50,7 @@ struct Trajectory {
 // Agents uniform in the cube [-box, box]^3 with a minimum separation; RK4 with step dt; frames
 // every 0.1 s; at each phase switch every agent is displaced by N(0, (1e-3 m)^2) per axis.
 Trajectory simulate(std::span<const PhaseWindow> phases, std::size_t n, double box, double min_sep,
-             std::uint64_t seed, double dt = 0.02) {
+                    std::uint64_t seed, double dt = 0.02) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-box, box);
     std::normal_distribution<double> kick(0.0, 1e-3);
@@ -120,8 +134,8 @@ TEST(FormationSim, Table1DoubleRingThenRingYZThenRingXY) {
         for (std::size_t q = 0; q < 2; ++q) {
             EXPECT_NEAR(a.rings[q].radius, a.expected_radii[q], 0.2) << "seed " << seed;
             EXPECT_NEAR(std::abs(a.rings[q].normal.x()), 1.0, 1e-3);
-            worst_single_agent_error = std::max(
-                worst_single_agent_error, nearest(a.equilibrium_radii, a.rings[q].radius));
+            worst_single_agent_error =
+                std::max(worst_single_agent_error, nearest(a.equilibrium_radii, a.rings[q].radius));
         }
         expect_single_ring(m.phases[1], Vector3d::UnitX(), 10);  // ring in the y-z plane
         expect_single_ring(m.phases[2], Vector3d::UnitZ(), 10);  // ring in the x-y plane

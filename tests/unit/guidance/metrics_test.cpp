@@ -1,3 +1,5 @@
+#include "swarm/guidance/metrics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -6,7 +8,6 @@
 #include <random>
 
 #include "swarm/guidance/analysis.hpp"
-#include "swarm/guidance/metrics.hpp"
 #include "swarm/guidance/potential.hpp"
 
 namespace {
@@ -17,8 +18,15 @@ constexpr double kPi = std::numbers::pi;
 
 PhaseParams table1(double mu, double r, const Vector3d& k) {
     PhaseParams p;
-    p.mu = mu; p.r = r; p.c_r = 10.0; p.l_r = 1.0; p.c_h = 1.0; p.c_e = 1.5; p.l_e = 1.5;
-    p.k = k; p.u_x = 1.0;
+    p.mu = mu;
+    p.r = r;
+    p.c_r = 10.0;
+    p.l_r = 1.0;
+    p.c_h = 1.0;
+    p.c_e = 1.5;
+    p.l_e = 1.5;
+    p.k = k;
+    p.u_x = 1.0;
     return p;
 }
 
@@ -27,7 +35,7 @@ std::vector<Vector3d> circle(std::size_t n, double radius, const Vector3d& k,
                              const Vector3d& origin, double phase = 0.0) {
     const Vector3d kk = k.normalized();
     const Vector3d e1 = std::abs(kk.x()) < 0.9 ? kk.cross(Vector3d::UnitX()).normalized()
-                                                : kk.cross(Vector3d::UnitY()).normalized();
+                                               : kk.cross(Vector3d::UnitY()).normalized();
     const Vector3d e2 = kk.cross(e1);
     std::vector<Vector3d> x(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -143,13 +151,13 @@ TEST(Metrics, SwarmLabOnAPathOfThree) {
     o.safety_distance = 1.5;
     auto pm = compute_metrics(frames, phases, o).phases[0];
     EXPECT_NEAR(pm.order, (2.0 * (1.0 - 1.0 - 1.0)) / 6.0, 1e-15);  // ordered pairs
-    EXPECT_NEAR(pm.safety, 1.0 - 4.0 / 6.0, 1e-15);                  // 2 close pairs, ordered
+    EXPECT_NEAR(pm.safety, 1.0 - 4.0 / 6.0, 1e-15);                 // 2 close pairs, ordered
     EXPECT_EQ(pm.separation_violations, 2);
     EXPECT_DOUBLE_EQ(pm.union_, 1.0);
     EXPECT_NEAR(pm.connectivity, 2.0 - 2.0 * std::cos(kPi / 3.0), 1e-12);  // P3: lambda_2 = 1
     EXPECT_NEAR(pm.mean_neighbours, 4.0 / 3.0, 1e-15);
     EXPECT_DOUBLE_EQ(pm.min_separation, 1.0);
-    o.sensing_radius = 0.5;  // three isolated agents
+    o.sensing_radius = 0.5;   // three isolated agents
     o.safety_distance = 1.0;  // open: pairs exactly 1 m apart are safe
     pm = compute_metrics(frames, phases, o).phases[0];
     EXPECT_DOUBLE_EQ(pm.union_, 0.0);
@@ -166,8 +174,7 @@ TEST(Metrics, AlgebraicConnectivityOfPathsAndComponents) {
     for (int n = 2; n <= 40; ++n) {
         std::vector<Vector3d> line;
         for (int i = 0; i < n; ++i) line.emplace_back(0.0, 1.0 * i, 0.0);
-        EXPECT_NEAR(algebraic_connectivity(line, 1.0), 2.0 - 2.0 * std::cos(kPi / n), 1e-10)
-            << n;
+        EXPECT_NEAR(algebraic_connectivity(line, 1.0), 2.0 - 2.0 * std::cos(kPi / n), 1e-10) << n;
         EXPECT_NEAR(algebraic_connectivity(line, 1e9), n, 1e-9);  // complete graph K_n
     }
     std::vector<Vector3d> two = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(10, 0, 0),

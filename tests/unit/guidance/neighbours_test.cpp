@@ -1,10 +1,10 @@
+#include "swarm/guidance/neighbours.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include "swarm/guidance/neighbours.hpp"
 
 namespace {
 

@@ -56,41 +56,41 @@ enum class Regime {
 
 /// Pitchfork classification of the phase (errata item 3).
 struct Bifurcation {
-    double mu_c = 0;      ///< C_h L_e / (2 C_e): d = 0 loses stability for mu > mu_c [-]
+    double mu_c = 0;           ///< C_h L_e / (2 C_e): d = 0 loses stability for mu > mu_c [-]
     bool subcritical = false;  ///< L_e > 2 [m^2]
     double mu_sn = std::numeric_limits<double>::quiet_NaN();  ///< saddle-node (subcritical)
     double d_sn = std::numeric_limits<double>::quiet_NaN();   ///< |d| at the saddle-node [m]
-    Regime regime = Regime::kSingleRing;  ///< at the phase's mu
+    Regime regime = Regime::kSingleRing;                      ///< at the phase's mu
 };
 
 [[nodiscard]] Bifurcation classify_bifurcation(const PhaseParams& p);
 
 /// Operating limits the bounds of Section IV-C are checked against.
 struct BoundLimits {
-    double max_speed_dev = 3.8;  ///< |xdot_d|max = V_max - V_trim [m/s] (Table 2: 15.1 - 11.3)
-    double min_separation = 2.0; ///< |x_ij|min [m]
+    double max_speed_dev = 3.8;   ///< |xdot_d|max = V_max - V_trim [m/s] (Table 2: 15.1 - 11.3)
+    double min_separation = 2.0;  ///< |x_ij|min [m]
 };
 
 /// Analytic bounds next to their numerical counterparts.
 struct Bounds {
-    double eq9_hyperbolic = 0;      ///< Eq. (9): C_h [m/s]
-    double eq11_exponential = 0;    ///< Eq. (11) with |mu|: sqrt(2)|mu|exp(-1/2)C_e/sqrt(L_e)
-    double radial_numeric = 0;      ///< sup_d |U'(d)| over |x_n| >= 0 (in-plane profile) [m/s]
-    double eq32_analytic = 0;       ///< Eq. (32): 2 C_h [m/s] (assumes |k| = 1)
-    double eq32_limit = 0;          ///< limit along the k axis: C_h (1 + |k|) [m/s]
-    double eq32_numeric = 0;        ///< sup_x |grad U^S| (grid search, >= eq32_limit) [m/s]
+    double eq9_hyperbolic = 0;    ///< Eq. (9): C_h [m/s]
+    double eq11_exponential = 0;  ///< Eq. (11) with |mu|: sqrt(2)|mu|exp(-1/2)C_e/sqrt(L_e)
+    double radial_numeric = 0;    ///< sup_d |U'(d)| over |x_n| >= 0 (in-plane profile) [m/s]
+    double eq32_analytic = 0;     ///< Eq. (32): 2 C_h [m/s] (assumes |k| = 1)
+    double eq32_limit = 0;        ///< limit along the k axis: C_h (1 + |k|) [m/s]
+    double eq32_numeric = 0;      ///< sup_x |grad U^S| (grid search, >= eq32_limit) [m/s]
     Eigen::Vector3d eq32_argmax = Eigen::Vector3d::Zero();  ///< where the grid max is [m]
-    bool eq32_holds = true;         ///< eq32_numeric <= eq32_analytic (+1e-9)
-    double eq13_pair = 0;           ///< Eq. (13): C_r/L_r exp(-|x_ij|min/L_r) [m/s]
-    double eq33_allowed = 0;        ///< Eq. (33): |xdot_d|max - 2 C_h [m/s]
-    double eq34_c_r = 0;            ///< Eq. (34): C_r that meets Eq. (33) [m^2/s]
-    double total_analytic = 0;      ///< 2 C_h + eq13_pair [m/s]
-    double total_numeric = 0;       ///< eq32_numeric + eq13_pair [m/s]
+    bool eq32_holds = true;     ///< eq32_numeric <= eq32_analytic (+1e-9)
+    double eq13_pair = 0;       ///< Eq. (13): C_r/L_r exp(-|x_ij|min/L_r) [m/s]
+    double eq33_allowed = 0;    ///< Eq. (33): |xdot_d|max - 2 C_h [m/s]
+    double eq34_c_r = 0;        ///< Eq. (34): C_r that meets Eq. (33) [m^2/s]
+    double total_analytic = 0;  ///< 2 C_h + eq13_pair [m/s]
+    double total_numeric = 0;   ///< eq32_numeric + eq13_pair [m/s]
     // Errata item 6: Eq. (13) bounds one pair; close neighbours add up. These are the repulsion
     // speeds of two feasible arrangements (every neighbour at |x_ij|min from the agent and at
     // least |x_ij|min from each other), i.e. lower bounds of the worst case, not its supremum:
-    double repulsion_planar3 = 0;   ///< 3 neighbours 60 deg apart in a plane (2 x Eq. 13) [m/s]
-    double repulsion_cap6 = 0;      ///< 6 on a cap: pole + 5 at 60 deg (3.5 x Eq. 13) [m/s]
+    double repulsion_planar3 = 0;  ///< 3 neighbours 60 deg apart in a plane (2 x Eq. 13) [m/s]
+    double repulsion_cap6 = 0;     ///< 6 on a cap: pole + 5 at 60 deg (3.5 x Eq. 13) [m/s]
 };
 
 [[nodiscard]] Bounds compute_bounds(const PhaseParams& p, const BoundLimits& limits);
@@ -138,7 +138,7 @@ struct PhaseAnalysis {
     Bifurcation bifurcation;
     Bounds bounds;
     double ring_radius = 0;  ///< uniform n-agent ring at the d = 0 equilibrium [m] (NaN: none)
-    RingStability ring_stability;  ///< of that ring (when it exists and k != 0, n <= 200)
+    RingStability ring_stability;       ///< of that ring (when it exists and k != 0, n <= 200)
     std::vector<std::string> warnings;  ///< violated bounds and regime notes, one line each
 };
 

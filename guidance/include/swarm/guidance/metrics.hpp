@@ -81,17 +81,17 @@ struct Frame {
 
 /// One phase of the schedule: parameters active for t in [t_start, t_end).
 struct PhaseWindow {
-    std::string name;     ///< phase name (e.g. "A")
-    double t_start = 0;   ///< [s]
-    double t_end = 0;     ///< [s]
-    PhaseParams params;   ///< parameters of the phase
+    std::string name;    ///< phase name (e.g. "A")
+    double t_start = 0;  ///< [s]
+    double t_end = 0;    ///< [s]
+    PhaseParams params;  ///< parameters of the phase
 };
 
 /// Tolerances of the metrics (see the header comment for how they are used).
 struct MetricsOptions {
-    double radius_tol = 0.5;   ///< [m] |rho_i - expected radius| for "on a ring"
-    double sigma_tol = 0.25;   ///< [m] |sigma_i| for "in the ring plane"
-    double speed_tol = 0.1;    ///< [m/s] |v_i - u_c| for "at rest in the moving frame"
+    double radius_tol = 0.5;  ///< [m] |rho_i - expected radius| for "on a ring"
+    double sigma_tol = 0.25;  ///< [m] |sigma_i| for "in the ring plane"
+    double speed_tol = 0.1;   ///< [m/s] |v_i - u_c| for "at rest in the moving frame"
     double sensing_radius = std::numeric_limits<double>::infinity();  ///< [m] sensing graph
     double safety_distance = 1.0;  ///< [m] separation below which a pair is a violation
     double settle_after = 1.0;     ///< [s] min_separation_after ignores t < t0 + settle_after
@@ -100,30 +100,30 @@ struct MetricsOptions {
 
 /// A ring found at phase end.
 struct Ring {
-    double radius = 0;   ///< mean |x_n| of the ring's agents [m]
-    int count = 0;       ///< number of agents
-    double spread = 0;   ///< max - min |x_n| within the ring [m]
+    double radius = 0;                                  ///< mean |x_n| of the ring's agents [m]
+    int count = 0;                                      ///< number of agents
+    double spread = 0;                                  ///< max - min |x_n| within the ring [m]
     Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< unit plane normal, world axes [-]
 };
 
 /// Metrics of one phase.
 struct PhaseMetrics {
     std::string name;
-    double t_start = 0, t_end = 0;      ///< window [s]
-    std::vector<Ring> rings;            ///< at phase end, sorted by radius
-    std::vector<double> expected_radii; ///< from analysis (see header comment) [m], ascending
-    std::vector<double> equilibrium_radii; ///< stable single-agent radii E [m], ascending
-    double max_abs_sigma = 0;           ///< at phase end, max_i |sigma_i| [m]
-    double max_speed_dev = 0;           ///< max over the phase of |v - u_c| [m/s]
-    double min_separation = 0;          ///< over the phase [m] (inf if N < 2)
-    int separation_violations = 0;      ///< sum over frames of unordered pairs < safety_distance
+    double t_start = 0, t_end = 0;          ///< window [s]
+    std::vector<Ring> rings;                ///< at phase end, sorted by radius
+    std::vector<double> expected_radii;     ///< from analysis (see header comment) [m], ascending
+    std::vector<double> equilibrium_radii;  ///< stable single-agent radii E [m], ascending
+    double max_abs_sigma = 0;               ///< at phase end, max_i |sigma_i| [m]
+    double max_speed_dev = 0;               ///< max over the phase of |v - u_c| [m/s]
+    double min_separation = 0;              ///< over the phase [m] (inf if N < 2)
+    int separation_violations = 0;  ///< sum over frames of unordered pairs < safety_distance
     double energy_start = 0, energy_end = 0;  ///< E (potential.hpp swarm_energy) [m^2/s]
     bool converged = false;
     double t_converge = std::numeric_limits<double>::quiet_NaN();  ///< [s] (absolute time)
-    double order = 0, safety = 0, union_ = 0, connectivity = 0;     ///< SwarmLab, at phase end
-    double mean_neighbours = 0;         ///< mean sensing-graph degree at phase end
-    double max_radius_error = 0;        ///< at phase end, max_i min_k |rho_i - expected_k| [m]
-    int frames = 0;                     ///< number of frames in the window
+    double order = 0, safety = 0, union_ = 0, connectivity = 0;    ///< SwarmLab, at phase end
+    double mean_neighbours = 0;   ///< mean sensing-graph degree at phase end
+    double max_radius_error = 0;  ///< at phase end, max_i min_k |rho_i - expected_k| [m]
+    int frames = 0;               ///< number of frames in the window
 };
 
 /// Metrics over the whole run.

@@ -16,7 +16,7 @@
 namespace swarm::guidance {
 
 class NeighbourIndex {
-public:
+  public:
     NeighbourIndex();
     ~NeighbourIndex();
     NeighbourIndex(NeighbourIndex&&) noexcept;
@@ -41,7 +41,7 @@ public:
     /// The indexed points (the copy made by the last rebuild).
     [[nodiscard]] std::span<const Eigen::Vector3d> points() const noexcept;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
