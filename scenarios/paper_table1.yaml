@@ -2,19 +2,23 @@
 #   A  0-50 s    double ring in the y-z plane (mu = 2 > mu_c = 0.5: supercritical pitchfork)
 #   B  50-100 s  single ring in the y-z plane (mu = -1, r = 6)
 #   C  100-150 s single ring in the x-y plane (k = (0, 0, 1))
-# Initial conditions (the paper says only "random"): positions uniform in a 12 m cube centred
-# on the formation origin, which contains both radial equilibria of phase A (about 2.2 and 5.8 m),
-# at least 2 m apart so the first repulsion (at most C_r/L_r exp(-2) = 1.35 m/s per pair) keeps
-# the start inside the paper's 5 m/s speed limit; every agent starts with the formation's
-# velocity u_c.
+# Initial conditions (the paper says only "random"): positions uniform in a 10 m cube centred on
+# the formation origin, so agents start on both sides of the unstable d = 0 shell (r = 4 m) and
+# phase A splits them between the two stable rings (about 2.2 and 5.8 m). The cube size sets the
+# split (seeds 1-20, docs/paper-notes.md): a 12 m cube left the inner ring empty for 3 of seeds
+# 1-8; this 10 m cube for 1 of 20 (seed 8); an 8 m cube never, but put 6 or 7 agents inside for 6
+# of 20, and an inner ring of 6 or more at about 2.6 m does not stay planar (one agent settles
+# about 2.2 m off the plane). Agents start at least 2 m apart so the first repulsion (at most
+# C_r/L_r exp(-2) = 1.35 m/s per pair) stays inside the paper's 5 m/s limit; every agent starts
+# with the formation's velocity u_c.
 name: paper_table1
 seed: 1
 agents:
   count: 10
   init:
     generator: uniform_box
-    box_min: [-6, -6, -6]
-    box_max: [6, 6, 6]
+    box_min: [-5, -5, -5]
+    box_max: [5, 5, 5]
     velocity: [1, 0, 0]
     min_separation: 2
 vehicle:

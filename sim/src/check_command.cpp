@@ -28,10 +28,12 @@ std::string num(double v, const char* f = "{:.4g}") {
 
 const char* regime_name(swarm::guidance::Regime r) {
     switch (r) {
-        case swarm::guidance::Regime::kSingleRing: return "single ring (only d = 0 stable)";
+        case swarm::guidance::Regime::kSingleRing:
+            return "single ring (only d = 0 stable)";
         case swarm::guidance::Regime::kHysteresis:
             return "hysteresis (d = 0 and the double ring both stable)";
-        case swarm::guidance::Regime::kDoubleRing: return "double ring (d = 0 unstable)";
+        case swarm::guidance::Regime::kDoubleRing:
+            return "double ring (d = 0 unstable)";
     }
     return "?";
 }
@@ -62,11 +64,11 @@ int run_check(const CheckOptions& o) {
     std::printf("scenario %s (%s): %zu agents, %s, dt %g s, duration %g s, sensing radius %s m\n",
                 s.name.c_str(), o.scenario.c_str(), n, s.vehicle.model.c_str(), s.time.dt,
                 s.time.duration, num(s.network.sensing_radius).c_str());
-    std::printf("constraints: |xdot - u_c| <= %s m/s, |x_ij| >= %s m; perturbation at switches: "
-                "%s\n",
-                num(s.constraints.max_speed_dev).c_str(), num(s.constraints.min_separation).c_str(),
-                s.perturbation.enabled ? fmt::format("{:g} m", s.perturbation.amplitude).c_str()
-                                       : "off");
+    std::printf(
+        "constraints: |xdot - u_c| <= %s m/s, |x_ij| >= %s m; perturbation at switches: "
+        "%s\n",
+        num(s.constraints.max_speed_dev).c_str(), num(s.constraints.min_separation).c_str(),
+        s.perturbation.enabled ? fmt::format("{:g} m", s.perturbation.amplitude).c_str() : "off");
 
     guidance::BoundLimits limits;
     limits.max_speed_dev = s.constraints.max_speed_dev;
@@ -84,13 +86,14 @@ int run_check(const CheckOptions& o) {
         }
         std::printf("\nphase %s  [%g, %g) s  %s\n", ph.name.c_str(), ph.t_start, s.phase_end(i),
                     plane_name(p.k).c_str());
-        std::printf("  mu %g  r %g m  C_r %g  L_r %g m  C_h %g  C_e %g  L_e %g  k (%g, %g, %g)  "
-                    "u_x %g m/s\n",
-                    p.mu, p.r, p.c_r, p.l_r, p.c_h, p.c_e, p.l_e, p.k[0], p.k[1], p.k[2], p.u_x);
+        std::printf(
+            "  mu %g  r %g m  C_r %g  L_r %g m  C_h %g  C_e %g  L_e %g  k (%g, %g, %g)  "
+            "u_x %g m/s\n",
+            p.mu, p.r, p.c_r, p.l_r, p.c_h, p.c_e, p.l_e, p.k[0], p.k[1], p.k[2], p.u_x);
 
         const auto bif = guidance::classify_bifurcation(p);
-        std::printf("  pitchfork: mu_c = C_h L_e / (2 C_e) = %s, %s (L_e %s 2)", num(bif.mu_c).c_str(),
-                    bif.subcritical ? "subcritical" : "supercritical",
+        std::printf("  pitchfork: mu_c = C_h L_e / (2 C_e) = %s, %s (L_e %s 2)",
+                    num(bif.mu_c).c_str(), bif.subcritical ? "subcritical" : "supercritical",
                     bif.subcritical ? ">" : "<=");
         if (bif.subcritical) {
             std::printf(", saddle-node at mu_sn = %s (|d| = %s m)", num(bif.mu_sn).c_str(),
@@ -108,14 +111,17 @@ int run_check(const CheckOptions& o) {
             for (const auto& e : guidance::radial_equilibria(p)) {
                 if (!e.stable) continue;
                 const double rr = guidance::uniform_ring_radius(p, n, e.d);
-                std::printf("  uniform ring of all %zu agents from d = %+.3f: radius %s m%s\n", n,
-                            e.d, num(rr).c_str(),
-                            std::isnan(rr) ? "" : fmt::format(" (shift {:+.3f} m by repulsion)",
-                                                              rr - e.radius).c_str());
+                std::printf(
+                    "  uniform ring of all %zu agents from d = %+.3f: radius %s m%s\n", n, e.d,
+                    num(rr).c_str(),
+                    std::isnan(rr)
+                        ? ""
+                        : fmt::format(" (shift {:+.3f} m by repulsion)", rr - e.radius).c_str());
                 if (std::isnan(rr)) {
-                    warn(fmt::format("no uniform {}-ring balance from d = {:+.3f}: the repulsion "
-                                     "is stronger than the steering can hold",
-                                     n, e.d));
+                    warn(
+                        fmt::format("no uniform {}-ring balance from d = {:+.3f}: the repulsion "
+                                    "is stronger than the steering can hold",
+                                    n, e.d));
                 }
             }
         }
@@ -131,8 +137,8 @@ int run_check(const CheckOptions& o) {
             for (std::size_t inner = 1; inner < n; inner += step) {
                 const std::size_t counts[2] = {inner, n - inner};
                 const auto rr = guidance::concentric_ring_radii(p, counts, stable_d);
-                std::printf("    %3zu + %-3zu  %s m, %s m\n", inner, n - inner,
-                            num(rr[0]).c_str(), num(rr[1]).c_str());
+                std::printf("    %3zu + %-3zu  %s m, %s m\n", inner, n - inner, num(rr[0]).c_str(),
+                            num(rr[1]).c_str());
             }
         }
 
@@ -142,16 +148,17 @@ int run_check(const CheckOptions& o) {
                     num(b.eq9_hyperbolic).c_str(), num(b.radial_numeric).c_str());
         std::printf("    Eq. 11  exponential (with |mu|)       %9s\n",
                     num(b.eq11_exponential).c_str());
-        std::printf("    Eq. 32  |grad U^S|max = 2 C_h         %9s   %9s (limit along k: %s; at "
-                    "x_n = (%.2f, %.2f, %.2f))\n",
-                    num(b.eq32_analytic).c_str(), num(b.eq32_numeric).c_str(),
-                    num(b.eq32_limit).c_str(), b.eq32_argmax[0], b.eq32_argmax[1],
-                    b.eq32_argmax[2]);
+        std::printf(
+            "    Eq. 32  |grad U^S|max = 2 C_h         %9s   %9s (limit along k: %s; at "
+            "x_n = (%.2f, %.2f, %.2f))\n",
+            num(b.eq32_analytic).c_str(), num(b.eq32_numeric).c_str(), num(b.eq32_limit).c_str(),
+            b.eq32_argmax[0], b.eq32_argmax[1], b.eq32_argmax[2]);
         if (have_sep) {
-            std::printf("    Eq. 13  one pair at |x_ij|min = %-5g   %9s   %9s (3 in a plane), %s "
-                        "(6 on a cap)\n",
-                        limits.min_separation, num(b.eq13_pair).c_str(),
-                        num(b.repulsion_planar3).c_str(), num(b.repulsion_cap6).c_str());
+            std::printf(
+                "    Eq. 13  one pair at |x_ij|min = %-5g   %9s   %9s (3 in a plane), %s "
+                "(6 on a cap)\n",
+                limits.min_separation, num(b.eq13_pair).c_str(), num(b.repulsion_planar3).c_str(),
+                num(b.repulsion_cap6).c_str());
         }
         if (have_speed_limit) {
             std::printf("    Eq. 33  repulsion allowance           %9s\n",
@@ -162,47 +169,53 @@ int run_check(const CheckOptions& o) {
             }
         }
         if (have_sep) {
-            std::printf("    total  2 C_h + Eq. 13                 %9s   %9s (numerical Eq. 32 + "
-                        "Eq. 13)\n",
-                        num(b.total_analytic).c_str(), num(b.total_numeric).c_str());
+            std::printf(
+                "    total  2 C_h + Eq. 13                 %9s   %9s (numerical Eq. 32 + "
+                "Eq. 13)\n",
+                num(b.total_analytic).c_str(), num(b.total_numeric).c_str());
         }
 
         if (!b.eq32_holds) {
-            warn(fmt::format("Eq. 32 violated: sup |grad U^S| = {:.4g} m/s > 2 C_h = {:.4g} m/s "
-                             "(the exponential term adds to the hyperbolic one; errata item 5)",
-                             b.eq32_numeric, b.eq32_analytic));
+            warn(
+                fmt::format("Eq. 32 violated: sup |grad U^S| = {:.4g} m/s > 2 C_h = {:.4g} m/s "
+                            "(the exponential term adds to the hyperbolic one; errata item 5)",
+                            b.eq32_numeric, b.eq32_analytic));
         }
         if (std::abs(p.k.norm() - 1.0) > 1e-12 && p.k.norm() > 0.0) {
             warn(fmt::format("|k| = {:.4g}: Eq. 32 assumes |k| = 1", p.k.norm()));
         }
         if (have_speed_limit && have_sep) {
             if (b.total_numeric > limits.max_speed_dev) {
-                warn(fmt::format("speed limit cannot be guaranteed: steering sup {:.4g} + pair "
-                                 "repulsion {:.4g} = {:.4g} m/s > {:.4g} m/s",
-                                 b.eq32_numeric, b.eq13_pair, b.total_numeric,
-                                 limits.max_speed_dev));
+                warn(fmt::format(
+                    "speed limit cannot be guaranteed: steering sup {:.4g} + pair "
+                    "repulsion {:.4g} = {:.4g} m/s > {:.4g} m/s",
+                    b.eq32_numeric, b.eq13_pair, b.total_numeric, limits.max_speed_dev));
             }
             if (p.c_r > b.eq34_c_r * (1.0 + 1e-9)) {
-                warn(fmt::format("C_r = {:g} exceeds Eq. 34's {:.4g} m^2/s: one pair at "
-                                 "{:g} m already exceeds the Eq. 33 allowance {:.4g} m/s "
-                                 "(errata item 6)",
-                                 p.c_r, b.eq34_c_r, limits.min_separation, b.eq33_allowed));
+                warn(
+                    fmt::format("C_r = {:g} exceeds Eq. 34's {:.4g} m^2/s: one pair at "
+                                "{:g} m already exceeds the Eq. 33 allowance {:.4g} m/s "
+                                "(errata item 6)",
+                                p.c_r, b.eq34_c_r, limits.min_separation, b.eq33_allowed));
             }
             if (b.eq32_analytic + b.repulsion_planar3 > limits.max_speed_dev) {
-                warn(fmt::format("three neighbours at {:g} m give {:.4g} m/s repulsion: with "
-                                 "2 C_h the total {:.4g} m/s exceeds {:.4g} m/s (Eq. 13 bounds "
-                                 "one pair only; errata item 6)",
-                                 limits.min_separation, b.repulsion_planar3,
-                                 b.eq32_analytic + b.repulsion_planar3, limits.max_speed_dev));
+                warn(
+                    fmt::format("three neighbours at {:g} m give {:.4g} m/s repulsion: with "
+                                "2 C_h the total {:.4g} m/s exceeds {:.4g} m/s (Eq. 13 bounds "
+                                "one pair only; errata item 6)",
+                                limits.min_separation, b.repulsion_planar3,
+                                b.eq32_analytic + b.repulsion_planar3, limits.max_speed_dev));
             }
         }
         if (bif.regime == guidance::Regime::kHysteresis) {
-            warn("mu is in the hysteresis interval (mu_sn, mu_c): whether a double ring forms "
-                 "depends on where the agents come from (errata item 3)");
+            warn(
+                "mu is in the hysteresis interval (mu_sn, mu_c): whether a double ring forms "
+                "depends on where the agents come from (errata item 3)");
         }
         if (i > 0 && (p.k - s.phases[i - 1].params.k).norm() > 0.0 && !s.perturbation.enabled) {
-            warn("k changes at this switch but the perturbation is off: the old ring plane is "
-                 "invariant and the switch may never happen (errata item 8)");
+            warn(
+                "k changes at this switch but the perturbation is off: the old ring plane is "
+                "invariant and the switch may never happen (errata item 8)");
         }
     }
     std::printf("\n%d warning%s\n", warnings, warnings == 1 ? "" : "s");
@@ -210,8 +223,7 @@ int run_check(const CheckOptions& o) {
 }
 
 const swarm::app::CommandRegistrar kRegisterCheck{
-    "check",
-    "Analyse a scenario without running it: equilibria, bifurcation, bounds (Eqs. 9-34)",
+    "check", "Analyse a scenario without running it: equilibria, bifurcation, bounds (Eqs. 9-34)",
     [](CLI::App& cmd) {
         auto o = std::make_shared<CheckOptions>();
         cmd.add_option("scenario", o->scenario, "Scenario YAML file")->check(CLI::ExistingFile);

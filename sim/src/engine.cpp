@@ -51,8 +51,7 @@ std::vector<plant::VehicleState> initial_states(const Scenario& scenario) {
 }
 
 Schedule::Schedule(const Scenario& scenario)
-    : dt_(scenario.time.dt),
-      total_steps_(std::llround(scenario.time.duration / scenario.time.dt)) {
+    : dt_(scenario.time.dt), total_steps_(std::llround(scenario.time.duration / scenario.time.dt)) {
     for (const auto& p : scenario.phases) {
         start_.push_back(std::llround(p.t_start / dt_));
         u_x_.push_back(p.params.u_x);
@@ -135,12 +134,12 @@ void Engine::step() noexcept {
             }
         }
         neighbour_count_ += neighbours_.size();
-        ctx.kick = kick ? Eigen::Vector3d(switch_perturbation(scenario_.seed,
-                                                              static_cast<std::uint32_t>(i),
-                                                              phase,
-                                                              scenario_.perturbation.amplitude) /
-                                          ctx.dt)
-                        : Eigen::Vector3d::Zero();
+        ctx.kick =
+            kick
+                ? Eigen::Vector3d(switch_perturbation(scenario_.seed, static_cast<std::uint32_t>(i),
+                                                      phase, scenario_.perturbation.amplitude) /
+                                  ctx.dt)
+                : Eigen::Vector3d::Zero();
         (void)step_agent(*vehicles_[i], neighbours_, ctx);
     }
     ++k_;
@@ -163,12 +162,12 @@ void Engine::snapshot(guidance::Frame& frame) const {
 
 RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
     RunOutput out;
-    const auto every = std::max<std::int64_t>(
-        1, std::llround(scenario.time.output_interval / scenario.time.dt));
+    const auto every =
+        std::max<std::int64_t>(1, std::llround(scenario.time.output_interval / scenario.time.dt));
     const bool has_telemetry = engine.size() > 0 && !engine.vehicle(0).telemetry_names().empty();
     if (has_telemetry) out.telemetry_names = engine.vehicle(0).telemetry_names();
     const auto total = engine.schedule().total_steps();
-    out.frames.reserve(static_cast<std::size_t>(total / every + 2));
+    out.frames.reserve(static_cast<std::size_t>(std::min<std::int64_t>(total / every + 2, 100000)));
 
     auto record = [&] {
         out.frames.emplace_back();

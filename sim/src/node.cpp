@@ -18,8 +18,8 @@ StepOutput step_agent(plant::Vehicle& vehicle, std::span<const Eigen::Vector3d> 
                       const StepContext& ctx) noexcept {
     const FieldArgs args{neighbours, &ctx, Eigen::Vector3d(ctx.params.u_x, 0.0, 0.0)};
     StepOutput out;
-    out.desired_velocity = guidance::velocity_field(vehicle.state().position, ctx.origin,
-                                                    neighbours, ctx.params);
+    out.desired_velocity =
+        guidance::velocity_field(vehicle.state().position, ctx.origin, neighbours, ctx.params);
     const FieldArgs* a = &args;
     vehicle.step(
         [a](const Eigen::Vector3d& x, double tau) -> Eigen::Vector3d {

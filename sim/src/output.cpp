@@ -10,6 +10,7 @@
 
 #include "swarm/common/error.hpp"
 #include "swarm/common/version.hpp"
+#include "swarm/guidance/analysis.hpp"
 
 namespace swarm::sim {
 
@@ -59,8 +60,14 @@ void write_trajectory_csv(const std::filesystem::path& file,
             put_time(line, f.t);
             line += ',';
             line += std::to_string(f.ids[i]);
-            for (int c = 0; c < 3; ++c) { line += ','; put(line, f.position[i][c]); }
-            for (int c = 0; c < 3; ++c) { line += ','; put(line, f.velocity[i][c]); }
+            for (int c = 0; c < 3; ++c) {
+                line += ',';
+                put(line, f.position[i][c]);
+            }
+            for (int c = 0; c < 3; ++c) {
+                line += ',';
+                put(line, f.velocity[i][c]);
+            }
             line += '\n';
             out << line;
         }
@@ -82,7 +89,10 @@ void write_telemetry_csv(const std::filesystem::path& file, std::span<const guid
             put_time(line, frames[k].t);
             line += ',';
             line += std::to_string(frames[k].ids[i]);
-            for (const double v : telemetry[k][i]) { line += ','; put(line, v); }
+            for (const double v : telemetry[k][i]) {
+                line += ',';
+                put(line, v);
+            }
             line += '\n';
             out << line;
         }
@@ -164,17 +174,29 @@ nlohmann::json make_summary(
     j["parameters"] = params;
 
     j["phases"] = json::array();
-    for (const auto& m : metrics.phases) {
+    for (std::size_t pi = 0; pi < metrics.phases.size() && pi < windows.size(); ++pi) {
+        const auto& m = metrics.phases[pi];
+        const auto& pp = windows[pi].params;
         json p;
         p["name"] = m.name;
         p["t_start"] = m.t_start;
         p["t_end"] = m.t_end;
         p["rings"] = json::array();
         for (const auto& r : m.rings) {
-            p["rings"].push_back({{"radius", r.radius}, {"count", r.count},
-                                  {"normal", vec(r.normal)}});
+            p["rings"].push_back(
+                {{"radius", r.radius}, {"count", r.count}, {"normal", vec(r.normal)}});
         }
         p["expected_radii"] = m.expected_radii;
+        // The analysis of the phase's parameters, independent of the run (swarm check).
+        p["stable_radii"] = guidance::stable_radii(pp);
+        const auto bif = guidance::classify_bifurcation(pp);
+        p["mu_c"] = num(bif.mu_c);
+        p["subcritical"] = bif.subcritical;
+        p["regime"] = bif.regime == guidance::Regime::kDoubleRing   ? "double_ring"
+                      : bif.regime == guidance::Regime::kHysteresis ? "hysteresis"
+                                                                    : "single_ring";
+        p["k"] = vec(pp.k);
+        p["u_x"] = pp.u_x;
         p["max_abs_sigma"] = num(m.max_abs_sigma);
         p["max_radius_error"] = num(m.max_radius_error);
         p["max_speed_dev"] = num(m.max_speed_dev);

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -81,7 +81,12 @@ double num(const Value& v) { return std::get<double>(v); }
 // Helpers that build specs for member pointers.
 Spec number(std::string path, std::string unit, Range range, std::string description,
             std::function<double&(Scenario&, Phase&)> ref) {
-    return Spec{std::move(path), Kind::kNumber, std::move(unit), range, {}, std::move(description),
+    return Spec{std::move(path),
+                Kind::kNumber,
+                std::move(unit),
+                range,
+                {},
+                std::move(description),
                 [ref](Scenario& s, Phase& p, const Value& v) { ref(s, p) = num(v); },
                 [ref](const Scenario& s, const Phase& p) -> Value {
                     return ref(const_cast<Scenario&>(s), const_cast<Phase&>(p));
@@ -94,40 +99,48 @@ Spec number(std::string path, std::string unit, Range range, std::string descrip
 
 std::vector<Spec> build_specs() {
     std::vector<Spec> v;
-    const Range any_len{0.0, 1e6, true, false};       // (0, 1e6] m
-    const Range nonneg{0.0, 1e6};                       // [0, 1e6]
+    const Range any_len{0.0, 1e6, true, false};  // (0, 1e6] m
+    const Range nonneg{0.0, 1e6};                // [0, 1e6]
     const Range prob{0.0, 1.0};
     auto str_spec = [&](std::string path, std::string description,
                         std::function<std::string&(Scenario&)> ref, Kind kind = Kind::kString,
                         std::vector<std::string> choices = {}) {
-        v.push_back(Spec{std::move(path), kind, "-", {}, std::move(choices),
-                         std::move(description),
-                         [ref](Scenario& s, Phase&, const Value& x) {
-                             ref(s) = std::get<std::string>(x);
-                         },
-                         [ref](const Scenario& s, const Phase&) -> Value {
-                             return ref(const_cast<Scenario&>(s));
-                         },
-                         {}});
+        v.push_back(
+            Spec{std::move(path),
+                 kind,
+                 "-",
+                 {},
+                 std::move(choices),
+                 std::move(description),
+                 [ref](Scenario& s, Phase&, const Value& x) { ref(s) = std::get<std::string>(x); },
+                 [ref](const Scenario& s, const Phase&) -> Value {
+                     return ref(const_cast<Scenario&>(s));
+                 },
+                 {}});
     };
     str_spec("name", "scenario name (recorded in summary.json)",
              [](Scenario& s) -> std::string& { return s.name; });
     v.back().default_override = "file stem";
-    str_spec("description", "free text", [](Scenario& s) -> std::string& {
-        return s.description;
-    });
-    v.push_back(Spec{"seed", Kind::kInteger, "-", Range{0, 9.2e18}, {},
-                     "run seed (initial conditions unless agents.init.seed, perturbations); "
-                     "--seed overrides it",
-                     [](Scenario& s, Phase&, const Value& x) {
-                         s.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(x));
-                     },
-                     [](const Scenario& s, const Phase&) -> Value {
-                         return static_cast<std::int64_t>(s.seed);
-                     },
-                     {}});
+    str_spec("description", "free text", [](Scenario& s) -> std::string& { return s.description; });
+    v.push_back(Spec{
+        "seed",
+        Kind::kInteger,
+        "-",
+        Range{0, 9.2e18},
+        {},
+        "run seed (initial conditions unless agents.init.seed, perturbations); "
+        "--seed overrides it",
+        [](Scenario& s, Phase&, const Value& x) {
+            s.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(x));
+        },
+        [](const Scenario& s, const Phase&) -> Value { return static_cast<std::int64_t>(s.seed); },
+        {}});
     // agents ------------------------------------------------------------------------------
-    v.push_back(Spec{"agents.count", Kind::kInteger, "-", Range{1, 100000}, {},
+    v.push_back(Spec{"agents.count",
+                     Kind::kInteger,
+                     "-",
+                     Range{1, 100000},
+                     {},
                      "number of agents (ids 0..count-1)",
                      [](Scenario& s, Phase&, const Value& x) {
                          s.agents.count = static_cast<int>(std::get<std::int64_t>(x));
@@ -136,13 +149,18 @@ std::vector<Spec> build_specs() {
                          return static_cast<std::int64_t>(s.agents.count);
                      },
                      {}});
-    str_spec("agents.init.generator", "initial-condition generator: positions uniform in the box, "
+    str_spec("agents.init.generator",
+             "initial-condition generator: positions uniform in the box, "
              "rejecting any closer than min_separation to an earlier one",
              [](Scenario& s) -> std::string& { return s.agents.init.generator; }, Kind::kEnum,
              {"uniform_box"});
     auto vec_spec = [&](std::string path, std::string unit, Range range, std::string description,
                         std::function<Eigen::Vector3d&(Scenario&, Phase&)> ref) {
-        v.push_back(Spec{std::move(path), Kind::kVec3, std::move(unit), range, {},
+        v.push_back(Spec{std::move(path),
+                         Kind::kVec3,
+                         std::move(unit),
+                         range,
+                         {},
                          std::move(description),
                          [ref](Scenario& s, Phase& p, const Value& x) {
                              ref(s, p) = std::get<Eigen::Vector3d>(x);
@@ -162,17 +180,19 @@ std::vector<Spec> build_specs() {
              "initial velocity of every agent, world frame (sets the heading of 6-DOF models)",
              [](Scenario& s, Phase&) -> Eigen::Vector3d& { return s.agents.init.velocity; });
     v.push_back(number("agents.init.speed", "m/s", Range{-1e3, 1e3},
-                               "shorthand for velocity = [speed, 0, 0] (give one of the two)",
-                               [](Scenario& s, Phase&) -> double& {
-                                   return s.agents.init.velocity[0];
-                               }));
+                       "shorthand for velocity = [speed, 0, 0] (give one of the two)",
+                       [](Scenario& s, Phase&) -> double& { return s.agents.init.velocity[0]; }));
     v.back().set = [](Scenario& s, Phase&, const Value& x) {
         s.agents.init.velocity = Eigen::Vector3d(num(x), 0.0, 0.0);
     };
     v.push_back(number("agents.init.min_separation", "m", Range{0, 1e3},
-                               "minimum distance between any two initial positions",
-                               SCN(agents.init.min_separation)));
-    v.push_back(Spec{"agents.init.seed", Kind::kInteger, "-", Range{0, 9.2e18}, {},
+                       "minimum distance between any two initial positions",
+                       SCN(agents.init.min_separation)));
+    v.push_back(Spec{"agents.init.seed",
+                     Kind::kInteger,
+                     "-",
+                     Range{0, 9.2e18},
+                     {},
                      "seed of the initial-condition generator",
                      [](Scenario& s, Phase&, const Value& x) {
                          s.agents.init.seed = static_cast<std::uint64_t>(std::get<std::int64_t>(x));
@@ -185,111 +205,125 @@ std::vector<Spec> build_specs() {
     str_spec("vehicle.model", "vehicle model",
              [](Scenario& s) -> std::string& { return s.vehicle.model; }, Kind::kEnum,
              {"pointmass", "linear6dof", "nonlinear6dof"});
-    str_spec("vehicle.airframe", "airframe YAML of the 6-DOF models, relative to the scenario file",
-             [](Scenario& s) -> std::string& { return s.vehicle.airframe; }, Kind::kPath);
+    str_spec(
+        "vehicle.airframe", "airframe YAML of the 6-DOF models, relative to the scenario file",
+        [](Scenario& s) -> std::string& { return s.vehicle.airframe; }, Kind::kPath);
     v.push_back(number("vehicle.trim_speed", "m/s", Range{0, 1e3, true},
-                               "trim speed V_trim of the 6-DOF models", SCN(vehicle.trim_speed)));
+                       "trim speed V_trim of the 6-DOF models", SCN(vehicle.trim_speed)));
     // time --------------------------------------------------------------------------------
-    v.push_back(number("time.dt", "s", Range{0, 1, true}, "fixed integration step (RK4 "
-                               "for the point mass)", SCN(time.dt)));
+    v.push_back(number("time.dt", "s", Range{0, 1, true},
+                       "fixed integration step (RK4 "
+                       "for the point mass)",
+                       SCN(time.dt)));
     v.push_back(number("time.duration", "s", Range{0, 1e6, true},
-                               "simulated time (--duration overrides it)", SCN(time.duration)));
+                       "simulated time (--duration overrides it)", SCN(time.duration)));
     v.push_back(number("time.output_interval", "s", Range{0, 1e4, true},
-                               "spacing of output frames, rounded to a multiple of dt (>= dt)",
-                               SCN(time.output_interval)));
+                       "spacing of output frames, rounded to a multiple of dt (>= dt)",
+                       SCN(time.output_interval)));
     // phases ------------------------------------------------------------------------------
-    v.push_back(Spec{"phases[].name", Kind::kString, "-", {}, {}, "phase name",
+    v.push_back(Spec{"phases[].name",
+                     Kind::kString,
+                     "-",
+                     {},
+                     {},
+                     "phase name",
                      [](Scenario&, Phase& p, const Value& x) { p.name = std::get<std::string>(x); },
                      [](const Scenario&, const Phase& p) -> Value { return p.name; },
                      "A, B, C, ..."});
     v.push_back(number("phases[].t_start", "s", Range{0, 1e6},
-                               "start time; 0 for the first phase, strictly increasing, "
-                               "required after the first",
-                               [](Scenario&, Phase& p) -> double& { return p.t_start; }));
-    v.push_back(number("phases[].mu", "-", Range{-10, 10},
-                               "bifurcation parameter mu (Eq. 14)", PHS(mu)));
-    v.push_back(number("phases[].r", "m", Range{0, 1e4, true}, "ring radius r (Eq. 14)",
-                               PHS(r)));
-    v.push_back(number("phases[].c_r", "m^2/s", Range{0, 1e4},
-                               "repulsion amplitude C_r (Eq. 12)", PHS(c_r)));
-    v.push_back(number("phases[].l_r", "m", Range{0, 1e3, true},
-                               "repulsion length L_r (Eq. 12)", PHS(l_r)));
-    v.push_back(number("phases[].c_h", "m/s", Range{0, 1e3},
-                               "hyperbolic amplitude C_h (Eq. 14)", PHS(c_h)));
-    v.push_back(number("phases[].c_e", "m^2/s", Range{0, 1e4},
-                               "exponential amplitude C_e (Eq. 14)", PHS(c_e)));
+                       "start time; 0 for the first phase, strictly increasing, "
+                       "required after the first",
+                       [](Scenario&, Phase& p) -> double& { return p.t_start; }));
+    v.push_back(
+        number("phases[].mu", "-", Range{-10, 10}, "bifurcation parameter mu (Eq. 14)", PHS(mu)));
+    v.push_back(number("phases[].r", "m", Range{0, 1e4, true}, "ring radius r (Eq. 14)", PHS(r)));
+    v.push_back(number("phases[].c_r", "m^2/s", Range{0, 1e4}, "repulsion amplitude C_r (Eq. 12)",
+                       PHS(c_r)));
+    v.push_back(number("phases[].l_r", "m", Range{0, 1e3, true}, "repulsion length L_r (Eq. 12)",
+                       PHS(l_r)));
+    v.push_back(number("phases[].c_h", "m/s", Range{0, 1e3}, "hyperbolic amplitude C_h (Eq. 14)",
+                       PHS(c_h)));
+    v.push_back(number("phases[].c_e", "m^2/s", Range{0, 1e4}, "exponential amplitude C_e (Eq. 14)",
+                       PHS(c_e)));
     v.push_back(number("phases[].l_e", "m^2", Range{0, 1e4, true},
-                               "exponential length L_e (Eq. 14)", PHS(l_e)));
-    vec_spec("phases[].k", "-", Range{-10, 10}, "formation vector k = [a, b, c] (Eq. 17); "
+                       "exponential length L_e (Eq. 14)", PHS(l_e)));
+    vec_spec("phases[].k", "-", Range{-10, 10},
+             "formation vector k = [a, b, c] (Eq. 17); "
              "[1,0,0]: ring in the y-z plane, [0,0,1]: x-y plane, [0,0,0]: sphere",
              [](Scenario&, Phase& p) -> Eigen::Vector3d& { return p.params.k; });
     v.push_back(number("phases[].u_x", "m/s", Range{-100, 100},
-                               "formation speed along world x, u_c = [u_x, 0, 0] (Eq. 18)",
-                               PHS(u_x)));
+                       "formation speed along world x, u_c = [u_x, 0, 0] (Eq. 18)", PHS(u_x)));
     // perturbation ------------------------------------------------------------------------
-    v.push_back(Spec{"perturbation.enabled", Kind::kBool, "-", {}, {},
-                     "displace every agent at each phase switch (errata item 8)",
-                     [](Scenario& s, Phase&, const Value& x) {
-                         s.perturbation.enabled = std::get<bool>(x);
-                     },
-                     [](const Scenario& s, const Phase&) -> Value {
-                         return s.perturbation.enabled;
-                     },
-                     {}});
+    v.push_back(Spec{
+        "perturbation.enabled",
+        Kind::kBool,
+        "-",
+        {},
+        {},
+        "displace every agent at each phase switch (errata item 8)",
+        [](Scenario& s, Phase&, const Value& x) { s.perturbation.enabled = std::get<bool>(x); },
+        [](const Scenario& s, const Phase&) -> Value { return s.perturbation.enabled; },
+        {}});
     v.push_back(number("perturbation.amplitude", "m", Range{0, 10},
-                               "length of the displacement; its direction is uniform on the "
-                               "sphere, seeded by (run seed, agent id, phase index)",
-                               SCN(perturbation.amplitude)));
+                       "length of the displacement; its direction is uniform on the "
+                       "sphere, seeded by (run seed, agent id, phase index)",
+                       SCN(perturbation.amplitude)));
     // constraints -------------------------------------------------------------------------
     v.push_back(number("constraints.max_speed_dev", "m/s", Range{0, kInf, true},
-                               "limit on |xdot - u_c| the parameters are designed for",
-                               SCN(constraints.max_speed_dev)));
+                       "limit on |xdot - u_c| the parameters are designed for",
+                       SCN(constraints.max_speed_dev)));
     v.push_back(number("constraints.min_separation", "m", Range{0, 1e3},
-                               "required minimum pairwise separation |x_ij|_min",
-                               SCN(constraints.min_separation)));
+                       "required minimum pairwise separation |x_ij|_min",
+                       SCN(constraints.min_separation)));
     // network -----------------------------------------------------------------------------
     v.push_back(number("network.sensing_radius", "m", Range{0, kInf, true},
-                               "repulsion uses neighbours within this distance ('inf': all)",
-                               SCN(network.sensing_radius)));
+                       "repulsion uses neighbours within this distance ('inf': all)",
+                       SCN(network.sensing_radius)));
     v.push_back(number("network.state_rate_hz", "Hz", Range{0, 1e4, true},
-                               "state publication rate (distributed runs)",
-                               SCN(network.state_rate_hz)));
+                       "state publication rate (distributed runs)", SCN(network.state_rate_hz)));
     v.push_back(number("network.stale_timeout", "s", Range{0, 1e4},
-                               "peer states older than this are ignored (distributed runs)",
-                               SCN(network.stale_timeout)));
-    v.push_back(number("network.links.loss", "-", prob,
-                               "Bernoulli loss probability per sample", SCN(network.links.loss)));
-    v.push_back(Spec{"network.links.gilbert_elliott", Kind::kBool, "-", {}, {},
-                     "use the Gilbert-Elliott burst-loss chain",
-                     [](Scenario& s, Phase&, const Value& x) {
-                         s.network.links.gilbert_elliott = std::get<bool>(x);
-                     },
-                     [](const Scenario& s, const Phase&) -> Value {
-                         return s.network.links.gilbert_elliott;
-                     },
-                     {}});
-    v.push_back(number("network.links.ge_p_good_to_bad", "-", prob,
-                               "P(good -> bad) per sample", SCN(network.links.ge_p_good_to_bad)));
-    v.push_back(number("network.links.ge_p_bad_to_good", "-", prob,
-                               "P(bad -> good) per sample", SCN(network.links.ge_p_bad_to_good)));
+                       "peer states older than this are ignored (distributed runs)",
+                       SCN(network.stale_timeout)));
+    v.push_back(number("network.links.loss", "-", prob, "Bernoulli loss probability per sample",
+                       SCN(network.links.loss)));
+    v.push_back(Spec{
+        "network.links.gilbert_elliott",
+        Kind::kBool,
+        "-",
+        {},
+        {},
+        "use the Gilbert-Elliott burst-loss chain",
+        [](Scenario& s, Phase&, const Value& x) {
+            s.network.links.gilbert_elliott = std::get<bool>(x);
+        },
+        [](const Scenario& s, const Phase&) -> Value { return s.network.links.gilbert_elliott; },
+        {}});
+    v.push_back(number("network.links.ge_p_good_to_bad", "-", prob, "P(good -> bad) per sample",
+                       SCN(network.links.ge_p_good_to_bad)));
+    v.push_back(number("network.links.ge_p_bad_to_good", "-", prob, "P(bad -> good) per sample",
+                       SCN(network.links.ge_p_bad_to_good)));
     v.push_back(number("network.links.ge_loss_good", "-", prob,
-                               "loss probability in the good state",
-                               SCN(network.links.ge_loss_good)));
-    v.push_back(number("network.links.ge_loss_bad", "-", prob,
-                               "loss probability in the bad state", SCN(network.links.ge_loss_bad)));
+                       "loss probability in the good state", SCN(network.links.ge_loss_good)));
+    v.push_back(number("network.links.ge_loss_bad", "-", prob, "loss probability in the bad state",
+                       SCN(network.links.ge_loss_bad)));
     v.push_back(number("network.links.range_loss_start", "m", nonneg,
-                               "range at which extra loss starts rising from 0",
-                               SCN(network.links.range_loss_start)));
+                       "range at which extra loss starts rising from 0",
+                       SCN(network.links.range_loss_start)));
     v.push_back(number("network.links.range_loss_end", "m", nonneg,
-                               "range at which the extra loss reaches 1 (<= 0: disabled)",
-                               SCN(network.links.range_loss_end)));
+                       "range at which the extra loss reaches 1 (<= 0: disabled)",
+                       SCN(network.links.range_loss_end)));
     v.push_back(number("network.links.latency", "s", Range{0, 10}, "fixed latency",
-                               SCN(network.links.latency)));
+                       SCN(network.links.latency)));
     v.push_back(number("network.links.jitter", "s", Range{0, 10},
-                               "jitter scale (uniform: [0, jitter]; normal: sigma; exponential: "
-                               "mean)", SCN(network.links.jitter)));
-    v.push_back(Spec{"network.links.jitter_distribution", Kind::kEnum, "-", {},
-                     {"uniform", "normal", "exponential"}, "jitter distribution",
+                       "jitter scale (uniform: [0, jitter]; normal: sigma; exponential: "
+                       "mean)",
+                       SCN(network.links.jitter)));
+    v.push_back(Spec{"network.links.jitter_distribution",
+                     Kind::kEnum,
+                     "-",
+                     {},
+                     {"uniform", "normal", "exponential"},
+                     "jitter distribution",
                      [](Scenario& s, Phase&, const Value& x) {
                          const auto& n = std::get<std::string>(x);
                          s.network.links.jitter_distribution =
@@ -299,32 +333,33 @@ std::vector<Spec> build_specs() {
                      },
                      [](const Scenario& s, const Phase&) -> Value {
                          switch (s.network.links.jitter_distribution) {
-                             case guidance::LatencyDistribution::kNormal: return "normal";
+                             case guidance::LatencyDistribution::kNormal:
+                                 return "normal";
                              case guidance::LatencyDistribution::kExponential:
                                  return "exponential";
-                             default: return "uniform";
+                             default:
+                                 return "uniform";
                          }
                      },
                      {}});
     // metrics -----------------------------------------------------------------------------
     v.push_back(number("metrics.radius_tol", "m", any_len,
-                               "|rho_i - expected radius| for an agent to be on a ring",
-                               SCN(metrics.radius_tol)));
+                       "|rho_i - expected radius| for an agent to be on a ring",
+                       SCN(metrics.radius_tol)));
     v.push_back(number("metrics.sigma_tol", "m", any_len,
-                               "|sigma_i| for an agent to be in the ring plane",
-                               SCN(metrics.sigma_tol)));
+                       "|sigma_i| for an agent to be in the ring plane", SCN(metrics.sigma_tol)));
     v.push_back(number("metrics.speed_tol", "m/s", any_len,
-                               "|v_i - u_c| for an agent to be at rest in the moving frame",
-                               SCN(metrics.speed_tol)));
+                       "|v_i - u_c| for an agent to be at rest in the moving frame",
+                       SCN(metrics.speed_tol)));
     v.push_back(number("metrics.safety_distance", "m", nonneg,
-                               "separation below which a pair counts as a safety violation "
-                               "(default: constraints.min_separation if set, else 1)",
-                               SCN(metrics.safety_distance)));
+                       "separation below which a pair counts as a safety violation "
+                       "(default: constraints.min_separation if set, else 1)",
+                       SCN(metrics.safety_distance)));
     v.push_back(number("metrics.settle_after", "s", nonneg,
-                               "min_separation_after_1s ignores the first settle_after seconds",
-                               SCN(metrics.settle_after)));
-    v.push_back(number("metrics.ring_gap", "m", any_len,
-                               "radius gap that separates two rings", SCN(metrics.ring_gap)));
+                       "min_separation_after_1s ignores the first settle_after seconds",
+                       SCN(metrics.settle_after)));
+    v.push_back(number("metrics.ring_gap", "m", any_len, "radius gap that separates two rings",
+                       SCN(metrics.ring_gap)));
     return v;
 }
 
@@ -366,8 +401,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     for (std::size_t i = 1; i <= a.size(); ++i) {
         cur[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j) {
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
-                               prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            cur[j] = std::min(
+                {prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
         }
         std::swap(prev, cur);
     }
@@ -376,7 +411,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 // The parser: walks the YAML tree against the schema.
 class Loader {
-public:
+  public:
     Loader(std::string source, std::filesystem::path base_dir)
         : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
@@ -410,7 +445,7 @@ public:
         return s;
     }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
                            const std::string& what) const {
         throw ConfigError(location(path, node.IsDefined() ? node.Mark() : YAML::Mark::null_mark()) +
@@ -459,7 +494,10 @@ private:
             std::string rest = full.substr(prefix.size());
             rest = rest.substr(0, rest.find('.'));
             const std::size_t d = edit_distance(leaf, rest);
-            if (d < best_d) { best_d = d; best = rest; }
+            if (d < best_d) {
+                best_d = d;
+                best = rest;
+            }
         };
         for (const auto& s : specs()) consider(s.path);
         if (prefix.empty()) consider("phases");
@@ -543,8 +581,9 @@ private:
             case Kind::kBool: {
                 bool b = false;
                 if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) {
-                    fail(path, node, "value '" + (node.IsScalar() ? node.Scalar() : "") +
-                                         "' is not a boolean (true/false)");
+                    fail(path, node,
+                         "value '" + (node.IsScalar() ? node.Scalar() : "") +
+                             "' is not a boolean (true/false)");
                 }
                 return b;
             }
@@ -611,8 +650,9 @@ private:
     void check_range(const Spec& spec, const std::string& path, const YAML::Node& node, double d,
                      const std::string& text, const std::string& what = "") const {
         if (!spec.range.contains(d)) {
-            fail(path, node, "value " + text + what + " out of range " + fmt_range(spec.range) +
-                                 (spec.unit == "-" ? "" : " " + spec.unit));
+            fail(path, node,
+                 "value " + text + what + " out of range " + fmt_range(spec.range) +
+                     (spec.unit == "-" ? "" : " " + spec.unit));
         }
     }
 
@@ -675,8 +715,8 @@ std::string apply_override(YAML::Node& root, const std::string& text) {
     std::size_t start = 0;
     while (start <= path.size()) {
         const auto dot = path.find('.', start);
-        std::string tok = path.substr(start, dot == std::string::npos ? std::string::npos
-                                                                      : dot - start);
+        std::string tok =
+            path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
         long index = -1;
         if (const auto lb = tok.find('['); lb != std::string::npos) {
             if (tok.back() != ']') throw bad("malformed index");
@@ -762,7 +802,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
     return loader.load(root, stem);
 }
 
-Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides) {
     std::ifstream in(file);
     if (!in) throw ConfigError(file.string() + ": cannot open scenario file");
     std::stringstream ss;
@@ -783,17 +824,31 @@ const std::vector<FieldInfo>& scenario_schema() {
             FieldInfo f;
             f.path = spec.path;
             switch (spec.kind) {
-                case Kind::kNumber: f.type = "number"; break;
-                case Kind::kInteger: f.type = "integer"; break;
-                case Kind::kBool: f.type = "bool"; break;
-                case Kind::kString: f.type = "string"; break;
-                case Kind::kVec3: f.type = "vec3"; break;
-                case Kind::kEnum: f.type = "enum"; break;
-                case Kind::kPath: f.type = "path"; break;
+                case Kind::kNumber:
+                    f.type = "number";
+                    break;
+                case Kind::kInteger:
+                    f.type = "integer";
+                    break;
+                case Kind::kBool:
+                    f.type = "bool";
+                    break;
+                case Kind::kString:
+                    f.type = "string";
+                    break;
+                case Kind::kVec3:
+                    f.type = "vec3";
+                    break;
+                case Kind::kEnum:
+                    f.type = "enum";
+                    break;
+                case Kind::kPath:
+                    f.type = "path";
+                    break;
             }
             f.unit = spec.unit;
-            f.default_value = spec.default_override.empty() ? fmt_value(spec.get(s, p))
-                                                            : spec.default_override;
+            f.default_value =
+                spec.default_override.empty() ? fmt_value(spec.get(s, p)) : spec.default_override;
             if (spec.path == "metrics.safety_distance") {
                 f.default_value = "constraints.min_separation or 1";
             }
@@ -817,11 +872,12 @@ const std::vector<FieldInfo>& scenario_schema() {
 }
 
 std::string schema_markdown() {
-    std::string out = "| field | type | unit | default | allowed | meaning |\n"
-                      "|---|---|---|---|---|---|\n";
+    std::string out =
+        "| field | type | unit | default | allowed | meaning |\n"
+        "|---|---|---|---|---|---|\n";
     for (const auto& f : scenario_schema()) {
-        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " + f.default_value +
-               " | " + f.range + " | " + f.description + " |\n";
+        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " + f.default_value + " | " +
+               f.range + " | " + f.description + " |\n";
     }
     return out;
 }

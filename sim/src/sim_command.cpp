@@ -75,13 +75,13 @@ int run_sim(const SimOptions& o) {
                   100.0 * fraction, t, scenario.time.duration, elapsed, eta);
     };
     const sim::RunOutput result = sim::run(engine, scenario, hooks);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0)
-                            .count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
     sim::write_trajectory_csv(out_dir / "trajectory.csv", result.frames);
     if (!result.telemetry_names.empty()) {
-        sim::write_telemetry_csv(out_dir / "telemetry.csv", result.frames,
-                                 result.telemetry_names, result.telemetry);
+        sim::write_telemetry_csv(out_dir / "telemetry.csv", result.frames, result.telemetry_names,
+                                 result.telemetry);
     }
     sim::RunInfo info;
     info.engine = "sim";
@@ -89,8 +89,8 @@ int run_sim(const SimOptions& o) {
     info.interrupted = result.interrupted;
     info.wall_time_s = wall;
     info.extra["neighbour_search"] = o.neighbours;
-    const auto summary = sim::make_summary(scenario, result.frames, info,
-                                           result.vehicle_statistics);
+    const auto summary =
+        sim::make_summary(scenario, result.frames, info, result.vehicle_statistics);
     sim::write_json(out_dir / "summary.json", summary);
 
     const double simulated = result.frames.empty() ? 0.0 : result.frames.back().t;
@@ -103,8 +103,8 @@ int run_sim(const SimOptions& o) {
         }
         log->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
                   p["name"].get<std::string>(), p["t_start"].get<double>(),
-                  p["t_end"].get<double>(), rings, p["max_abs_sigma"].is_null()
-                      ? 0.0 : p["max_abs_sigma"].get<double>(),
+                  p["t_end"].get<double>(), rings,
+                  p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
                   p["converged"].get<bool>() ? "yes" : "no");
     }
     log->info("wrote {}/trajectory.csv{} and summary.json", out_dir.string(),

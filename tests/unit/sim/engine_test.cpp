@@ -1,11 +1,12 @@
 // In-process engine: neighbour search variants agree bit for bit, the schedule and the origin,
 // the seeded initial conditions and switch perturbations, and the CSV round trip.
+#include "swarm/sim/engine.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "swarm/common/error.hpp"
-#include "swarm/sim/engine.hpp"
 #include "swarm/sim/output.hpp"
 #include "swarm/sim/random.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -98,8 +99,7 @@ TEST(Engine, InitialStatesAreSeededInsideTheBoxAndSeparated) {
 }
 
 TEST(Engine, ImpossiblePlacementIsAConfigError) {
-    EXPECT_THROW((void)sim::initial_states(make({"agents.init.min_separation=5"})),
-                 ConfigError);
+    EXPECT_THROW((void)sim::initial_states(make({"agents.init.min_separation=5"})), ConfigError);
 }
 
 TEST(Engine, SwitchPerturbationDisplacesByTheAmplitude) {
@@ -137,7 +137,8 @@ TEST(Engine, PerturbationDependsOnSeedAgentAndPhase) {
     // Directions are uniform on the sphere: the mean of many is near 0.
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     const int n = 20000;
-    for (int i = 0; i < n; ++i) mean += sim::switch_perturbation(7, static_cast<std::uint32_t>(i), 1, 1.0);
+    for (int i = 0; i < n; ++i)
+        mean += sim::switch_perturbation(7, static_cast<std::uint32_t>(i), 1, 1.0);
     mean /= n;
     EXPECT_LT(mean.norm(), 4.0 / std::sqrt(static_cast<double>(n)));
 }

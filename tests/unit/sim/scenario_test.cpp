@@ -1,12 +1,13 @@
 // Scenario loader: schema defaults, inheritance between phases, overrides, and the documented
 // error messages (file:line, field, range) for broken files.
+#include "swarm/sim/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "swarm/common/error.hpp"
-#include "swarm/sim/scenario.hpp"
 
 using swarm::ConfigError;
 using swarm::sim::parse_scenario;
@@ -40,7 +41,7 @@ TEST(Scenario, PhasesInheritOmittedFields) {
     EXPECT_EQ(s.phases[0].name, "A");
     EXPECT_EQ(s.phases[1].name, "B");
     EXPECT_DOUBLE_EQ(s.phases[1].params.mu, -1.0);
-    EXPECT_DOUBLE_EQ(s.phases[1].params.r, 4.0);            // inherited
+    EXPECT_DOUBLE_EQ(s.phases[1].params.r, 4.0);                // inherited
     EXPECT_EQ(s.phases[1].params.k, Eigen::Vector3d(1, 0, 0));  // inherited
     EXPECT_DOUBLE_EQ(s.phases[1].t_start, 5.0);
     EXPECT_EQ(s.agents.count, 4);
@@ -49,9 +50,9 @@ TEST(Scenario, PhasesInheritOmittedFields) {
 }
 
 TEST(Scenario, OverridesAreAppliedBeforeInheritance) {
-    const auto s = parse_scenario(kMinimal, "t.yaml",
-                                  {"phases[0].r=7", "network.sensing_radius=10",
-                                   "agents.count=20", "phases[1].k=[0,0,1]"});
+    const auto s = parse_scenario(
+        kMinimal, "t.yaml",
+        {"phases[0].r=7", "network.sensing_radius=10", "agents.count=20", "phases[1].k=[0,0,1]"});
     EXPECT_DOUBLE_EQ(s.phases[1].params.r, 7.0);
     EXPECT_DOUBLE_EQ(s.network.sensing_radius, 10.0);
     EXPECT_EQ(s.agents.count, 20);
@@ -60,8 +61,8 @@ TEST(Scenario, OverridesAreAppliedBeforeInheritance) {
 }
 
 TEST(Scenario, InfinityIsAccepted) {
-    const auto s = parse_scenario(std::string(kMinimal) + "network: {sensing_radius: inf}\n",
-                                  "t.yaml");
+    const auto s =
+        parse_scenario(std::string(kMinimal) + "network: {sensing_radius: inf}\n", "t.yaml");
     EXPECT_TRUE(std::isinf(s.network.sensing_radius));
 }
 
@@ -127,8 +128,7 @@ TEST(Scenario, OverrideErrorsNameTheOverride) {
                   .find("--set network.sensing_radus=3: field 'network.sensing_radus': unknown "
                         "key (did you mean 'sensing_radius'?)"),
               std::string::npos);
-    EXPECT_NE(error_of(kMinimal, {"agents.count"}).find("expected FIELD=VALUE"),
-              std::string::npos);
+    EXPECT_NE(error_of(kMinimal, {"agents.count"}).find("expected FIELD=VALUE"), std::string::npos);
 }
 
 TEST(Scenario, SchemaRowsHaveUnitDefaultAndRange) {
@@ -153,8 +153,8 @@ TEST(Scenario, DocumentationListsEveryField) {
 
 TEST(Scenario, ShippedScenariosLoad) {
     for (const char* name : {"paper_table1.yaml", "paper_table2_pointmass.yaml"}) {
-        const auto s = swarm::sim::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" +
-                                                 name);
+        const auto s =
+            swarm::sim::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/" + name);
         EXPECT_EQ(s.phases.size(), 3u) << name;
     }
 }

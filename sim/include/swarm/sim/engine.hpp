@@ -38,12 +38,14 @@ namespace swarm::sim {
 /// Step schedule derived from a scenario: which phase is in force at each step, where the
 /// formation origin is. Shared by the in-process engine and the distributed agent.
 class Schedule {
-public:
+  public:
     explicit Schedule(const Scenario& scenario);
     [[nodiscard]] double dt() const noexcept { return dt_; }
     [[nodiscard]] std::int64_t total_steps() const noexcept { return total_steps_; }
     /// t_k = k dt [s].
-    [[nodiscard]] double time(std::int64_t k) const noexcept { return static_cast<double>(k) * dt_; }
+    [[nodiscard]] double time(std::int64_t k) const noexcept {
+        return static_cast<double>(k) * dt_;
+    }
     /// Index of the phase in force during step k.
     [[nodiscard]] std::size_t phase_at(std::int64_t k) const noexcept;
     /// True if step k is the first step of phase i > 0 (a switch).
@@ -53,11 +55,11 @@ public:
     /// First step of phase i.
     [[nodiscard]] std::int64_t start_step(std::size_t i) const noexcept { return start_[i]; }
 
-private:
+  private:
     double dt_;
     std::int64_t total_steps_;
-    std::vector<std::int64_t> start_;   // first step of each phase
-    std::vector<double> u_x_;           // per phase [m/s]
+    std::vector<std::int64_t> start_;  // first step of each phase
+    std::vector<double> u_x_;          // per phase [m/s]
 };
 
 enum class NeighbourSearch {
@@ -66,7 +68,7 @@ enum class NeighbourSearch {
 };
 
 class Engine {
-public:
+  public:
     /// Builds the vehicles at the seeded initial states (scenario.seed is the run seed).
     explicit Engine(const Scenario& scenario, NeighbourSearch search = NeighbourSearch::kKdTree);
     /// As above, from explicit initial states (one per agent).
@@ -89,7 +91,7 @@ public:
     /// Sum over agents of the neighbour counts of the last step (benchmark statistics).
     [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
 
-private:
+  private:
     Scenario scenario_;  // a copy: the engine owns its configuration
     Schedule schedule_;
     NeighbourSearch search_;

@@ -15,10 +15,10 @@ namespace swarm::sim {
 
 /// Context of one step of one agent.
 struct StepContext {
-    double t = 0.0;                                     ///< sim time at step start [s]
-    double dt = 0.01;                                   ///< step [s]
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< formation origin at t, world [m]
-    guidance::PhaseParams params;                       ///< phase in force at t
+    double t = 0.0;                                    ///< sim time at step start [s]
+    double dt = 0.01;                                  ///< step [s]
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< formation origin at t, world [m]
+    guidance::PhaseParams params;                      ///< phase in force at t
     /// Extra world velocity added to the field during this step [m/s]: the seeded
     /// symmetry-breaking displacement at a phase switch applied as displacement / dt over the
     /// switch step (errata item 8; sim/random.hpp switch_perturbation). Zero otherwise.
@@ -26,7 +26,8 @@ struct StepContext {
 };
 
 struct StepOutput {
-    Eigen::Vector3d desired_velocity = Eigen::Vector3d::Zero();  ///< field at step start, world [m/s]
+    Eigen::Vector3d desired_velocity =
+        Eigen::Vector3d::Zero();  ///< field at step start, world [m/s]
 };
 
 /// Advance one agent by ctx.dt: the guidance velocity field (Eq. 18 corrected) over the given

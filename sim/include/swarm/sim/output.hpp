@@ -4,10 +4,9 @@
 // The summary is computed from frames only (frames in, summary.json out), so the in-process
 // engine, the recorder and the distributed launcher produce it through the same code.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <utility>
@@ -20,7 +19,8 @@ namespace swarm::sim {
 
 /// DIR/trajectory.csv: `t,id,x,y,z,vx,vy,vz` (world frame; s, -, m, m/s), shortest round-trip
 /// decimal representation of every double. Throws RuntimeError on I/O failure.
-void write_trajectory_csv(const std::filesystem::path& file, std::span<const guidance::Frame> frames);
+void write_trajectory_csv(const std::filesystem::path& file,
+                          std::span<const guidance::Frame> frames);
 
 /// DIR/telemetry.csv: `t,id,<names>`; telemetry[frame][agent][value].
 void write_telemetry_csv(const std::filesystem::path& file, std::span<const guidance::Frame> frames,
@@ -33,10 +33,10 @@ void write_telemetry_csv(const std::filesystem::path& file, std::span<const guid
 
 /// Who produced the run, recorded in summary.json.
 struct RunInfo {
-    std::string engine = "sim";   ///< "sim", "dds", ...
-    std::string command_line;     ///< as typed
-    bool interrupted = false;     ///< stopped before the end
-    double wall_time_s = 0.0;     ///< elapsed wall-clock time [s]
+    std::string engine = "sim";                       ///< "sim", "dds", ...
+    std::string command_line;                         ///< as typed
+    bool interrupted = false;                         ///< stopped before the end
+    double wall_time_s = 0.0;                         ///< elapsed wall-clock time [s]
     nlohmann::json extra = nlohmann::json::object();  ///< engine-specific fields, merged in
 };
 

@@ -12,7 +12,7 @@ namespace swarm::sim {
 
 /// splitmix64 stream (Steele, Lea, Flood 2014).
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed) noexcept : state_(seed) {}
     std::uint64_t next() noexcept {
         std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
@@ -25,7 +25,7 @@ public:
     /// Uniform in [lo, hi).
     double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
 
-private:
+  private:
     std::uint64_t state_;
 };
 

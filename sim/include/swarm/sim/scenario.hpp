@@ -28,12 +28,12 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// `agents.init`: the seeded initial-condition generator.
 struct InitConfig {
-    std::string generator = "uniform_box";  ///< only "uniform_box" so far
-    Eigen::Vector3d box_min{-10.0, -10.0, -10.0};  ///< box corner, formation frame at t=0 [m]
-    Eigen::Vector3d box_max{10.0, 10.0, 10.0};     ///< box corner, formation frame at t=0 [m]
+    std::string generator = "uniform_box";               ///< only "uniform_box" so far
+    Eigen::Vector3d box_min{-10.0, -10.0, -10.0};        ///< box corner, formation frame at t=0 [m]
+    Eigen::Vector3d box_max{10.0, 10.0, 10.0};           ///< box corner, formation frame at t=0 [m]
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< initial velocity, world [m/s]
-    double min_separation = 1.0;                   ///< between any two initial positions [m]
-    std::optional<std::uint64_t> seed;             ///< generator seed; absent: the run seed
+    double min_separation = 1.0;                         ///< between any two initial positions [m]
+    std::optional<std::uint64_t> seed;                   ///< generator seed; absent: the run seed
 };
 
 /// `agents`.
@@ -44,15 +44,15 @@ struct AgentsConfig {
 
 /// `time`: fixed-step integration.
 struct TimeConfig {
-    double dt = 0.01;               ///< integration step [s]
-    double duration = 100.0;        ///< simulated time [s]
-    double output_interval = 0.1;   ///< spacing of the output frames [s] (rounded to steps)
+    double dt = 0.01;              ///< integration step [s]
+    double duration = 100.0;       ///< simulated time [s]
+    double output_interval = 0.1;  ///< spacing of the output frames [s] (rounded to steps)
 };
 
 /// One entry of `phases`: parameters in force from t_start to the next phase's t_start.
 struct Phase {
-    std::string name;           ///< e.g. "A"
-    double t_start = 0.0;       ///< [s]
+    std::string name;      ///< e.g. "A"
+    double t_start = 0.0;  ///< [s]
     guidance::PhaseParams params;
 };
 
@@ -78,18 +78,18 @@ struct NetworkConfig {
 };
 
 struct Scenario {
-    std::string name;                   ///< `name`, default: the file stem
-    std::string description;            ///< free text
-    std::filesystem::path source;       ///< the file it was loaded from ("" for a string)
-    std::uint64_t seed = 1;             ///< run seed (--seed overrides it)
+    std::string name;              ///< `name`, default: the file stem
+    std::string description;       ///< free text
+    std::filesystem::path source;  ///< the file it was loaded from ("" for a string)
+    std::uint64_t seed = 1;        ///< run seed (--seed overrides it)
     AgentsConfig agents;
-    plant::VehicleConfig vehicle;       ///< airframe resolved relative to the scenario file
+    plant::VehicleConfig vehicle;  ///< airframe resolved relative to the scenario file
     TimeConfig time;
-    std::vector<Phase> phases;          ///< ascending t_start, phases[0].t_start == 0
+    std::vector<Phase> phases;  ///< ascending t_start, phases[0].t_start == 0
     PerturbationConfig perturbation;
     Constraints constraints;
     NetworkConfig network;
-    guidance::MetricsOptions metrics;   ///< sensing_radius copied from network
+    guidance::MetricsOptions metrics;  ///< sensing_radius copied from network
 
     /// The seed of the initial-condition generator (agents.init.seed or the run seed).
     [[nodiscard]] std::uint64_t init_seed() const { return agents.init.seed.value_or(seed); }
