@@ -1,25 +1,55 @@
-# Recording and replay. swarm_recorder: the storage interface, the SQLite backend, the summary of
-# a recording and the replay timing logic (pure: no DDS headers, no printing).
+# Recording and replay.
+# - swarm_recorder_storage: the storage interface, the SQLite backend, the summary of a recording,
+#   the replay timing logic and the state resampler (pure: no DDS, no middleware, no printing).
+# - swarm_recorder: adds the Recorder (subscribes through the mw seam and stores via the storage
+#   interface); `swarm launch` can link it to record every run.
 find_package(SQLite3 REQUIRED)
 
-add_library(swarm_recorder STATIC
+add_library(swarm_recorder_storage STATIC
   src/sqlite_storage.cpp
   src/info.cpp
   src/player.cpp
   src/resample.cpp
 )
-add_library(swarm::recorder ALIAS swarm_recorder)
-target_include_directories(swarm_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_recorder PUBLIC swarm::common swarm::guidance nlohmann_json::nlohmann_json
+add_library(swarm::recorder_storage ALIAS swarm_recorder_storage)
+target_include_directories(swarm_recorder_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarm_recorder_storage
+                      PUBLIC swarm::common swarm::guidance nlohmann_json::nlohmann_json
                       PRIVATE SQLite::SQLite3 swarm::warnings swarm::sanitizers)
+
+add_library(swarm_recorder STATIC src/recorder.cpp)
+add_library(swarm::recorder ALIAS swarm_recorder)
+target_link_libraries(swarm_recorder PUBLIC swarm::recorder_storage swarm::mw Threads::Threads
+                      PRIVATE swarm::warnings swarm::sanitizers)
+
+# Middleware versions recorded in every file's metadata (config packages only, no headers).
+set(mw_versions "")
+if(SWARM_WITH_FASTDDS)
+  find_package(fastrtps QUIET)
+  string(APPEND mw_versions "fastdds ${fastrtps_VERSION}")
+endif()
+if(SWARM_WITH_CYCLONEDDS)
+  find_package(CycloneDDS QUIET)
+  if(mw_versions)
+    string(APPEND mw_versions ", ")
+  endif()
+  string(APPEND mw_versions "cyclonedds ${CycloneDDS_VERSION}")
+endif()
+
+# Subcommands of `swarm` (self-registering OBJECT libraries).
+swarm_add_command(swarm_cmd_info SOURCES src/info_command.cpp LIBS swarm::recorder_storage)
+swarm_add_command(swarm_cmd_record SOURCES src/record_command.cpp
+                  LIBS swarm::recorder spdlog::spdlog)
+target_compile_definitions(swarm_cmd_record PRIVATE SWARM_MW_VERSIONS="${mw_versions}")
+swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
+                  LIBS swarm::recorder spdlog::spdlog)
+swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
+                  LIBS swarm::recorder spdlog::spdlog)
 
 # Storage throughput benchmark (bench/ does not exist on main, so it lives here).
 if(SWARM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(recorder_bench bench/recorder_bench.cpp)
-  target_link_libraries(recorder_bench PRIVATE swarm::recorder benchmark::benchmark
+  target_link_libraries(recorder_bench PRIVATE swarm::recorder_storage benchmark::benchmark
                         swarm::warnings swarm::sanitizers)
 endif()
-
-# Subcommands of `swarm` (self-registering OBJECT libraries).
-swarm_add_command(swarm_cmd_info SOURCES src/info_command.cpp LIBS swarm::recorder)

@@ -1,0 +1,151 @@
+// `swarm record --out FILE [--topics ...] --dds VENDOR [--domain D] [--duration T]
+//               [--scenario FILE] [--seed S]`
+// Records the swarm topics until SIGINT/SIGTERM, the run's RunControl stop, or the duration.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "swarm/app/command.hpp"
+#include "swarm/common/error.hpp"
+#include "swarm/common/version.hpp"
+#include "swarm/mw/participant.hpp"
+#include "swarm/recorder/recorder.hpp"
+#include "swarm/recorder/storage.hpp"
+
+#ifndef SWARM_MW_VERSIONS
+#define SWARM_MW_VERSIONS "unknown"
+#endif
+
+namespace {
+
+struct RecordOptions {
+    std::string out;
+    std::vector<std::string> topics;
+    std::string dds = "cyclonedds";
+    std::uint32_t domain = 0;
+    double duration = 0.0;
+    std::string scenario;
+    std::string seed;
+    std::string network_config;
+    bool overwrite = false;
+    bool ignore_run_stop = false;
+    double run_stop_grace = 0.5;
+};
+
+std::shared_ptr<spdlog::logger> logger() {
+    auto l = spdlog::get("recorder");
+    return l ? l : spdlog::stderr_color_mt("recorder");
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw swarm::ConfigError("--scenario '" + path + "': cannot be read");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+int run_record(const RecordOptions& o) {
+    using namespace swarm;
+    auto log = logger();
+    if (o.duration < 0.0) throw ConfigError("--duration must be >= 0 s (0 = until stopped)");
+    if (o.run_stop_grace < 0.0) throw ConfigError("--run-stop-grace must be >= 0 s");
+    mw::ParticipantConfig pc;
+    pc.vendor = mw::parse_vendor(o.dds);
+    pc.domain = o.domain;
+    pc.name = "swarm_record";
+    pc.network_config = o.network_config;
+    (void)recorder::select_topics(o.topics);  // bad names are a usage error before any I/O
+    const std::string scenario = o.scenario.empty() ? std::string() : read_file(o.scenario);
+
+    auto participant = mw::make_participant(pc);
+    recorder::StorageWriterOptions so;
+    so.overwrite = o.overwrite;
+    auto storage = recorder::open_writer(o.out, so);
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    storage->set_metadata(recorder::meta::kVendor, std::string(mw::vendor_name(pc.vendor)));
+    storage->set_metadata(recorder::meta::kDomain, std::to_string(o.domain));
+    storage->set_metadata(recorder::meta::kVersion, std::string(kVersion));
+    storage->set_metadata(recorder::meta::kMwVersions, SWARM_MW_VERSIONS);
+    storage->set_metadata(recorder::meta::kCommandLine, app::command_line());
+    storage->set_metadata(recorder::meta::kHost, host);
+    if (!o.seed.empty()) storage->set_metadata(recorder::meta::kSeed, o.seed);
+    if (!o.scenario.empty()) {
+        storage->set_metadata(recorder::meta::kScenarioPath, o.scenario);
+        storage->set_metadata(recorder::meta::kScenario, scenario);
+    }
+    storage->flush();
+
+    recorder::RecorderOptions ro;
+    ro.topics = o.topics;
+    ro.on_error = [log](const std::string& e) { log->error("storage failed: {}", e); };
+    recorder::Recorder rec(*participant, *storage, ro);
+    rec.start();
+    log->info("recording to {} over {} domain {}", o.out, mw::vendor_name(pc.vendor), o.domain);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point stop_seen_at{};
+    const char* reason = "signal";
+    while (!app::stop_requested()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        const auto now = std::chrono::steady_clock::now();
+        if (o.duration > 0.0 && now - t0 >= std::chrono::duration<double>(o.duration)) {
+            reason = "duration";
+            break;
+        }
+        if (!o.ignore_run_stop && rec.run_stop_seen()) {
+            if (stop_seen_at == std::chrono::steady_clock::time_point{}) stop_seen_at = now;
+            // Give the agents' final states and statistics a moment to arrive.
+            if (now - stop_seen_at >= std::chrono::duration<double>(o.run_stop_grace)) {
+                reason = "run stop";
+                break;
+            }
+        }
+    }
+    rec.stop();
+    storage->close();
+    std::uint64_t total = 0;
+    for (const auto& [topic, c] : rec.counters()) {
+        log->info("  {}: {} samples", topic, c.stored);
+        total += c.stored;
+    }
+    log->info("stopped ({}): {} samples in {}", reason, total, o.out);
+    return kExitOk;
+}
+
+const swarm::app::CommandRegistrar kRecord{
+    "record", "Record the swarm topics (serialized, with writer identity and timestamps)",
+    [](CLI::App& cmd) {
+        auto o = std::make_shared<RecordOptions>();
+        cmd.add_option("--out", o->out, "Recording file to create")->required();
+        cmd.add_option("--topics", o->topics,
+                       "Topics to record (default: swarm_state swarm_command swarm_run "
+                       "swarm_clock swarm_link_stats)");
+        cmd.add_option("--dds", o->dds, "Middleware vendor: fastdds | cyclonedds")
+            ->capture_default_str();
+        cmd.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
+        cmd.add_option("--duration", o->duration, "Stop after this long [s] (0 = until stopped)")
+            ->capture_default_str();
+        cmd.add_option("--scenario", o->scenario, "Scenario file of the run (stored in the record)");
+        cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
+        cmd.add_option("--network-config", o->network_config,
+                       "Vendor network XML (default: loopback only)");
+        cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
+        cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,
+                     "Keep recording after the run's RunControl stop");
+        cmd.add_option("--run-stop-grace", o->run_stop_grace,
+                       "Keep recording this long after the RunControl stop [s]")
+            ->capture_default_str();
+        return [o] { return run_record(*o); };
+    }};
+
+}  // namespace

@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Integration tests of swarm record / info / replay / export / analyze with real processes.
+
+Usage: recorder_it.py CASE --swarm BIN --publisher BIN --domain D --work DIR [--vendor V ...]
+Cases:
+  record      record a 9-agent run of the test publisher; swarm info counts == the publisher's
+  replay      record over VENDOR_A, replay over VENDOR_B into a second recorder at --rate:
+              same payloads, same order per writer, timing within tolerance
+  sigkill     SIGKILL the recorder mid-run: the file opens, holds data up to ~1 s before the kill
+  badfiles    truncated / corrupt / foreign files: every command fails cleanly (exit 1 or 2)
+Every child process is started by this script and killed by PID on exit; DDS stays on loopback
+(the middleware's default configuration).
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import sqlite3
+import statistics
+import subprocess
+import sys
+import time
+
+CHILDREN = []
+
+
+def log(*a):
+    print("[recorder_it]", *a, flush=True)
+
+
+def spawn(cmd, **kw):
+    log("start:", " ".join(cmd))
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    CHILDREN.append(p)
+    return p
+
+
+def finish(p, timeout, what):
+    try:
+        out, _ = p.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, _ = p.communicate()
+        print(out)
+        raise AssertionError(f"{what} did not finish within {timeout} s")
+    if out:
+        print(out.rstrip())
+    return p.returncode
+
+
+def cleanup():
+    for p in CHILDREN:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+
+
+def run(cmd, timeout=60):
+    log("run:", " ".join(cmd))
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return r
+
+
+def check(cond, msg):
+    if not cond:
+        raise AssertionError(msg)
+
+
+def wait_for_file(path, timeout):
+    end = time.time() + timeout
+    while time.time() < end:
+        if os.path.exists(path):
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"{path} did not appear")
+
+
+def record_run(a, vendor, domain, out, agents=9, duration=3.0, extra_rec=(), kill_after=None):
+    """Start a recorder, then the publisher; returns (publisher counts, recorder returncode)."""
+    counts = out + ".counts.json"
+    rec = spawn([a.swarm, "record", "--out", out, "--dds", vendor, "--domain", str(domain),
+                 "--seed", "17", *extra_rec])
+    wait_for_file(out, 20)
+    pub = spawn([a.publisher, "--dds", vendor, "--domain", str(domain), "--agents", str(agents),
+                 "--rate", "50", "--duration", str(duration), "--counts", counts])
+    if kill_after is not None:
+        time.sleep(kill_after)
+        kill_ns = time.time_ns()
+        rec.send_signal(signal.SIGKILL)
+        rec.wait()
+        check(finish(pub, 60, "publisher") == 0, "publisher failed")
+        return json.load(open(counts)), kill_ns
+    check(finish(pub, 60, "publisher") == 0, "publisher failed")
+    rc = finish(rec, 30, "recorder (should stop on the RunControl stop)")
+    check(rc == 0, f"recorder exit code {rc}")
+    return json.load(open(counts)), rc
+
+
+def info(a, path):
+    r = run([a.swarm, "info", "--json", path])
+    check(r.returncode == 0, f"swarm info failed: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+def messages(path):
+    """(topic, writer guid, seq, reception ns, payload) in reception order, read with sqlite3."""
+    db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    rows = db.execute(
+        "SELECT t.name, w.guid, m.writer_seq, m.reception_ts, m.data FROM messages m "
+        "JOIN topics t ON t.id = m.topic_id JOIN writers w ON w.id = m.writer_id "
+        "ORDER BY m.reception_ts, m.id").fetchall()
+    db.close()
+    return rows
+
+
+def case_record(a):
+    vendor = a.vendor[0]
+    out = os.path.join(a.work, f"run_{vendor}.swrec")
+    counts, _ = record_run(a, vendor, a.domain, out)
+    s = info(a, out)
+    check(s["closed_cleanly"], "file not closed cleanly")
+    check(s["metadata"]["run.vendor"] == vendor, "vendor metadata")
+    check(s["metadata"]["run.seed"] == "17", "seed metadata")
+    by_topic = {t["name"]: t["message_count"] for t in s["topics"]}
+    for topic in ["swarm_state", "swarm_command", "swarm_run", "swarm_clock", "swarm_link_stats"]:
+        check(by_topic.get(topic, 0) == counts[topic],
+              f"{topic}: recorded {by_topic.get(topic, 0)}, publisher wrote {counts[topic]}")
+    state_writers = [w for w in s["writers"] if w["topic"] == "swarm_state"]
+    check(len(state_writers) == len(counts["per_agent"]), "one state writer per agent")
+    check(sorted(w["count"] for w in state_writers) == sorted(counts["per_agent"]),
+          "per-writer counts differ from the agents' own counters")
+    check(all(w["missing"] == 0 for w in s["writers"]), "info reports sequence gaps")
+    # export: one CSV per topic with a header and one row per sample
+    csv_dir = os.path.join(a.work, f"csv_{vendor}")
+    r = run([a.swarm, "export", out, "--csv", csv_dir])
+    check(r.returncode == 0, f"export failed: {r.stderr}")
+    for topic, n in by_topic.items():
+        lines = open(os.path.join(csv_dir, topic + ".csv")).read().splitlines()
+        check(len(lines) == n + 1, f"{topic}.csv has {len(lines) - 1} rows, expected {n}")
+    header = open(os.path.join(csv_dir, "swarm_state.csv")).readline().strip().split(",")
+    check("x_m" in header and "writer_seq" in header, f"state CSV header {header}")
+    log("record: counts match", by_topic)
+
+
+def case_replay(a):
+    src_vendor, dst_vendor = a.vendor[0], a.vendor[1]
+    rate = a.rate
+    src = os.path.join(a.work, f"src_{src_vendor}.swrec")
+    dst = os.path.join(a.work, f"dst_{dst_vendor}.swrec")
+    record_run(a, src_vendor, a.domain, src)
+    # Second recorder on another domain and vendor, then the replay into it.
+    rec = spawn([a.swarm, "record", "--out", dst, "--dds", dst_vendor, "--domain",
+                 str(a.domain + 1)])
+    wait_for_file(dst, 20)
+    time.sleep(0.5)
+    rep = run([a.swarm, "replay", src, "--dds", dst_vendor, "--domain", str(a.domain + 1),
+               "--rate", str(rate), "--match-timeout", "10"], timeout=60)
+    print(rep.stderr.rstrip())
+    check(rep.returncode == 0, f"replay failed ({rep.returncode})")
+    rc = finish(rec, 30, "second recorder")
+    check(rc == 0, "second recorder failed")
+
+    m1, m2 = messages(src), messages(dst)
+    check(len(m1) == len(m2), f"replayed {len(m2)} messages, recorded {len(m1)}")
+
+    def per_writer(rows):
+        d = {}
+        for topic, guid, seq, t, data in rows:
+            d.setdefault((topic, guid), []).append((t, data))
+        return d
+    w1, w2 = per_writer(m1), per_writer(m2)
+    check(len(w1) == len(w2), f"{len(w1)} writers recorded, {len(w2)} replayed")
+    # Match writers by their payload sequences: every original writer's payloads, in order,
+    # equal one replayed writer's payloads.
+    remaining = {tuple(p for _, p in v): k for k, v in w2.items()}
+    for key, v in w1.items():
+        seq = tuple(p for _, p in v)
+        check(seq in remaining, f"writer {key[0]}/{key[1].hex()}: payload sequence not reproduced")
+        del remaining[seq]
+    # Timing: offsets from the first message, original / rate vs replayed.
+    t1 = [t for _, _, _, t, _ in m1]
+    t2 = [t for _, _, _, t, _ in m2]
+    # Compare in reception order of the original, per topic (cross-topic order may swap).
+    by_payload = {}
+    for topic, _, _, t, data in m2:
+        by_payload.setdefault((topic, data), []).append(t)
+    errs = []
+    for topic, _, _, t, data in m1:
+        t_rep = by_payload[(topic, data)].pop(0)
+        errs.append(abs((t_rep - t2[0]) - (t - t1[0]) / rate) * 1e-9)
+    errs.sort()
+    med, p95, worst = statistics.median(errs), errs[int(0.95 * (len(errs) - 1))], errs[-1]
+    log(f"replay {src_vendor}->{dst_vendor} rate {rate}: {len(m2)} msgs, timing error "
+        f"median {med * 1e3:.1f} ms, p95 {p95 * 1e3:.1f} ms, max {worst * 1e3:.1f} ms")
+    check(med < 0.030, f"median timing error {med * 1e3:.1f} ms")
+    check(p95 < 0.100, f"95th percentile timing error {p95 * 1e3:.1f} ms")
+
+
+def case_sigkill(a):
+    vendor = a.vendor[0]
+    out = os.path.join(a.work, f"killed_{vendor}.swrec")
+    counts, kill_ns = record_run(a, vendor, a.domain, out, duration=4.0, kill_after=3.0)
+    s = info(a, out)
+    check(not s["closed_cleanly"], "a killed recorder cannot have closed the file")
+    check(s["message_count"] > 0, "nothing recorded")
+    lost = (kill_ns - s["end_ns"]) * 1e-9
+    log(f"sigkill: {s['message_count']} messages kept, last one {lost:.3f} s before the kill")
+    check(lost <= 1.0, f"the last {lost:.2f} s before the kill were lost (> 1 s)")
+    # What was kept is a gap-free prefix per writer.
+    check(all(w["missing"] == 0 for w in s["writers"]), "gaps in the kept data")
+    r = run([a.swarm, "export", out, "--csv", os.path.join(a.work, "killed_csv")])
+    check(r.returncode == 0, f"export of a killed recording failed: {r.stderr}")
+
+
+def case_badfiles(a):
+    good = os.path.join(a.work, "good.swrec")
+    # A small real recording (schema and metadata pages, no publisher needed).
+    r = run([a.swarm, "record", "--out", good, "--dds", a.vendor[0], "--domain", str(a.domain),
+             "--duration", "0.3"])
+    check(r.returncode == 0, f"record failed: {r.stderr}")
+    size = os.path.getsize(good)
+    bad = {}
+    bad["truncated"] = os.path.join(a.work, "truncated.swrec")
+    shutil.copy(good, bad["truncated"])
+    os.truncate(bad["truncated"], size // 2)
+    bad["corrupt"] = os.path.join(a.work, "corrupt.swrec")
+    shutil.copy(good, bad["corrupt"])
+    with open(bad["corrupt"], "r+b") as f:
+        f.seek(4096)
+        f.write(bytes((i * 131 + 7) & 0xFF for i in range(min(8192, size - 4096))))
+    bad["text"] = os.path.join(a.work, "text.swrec")
+    open(bad["text"], "w").write("not a recording\n")
+    bad["empty"] = os.path.join(a.work, "empty.swrec")
+    open(bad["empty"], "w").close()
+    bad["missing"] = os.path.join(a.work, "missing.swrec")
+    commands = [
+        ["info"], ["info", "--json"],
+        ["export", "--csv", os.path.join(a.work, "bad_csv")],
+        ["replay", "--dds", a.vendor[0], "--domain", str(a.domain), "--match-timeout", "0"],
+    ]
+    if a.with_analyze:
+        commands.append(["analyze", "--out", os.path.join(a.work, "bad_analyze")])
+    for kind, path in bad.items():
+        for c in commands:
+            r = run([a.swarm, c[0], path, *c[1:]])
+            check(r.returncode in (1, 2),
+                  f"swarm {c[0]} on a {kind} file: exit {r.returncode} (want 1 or 2)\n{r.stderr}")
+            check("recording" in r.stderr and path in r.stderr,
+                  f"swarm {c[0]} on a {kind} file: unclear error: {r.stderr!r}")
+            log(f"{kind:9s} {c[0]:8s} -> {r.returncode}: {r.stderr.strip()}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case")
+    ap.add_argument("--swarm", required=True)
+    ap.add_argument("--publisher", required=True)
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--vendor", action="append", default=[])
+    ap.add_argument("--rate", type=float, default=1.0)
+    ap.add_argument("--with-analyze", action="store_true")
+    a = ap.parse_args()
+    if not a.vendor:
+        a.vendor = ["cyclonedds"]
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
+    try:
+        {"record": case_record, "replay": case_replay, "sigkill": case_sigkill,
+         "badfiles": case_badfiles}[a.case](a)
+    except AssertionError as e:
+        print(f"FAIL: {e}", flush=True)
+        return 1
+    finally:
+        cleanup()
+    log("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
