@@ -45,6 +45,8 @@ swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
 swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
+swarm_add_command(swarm_cmd_analyze SOURCES src/analyze_command.cpp
+                  LIBS swarm::recorder swarm::sim spdlog::spdlog)
 
 # Storage throughput benchmark (bench/ does not exist on main, so it lives here).
 if(SWARM_BUILD_BENCHMARKS)

@@ -8,7 +8,7 @@
 
 namespace swarm::recorder {
 
-ResampleResult resample(std::vector<StateSample> samples, double dt) {
+ResampleResult resample(std::vector<StateSample> samples, double dt, bool align) {
     if (samples.empty()) throw ConfigError("no agent states to analyse (topic swarm_state empty)");
     std::map<std::uint32_t, std::vector<StateSample>> per_agent;
     for (auto& s : samples) per_agent[s.id].push_back(s);
@@ -47,21 +47,35 @@ ResampleResult resample(std::vector<StateSample> samples, double dt) {
     }
     out.dt = dt;
 
-    const auto n_frames = static_cast<std::size_t>(std::floor((t_end - t_begin) / dt + 1e-6)) + 1;
+    std::int64_t k_first = 0;
+    std::int64_t k_last = static_cast<std::int64_t>(std::floor((t_end - t_begin) / dt + 1e-6));
+    if (align) {
+        k_first = static_cast<std::int64_t>(std::ceil(t_begin / dt - 1e-6));
+        k_last = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-6));
+        if (k_last < k_first) {
+            throw ConfigError("the agents' common time span is shorter than one grid step");
+        }
+    }
+    const auto n_frames = static_cast<std::size_t>(k_last - k_first + 1);
     out.frames.resize(n_frames);
-    for (std::size_t k = 0; k < n_frames; ++k) {
-        auto& f = out.frames[k];
-        f.t = t_begin + static_cast<double>(k) * dt;
+    for (std::size_t i = 0; i < n_frames; ++i) {
+        auto& f = out.frames[i];
+        const double k = static_cast<double>(k_first + static_cast<std::int64_t>(i));
+        f.t = align ? k * dt : t_begin + k * dt;
         f.ids.reserve(out.agents);
         f.position.reserve(out.agents);
         f.velocity.reserve(out.agents);
     }
+    bool first_agent = true;
     for (const auto& [id, v] : per_agent) {
         std::size_t j = 0;  // v[j].t <= t < v[j+1].t, advanced monotonically
         for (auto& f : out.frames) {
             while (j + 1 < v.size() && v[j + 1].t <= f.t + 1e-9) ++j;
             f.ids.push_back(id);
             if (std::abs(v[j].t - f.t) < 1e-9 || j + 1 >= v.size()) {
+                // A grid point on a sample takes the sample's own time (bit for bit what the
+                // engine wrote, e.g. 30 * 0.01 rather than 3 * 0.1).
+                if (first_agent && std::abs(v[j].t - f.t) < 1e-9) f.t = v[j].t;
                 f.position.push_back(v[j].position);
                 f.velocity.push_back(v[j].velocity);
                 continue;
@@ -71,6 +85,7 @@ ResampleResult resample(std::vector<StateSample> samples, double dt) {
             f.velocity.push_back((1.0 - a) * v[j].velocity + a * v[j + 1].velocity);
             ++out.interpolated;
         }
+        first_agent = false;
     }
     return out;
 }

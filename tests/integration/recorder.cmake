@@ -7,6 +7,10 @@ add_executable(recorder_test_publisher recorder/test_publisher.cpp)
 target_link_libraries(recorder_test_publisher PRIVATE swarm::mw CLI11::CLI11
                       nlohmann_json::nlohmann_json swarm::warnings swarm::sanitizers)
 
+add_executable(recorder_trajectory_to_recording recorder/trajectory_to_recording.cpp)
+target_link_libraries(recorder_trajectory_to_recording PRIVATE swarm::recorder_storage swarm::mw
+                      swarm::sim swarm::warnings swarm::sanitizers)
+
 set(recorder_it ${CMAKE_CURRENT_SOURCE_DIR}/recorder/recorder_it.py)
 set(recorder_work ${CMAKE_CURRENT_BINARY_DIR}/recorder_it)
 
@@ -15,7 +19,9 @@ function(recorder_it name case domain timeout)
   add_test(NAME recorder.${name}
            COMMAND ${Python3_EXECUTABLE} ${recorder_it} ${case} --swarm $<TARGET_FILE:swarm>
                    --publisher $<TARGET_FILE:recorder_test_publisher> --domain ${domain}
-                   --work ${recorder_work}/${name} ${ARGN})
+                   --work ${recorder_work}/${name}
+                   --traj2rec $<TARGET_FILE:recorder_trajectory_to_recording>
+                   --scenario-dir ${CMAKE_CURRENT_SOURCE_DIR}/recorder ${ARGN})
   set_tests_properties(recorder.${name} PROPERTIES LABELS integration TIMEOUT ${timeout})
 endfunction()
 
@@ -28,4 +34,5 @@ recorder_it(replay.cyclonedds_to_fastdds.rate4 replay 64 120 --vendor cyclonedds
             --rate 4)
 recorder_it(sigkill.cyclonedds sigkill 66 120 --vendor cyclonedds)
 recorder_it(sigkill.fastdds sigkill 67 120 --vendor fastdds)
-recorder_it(badfiles badfiles 68 120 --vendor cyclonedds)
+recorder_it(badfiles badfiles 68 120 --vendor cyclonedds --with-analyze)
+recorder_it(analyze analyze 69 120)

@@ -8,6 +8,8 @@ Cases:
               same payloads, same order per writer, timing within tolerance
   sigkill     SIGKILL the recorder mid-run: the file opens, holds data up to ~1 s before the kill
   badfiles    truncated / corrupt / foreign files: every command fails cleanly (exit 1 or 2)
+  analyze     swarm sim -> its frames as a recording -> swarm analyze: same trajectory.csv and
+              the same metrics in summary.json
 Every child process is started by this script and killed by PID on exit; DDS stays on loopback
 (the middleware's default configuration).
 """
@@ -251,6 +253,53 @@ def case_badfiles(a):
             log(f"{kind:9s} {c[0]:8s} -> {r.returncode}: {r.stderr.strip()}")
 
 
+def close(a, b, path="summary"):
+    """Recursive equality of JSON values, numbers to 1e-9 relative."""
+    if isinstance(a, dict):
+        check(isinstance(b, dict) and a.keys() == b.keys(), f"{path}: keys differ")
+        for k in a:
+            close(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        check(isinstance(b, list) and len(a) == len(b), f"{path}: lengths differ")
+        for i, (x, y) in enumerate(zip(a, b)):
+            close(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        check(abs(a - b) <= 1e-9 * max(1.0, abs(a)), f"{path}: {a} != {b}")
+    else:
+        check(a == b, f"{path}: {a!r} != {b!r}")
+
+
+def case_analyze(a):
+    scenario = os.path.join(a.scenario_dir, "analyze_short.yaml")
+    sim_dir, an_dir = os.path.join(a.work, "sim"), os.path.join(a.work, "analyze")
+    rec = os.path.join(a.work, "from_sim.swrec")
+    r = run([a.swarm, "sim", scenario, "--out", sim_dir], timeout=120)
+    check(r.returncode == 0, f"swarm sim failed: {r.stderr}")
+    r = run([a.traj2rec, os.path.join(sim_dir, "trajectory.csv"), scenario, rec, "3"])
+    check(r.returncode == 0, f"trajectory_to_recording failed: {r.stderr}")
+    r = run([a.swarm, "analyze", rec, "--out", an_dir], timeout=120)
+    check(r.returncode == 0, f"swarm analyze failed: {r.stderr}")
+    t_sim = open(os.path.join(sim_dir, "trajectory.csv")).read()
+    t_an = open(os.path.join(an_dir, "trajectory.csv")).read()
+    check(t_sim == t_an, "analyze's trajectory.csv differs from swarm sim's")
+    s_sim = json.load(open(os.path.join(sim_dir, "summary.json")))
+    s_an = json.load(open(os.path.join(an_dir, "summary.json")))
+    compared = [k for k in ("phases", "global", "parameters", "constraints", "seed", "scenario")
+                if k in s_sim]
+    check("phases" in compared, f"summary.json of swarm sim has no phases: {list(s_sim)}")
+    for k in compared:
+        check(k in s_an, f"analyze's summary.json lacks '{k}'")
+        close(s_sim[k], s_an[k], k)
+    log(f"analyze: trajectory.csv identical, summary sections {compared} equal")
+    # Without a scenario in the metadata: a clear usage error.
+    bare = os.path.join(a.work, "bare.swrec")
+    r = run([a.swarm, "record", "--out", bare, "--dds", "cyclonedds", "--domain", str(a.domain),
+             "--duration", "0.2"])
+    check(r.returncode == 0, f"record failed: {r.stderr}")
+    r = run([a.swarm, "analyze", bare, "--out", os.path.join(a.work, "bare")])
+    check(r.returncode == 2 and "scenario" in r.stderr, f"analyze without scenario: {r.stderr}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case")
@@ -261,6 +310,8 @@ def main():
     ap.add_argument("--vendor", action="append", default=[])
     ap.add_argument("--rate", type=float, default=1.0)
     ap.add_argument("--with-analyze", action="store_true")
+    ap.add_argument("--traj2rec")
+    ap.add_argument("--scenario-dir")
     a = ap.parse_args()
     if not a.vendor:
         a.vendor = ["cyclonedds"]
@@ -268,7 +319,7 @@ def main():
     os.makedirs(a.work)
     try:
         {"record": case_record, "replay": case_replay, "sigkill": case_sigkill,
-         "badfiles": case_badfiles}[a.case](a)
+         "badfiles": case_badfiles, "analyze": case_analyze}[a.case](a)
     except AssertionError as e:
         print(f"FAIL: {e}", flush=True)
         return 1

@@ -76,6 +76,26 @@ TEST(Resample, LostSamplesAreInterpolatedAndLateJoinersBoundTheGrid) {
     }
 }
 
+TEST(Resample, AlignedGridIsOnMultiplesOfDt) {
+    std::vector<StateSample> v;
+    for (std::uint32_t id = 0; id < 3; ++id) {
+        for (int k = 3; k <= 97; ++k) {  // 50 Hz states from t = 0.06 s to 1.94 s
+            const double t = 0.02 * k;
+            v.push_back({id, t, line(id, t), line_v(id, t)});
+        }
+    }
+    const auto r = resample(v, 0.1, true);
+    ASSERT_EQ(r.frames.size(), 19U);  // t = 0.1 .. 1.9
+    for (std::size_t i = 0; i < r.frames.size(); ++i) {
+        EXPECT_NEAR(r.frames[i].t, 0.1 * static_cast<double>(i + 1), 1e-12);
+        for (std::size_t a = 0; a < 3; ++a) {
+            EXPECT_NEAR((r.frames[i].position[a] - line(r.frames[i].ids[a], r.frames[i].t)).norm(),
+                        0.0, 1e-9);
+        }
+    }
+    EXPECT_EQ(r.interpolated, 0U) << "grid points coincide with samples";
+}
+
 TEST(Resample, RejectsEmptyAndDisjointInput) {
     EXPECT_THROW(resample({}), ConfigError);
     std::vector<StateSample> v{{0, 0.0, {}, {}}, {0, 1.0, {}, {}}, {1, 2.0, {}, {}}, {1, 3.0, {}, {}}};

@@ -34,7 +34,9 @@ struct ResampleResult {
 };
 
 /// @param dt grid spacing [s]; <= 0 picks the median sample spacing.
+/// @param align put the grid on the multiples of dt (t_k = k dt, as `swarm sim` writes its
+///              frames) instead of starting it at t_begin.
 /// @throws ConfigError if there are no samples or the agents' time spans do not overlap.
-ResampleResult resample(std::vector<StateSample> samples, double dt = 0.0);
+ResampleResult resample(std::vector<StateSample> samples, double dt = 0.0, bool align = false);
 
 }  // namespace swarm::recorder
