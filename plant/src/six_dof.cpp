@@ -7,6 +7,7 @@
 #include <mutex>
 #include <numbers>
 
+#include "swarm/guidance/commands.hpp"
 #include "swarm/plant/frames.hpp"
 
 namespace swarm::plant {
@@ -21,14 +22,6 @@ double wrap_angle(double a) noexcept {
     a = std::fmod(a + std::numbers::pi, 2.0 * std::numbers::pi);
     if (a < 0.0) a += 2.0 * std::numbers::pi;
     return a - std::numbers::pi;
-}
-
-GuidanceReferences guidance_references(const Eigen::Vector3d& v) noexcept {
-    GuidanceReferences g;
-    g.speed = v.norm();                                   // Eq. (19)
-    g.yaw = std::atan2(v.y(), v.x());                     // Eq. (20)
-    g.pitch = std::atan2(v.z(), std::hypot(v.x(), v.y()));  // Eq. (21), full-quadrant form
-    return g;
 }
 
 std::shared_ptr<const PlantDesign> design_plant(const Airframe& af, double trim_speed) {
@@ -162,7 +155,8 @@ void SixDofVehicle::step_references(const GuidanceReferences& ref, double dt) no
 
 void SixDofVehicle::step(const VelocityCommand& command, double dt) noexcept {
     const Eigen::Vector3d v = command(state().position, 0.0);  // zero-order hold over the step
-    step_references(guidance_references(v), dt);
+    const guidance::GuidanceCommand g = guidance::guidance_command(v);  // Eqs. (19)-(21)
+    step_references({g.u_d, g.psi_d, g.theta_d}, dt);
 }
 
 VehicleState SixDofVehicle::state() const noexcept {

@@ -44,13 +44,13 @@ struct PlantDesign {
 [[nodiscard]] std::shared_ptr<const PlantDesign> cached_design(const std::string& airframe_path,
                                                                double trim_speed);
 
-/// Guidance commands of Eqs. (19)-(21) from a desired world velocity [m/s].
+/// References of the servo loops: the guidance commands of Eqs. (19)-(21)
+/// (guidance::guidance_command, the one definition), world frame.
 struct GuidanceReferences {
     double speed = 0.0;  ///< u_d [m/s]
     double yaw = 0.0;    ///< psi_d, world frame (from +x towards +y) [rad]
     double pitch = 0.0;  ///< theta_d, nose up + [rad]
 };
-[[nodiscard]] GuidanceReferences guidance_references(const Eigen::Vector3d& v_world) noexcept;
 
 /// Wraps an angle to [-pi, pi].
 [[nodiscard]] double wrap_angle(double a) noexcept;
