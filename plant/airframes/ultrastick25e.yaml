@@ -47,20 +47,25 @@ actuators:                 # first-order lags [rad/s]; limits of the paper
 trim:
   speed: 11.3              # V_trim [m/s] (paper Sec. IV.A)
 
+# The tracking poles (speed, heading, integrators) sit near 2 rad/s: the guidance field closes
+# an outer position loop of about C_h = 1 rad/s around them; with them near 1 rad/s (tried first)
+# the Table 2 run settled too slowly in phase C and the minimum separation fell to 1.95 m. Faster
+# ones (e.g. integrators at -1.8/-1.4 with a -2 +/- 1i speed pair) need more than the +/-1.5 N
+# of thrust at the start of the run.
 controller:                # closed-loop poles of Eq. (29)-(31), [re, im] in rad/s; a complex
                            # pole is given once, its conjugate is added
   longitudinal_poles:      # 8: u, w, q, theta, delta_e, delta_t + 2 integrators (u, theta)
     - [-30.0, 0.0]         # elevator lag (open loop -33)
     - [-36.0, 0.0]         # thrust lag (open loop -33)
     - [-6.0, 4.0]          # short-period-like pair
-    - [-1.2, 0.9]          # speed / phugoid-like pair
-    - [-1.0, 0.0]          # integrators
-    - [-0.8, 0.0]
+    - [-2.5, 1.5]          # speed / phugoid-like pair
+    - [-2.0, 0.0]          # integrators
+    - [-1.5, 0.0]
   lateral_poles:           # 9: v, p, r, phi, psi, delta_a, delta_r + 2 integrators (v, psi)
     - [-30.0, 0.0]         # aileron lag
     - [-36.0, 0.0]         # rudder lag
     - [-8.0, 0.0]          # roll subsidence
     - [-3.0, 2.5]          # Dutch-roll-like pair
-    - [-1.2, 0.8]          # heading pair
-    - [-1.0, 0.0]          # integrators
-    - [-0.7, 0.0]
+    - [-2.5, 1.2]          # heading pair
+    - [-2.0, 0.0]          # integrators
+    - [-1.5, 0.0]

@@ -85,9 +85,9 @@ TEST(Airframe, MissingFieldRejected) {
 }
 
 TEST(Airframe, PoleCountAndStabilityChecked) {
-    EXPECT_NE(error_of(replace(default_text(), "- [-0.8, 0.0]", "")).find("need 8"),
+    EXPECT_NE(error_of(replace(default_text(), "- [-1.5, 0.0]", "")).find("need 8"),
               std::string::npos);
-    EXPECT_NE(error_of(replace(default_text(), "[-0.8, 0.0]", "[0.8, 0.0]")).find("stable"),
+    EXPECT_NE(error_of(replace(default_text(), "[-1.5, 0.0]", "[1.5, 0.0]")).find("stable"),
               std::string::npos);
 }
 

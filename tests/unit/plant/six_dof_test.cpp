@@ -89,7 +89,7 @@ TEST(SixDof, TrimIsAnEquilibriumOfBothVehicles) {
 TEST(SixDof, WorldFrameIsXForwardYLeftZUp) {
     // A desired velocity to the left and upwards: both models fly left (+y) and climb (+z),
     // yaw and pitch positive in the world convention.
-    const Eigen::Vector3d want(11.0, 2.0, 1.0);
+    const Eigen::Vector3d want(11.0, 2.0, 0.5);  // 2.5 deg climb: within the thrust limit
     for (const char* model : {"linear6dof", "nonlinear6dof"}) {
         auto v = make_vehicle({model, "", 11.3}, start());
         for (int i = 0; i < 1500; ++i) {
