@@ -1,10 +1,9 @@
 // `swarm plant AIRFRAME [--speed V] [--json]`: trim, linear models (Eqs. 22-23), modes, the
 // rank test of Eq. (30) and the placed closed-loop poles of Eq. (31).
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -48,19 +47,19 @@ nlohmann::json modes_json(const std::vector<Mode>& modes) {
 nlohmann::json servo_json(const ServoDesign& d) {
     nlohmann::json poles = nlohmann::json::array();
     for (std::size_t i = 0; i < d.placement.requested.size(); ++i) {
-        poles.push_back({{"requested", {d.placement.requested[i].real(),
-                                        d.placement.requested[i].imag()}},
-                         {"achieved", {d.placement.achieved[i].real(),
-                                       d.placement.achieved[i].imag()}}});
+        poles.push_back(
+            {{"requested", {d.placement.requested[i].real(), d.placement.requested[i].imag()}},
+             {"achieved", {d.placement.achieved[i].real(), d.placement.achieved[i].imag()}}});
     }
-    return {{"outputs", d.outputs},
-            {"rank_test", {{"rank", d.rank}, {"required", d.rank_required},
-                           {"passed", d.rank == d.rank_required}}},
-            {"K1", matrix_json(d.k1)},
-            {"K2", matrix_json(d.k2)},
-            {"closed_loop_poles", poles},
-            {"max_relative_pole_error", d.placement.max_relative_error},
-            {"eigenvector_condition", d.placement.eigenvector_condition}};
+    return {
+        {"outputs", d.outputs},
+        {"rank_test",
+         {{"rank", d.rank}, {"required", d.rank_required}, {"passed", d.rank == d.rank_required}}},
+        {"K1", matrix_json(d.k1)},
+        {"K2", matrix_json(d.k2)},
+        {"closed_loop_poles", poles},
+        {"max_relative_pole_error", d.placement.max_relative_error},
+        {"eigenvector_condition", d.placement.eigenvector_condition}};
 }
 
 nlohmann::json model_json(const LinearModel& m, const std::vector<Mode>& modes,
@@ -72,7 +71,7 @@ nlohmann::json model_json(const LinearModel& m, const std::vector<Mode>& modes,
     for (std::size_t i = 0; i < m.inputs.size(); ++i) {
         inputs.push_back({{"name", m.inputs[i]}, {"unit", m.input_units[i]}});
     }
-    return {{"A", matrix_json(m.a)}, {"B", matrix_json(m.b)}, {"states", states},
+    return {{"A", matrix_json(m.a)}, {"B", matrix_json(m.b)},      {"states", states},
             {"inputs", inputs},      {"modes", modes_json(modes)}, {"controller", servo_json(d)}};
 }
 
@@ -144,12 +143,18 @@ int run(const Options& o) {
     if (o.json) {
         nlohmann::json j;
         j["airframe"] = {{"name", af.name}, {"file", af.file}, {"source", af.source}};
-        j["trim"] = {{"speed_m_s", t.speed},       {"alpha_rad", t.alpha},
-                     {"alpha_deg", t.alpha * kDeg}, {"theta_rad", t.alpha},
-                     {"elevator_rad", t.elevator}, {"elevator_deg", t.elevator * kDeg},
-                     {"thrust_n", t.thrust},       {"u0_m_s", t.u0},
-                     {"w0_m_s", t.w0},             {"cl", t.cl},
-                     {"cd", t.cd},                 {"residual", t.residual},
+        j["trim"] = {{"speed_m_s", t.speed},
+                     {"alpha_rad", t.alpha},
+                     {"alpha_deg", t.alpha * kDeg},
+                     {"theta_rad", t.alpha},
+                     {"elevator_rad", t.elevator},
+                     {"elevator_deg", t.elevator * kDeg},
+                     {"thrust_n", t.thrust},
+                     {"u0_m_s", t.u0},
+                     {"w0_m_s", t.w0},
+                     {"cl", t.cl},
+                     {"cd", t.cd},
+                     {"residual", t.residual},
                      {"iterations", t.iterations}};
         j["linearisation"] = {{"relative_step", d->lin.step},
                               {"step_check", d->lin.step_check},
@@ -183,12 +188,12 @@ int run(const Options& o) {
 }
 
 const swarm::app::CommandRegistrar kRegistrar{
-    "plant",
-    "Trim, linearise and design the servo controller of an airframe (paper Sec. IV)",
+    "plant", "Trim, linearise and design the servo controller of an airframe (paper Sec. IV)",
     [](CLI::App& cmd) {
         auto opts = std::make_shared<Options>();
-        cmd.add_option("airframe", opts->airframe, "Airframe YAML (e.g. plant/airframes/"
-                                                   "ultrastick25e.yaml)")
+        cmd.add_option("airframe", opts->airframe,
+                       "Airframe YAML (e.g. plant/airframes/"
+                       "ultrastick25e.yaml)")
             ->required();
         cmd.add_option("--speed", opts->speed, "Trim speed [m/s] (default: the file's trim.speed)")
             ->check(CLI::Range(1.0, 200.0));

@@ -23,9 +23,8 @@ Eigen::Matrix3d body_to_ned(const Eigen::Vector3d& euler) noexcept {
     const double st = std::sin(euler.y()), ct = std::cos(euler.y());
     const double sy = std::sin(euler.z()), cy = std::cos(euler.z());
     Eigen::Matrix3d c;
-    c << ct * cy, sp * st * cy - cp * sy, cp * st * cy + sp * sy,
-        ct * sy, sp * st * sy + cp * cy, cp * st * sy - sp * cy,
-        -st, sp * ct, cp * ct;
+    c << ct * cy, sp * st * cy - cp * sy, cp * st * cy + sp * sy, ct * sy, sp * st * sy + cp * cy,
+        cp * st * sy - sp * cy, -st, sp * ct, cp * ct;
     return c;
 }
 
@@ -44,10 +43,9 @@ AircraftState aircraft_derivatives(const Airframe& af, const AircraftState& x,
     const double b2v = af.span / (2.0 * speed);
     const double c2v = af.chord / (2.0 * speed);
 
-    const double cl_static =
-        c.cl0 + c.cl_alpha * alpha + c.cl_q * omega.y() * c2v + c.cl_de * de;
-    const double cy = c.cy_beta * beta + c.cy_p * omega.x() * b2v + c.cy_r * omega.z() * b2v +
-                      c.cy_dr * dr;
+    const double cl_static = c.cl0 + c.cl_alpha * alpha + c.cl_q * omega.y() * c2v + c.cl_de * de;
+    const double cy =
+        c.cy_beta * beta + c.cy_p * omega.x() * b2v + c.cy_r * omega.z() * b2v + c.cy_dr * dr;
     const Eigen::Vector3d lift_dir(std::sin(alpha), 0.0, -std::cos(alpha));
     const Eigen::Vector3d drag_dir = -vb / speed;
     const Eigen::Vector3d thrust_force(thrust, 0.0, 0.0);
@@ -93,18 +91,17 @@ AircraftState aircraft_derivatives(const Airframe& af, const AircraftState& x,
     const Loads l = loads(alphadot);
     const Eigen::Vector3d vdot = accel(l);
 
-    const double cl_roll = c.cl_beta * beta + c.cl_p * omega.x() * b2v +
-                           c.cl_r * omega.z() * b2v + c.cl_da * da;
+    const double cl_roll =
+        c.cl_beta * beta + c.cl_p * omega.x() * b2v + c.cl_r * omega.z() * b2v + c.cl_da * da;
     const double cm = c.cm0 + c.cm_alpha * alpha + c.cm_q * omega.y() * c2v + c.cm_de * de;
-    const double cn = c.cn_beta * beta + c.cn_p * omega.x() * b2v + c.cn_r * omega.z() * b2v +
-                      c.cn_dr * dr;
+    const double cn =
+        c.cn_beta * beta + c.cn_p * omega.x() * b2v + c.cn_r * omega.z() * b2v + c.cn_dr * dr;
     const Eigen::Vector3d moment(qbar_s * af.span * cl_roll,
                                  qbar_s * af.chord * cm + af.thrust_offset_z * thrust,
                                  qbar_s * af.span * cn);
     Eigen::Matrix3d inertia;
     inertia << af.ixx, 0.0, -af.ixz, 0.0, af.iyy, 0.0, -af.ixz, 0.0, af.izz;
-    const Eigen::Vector3d omegadot =
-        inertia.ldlt().solve(moment - omega.cross(inertia * omega));
+    const Eigen::Vector3d omegadot = inertia.ldlt().solve(moment - omega.cross(inertia * omega));
 
     const double tt = std::tan(theta);
     const double q_sp_r_cp = omega.y() * sp + omega.z() * cp;
@@ -131,7 +128,8 @@ AircraftState aircraft_derivatives(const Airframe& af, const AircraftState& x,
     return xdot;
 }
 
-unsigned saturate_command(const Airframe& af, double thrust_trim, EffectorVector& command) noexcept {
+unsigned saturate_command(const Airframe& af, double thrust_trim,
+                          EffectorVector& command) noexcept {
     unsigned mask = 0;
     for (int e = 0; e < kNumEffectors; ++e) {
         const double lim = af.actuators[e].limit;

@@ -22,7 +22,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Errors read "file:line:col: field: message" (line and column 1-based, as editors show them).
 class Reader {
-public:
+  public:
     explicit Reader(std::string origin) : origin_(std::move(origin)) {}
 
     [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
@@ -69,14 +69,14 @@ public:
             fail(node, field, "must be a number");
         }
         if (!std::isfinite(value) || value < lo || value > hi) {
-            fail(node, field, "value " + fmt(value) + " out of range [" + fmt(lo) + ", " +
-                                  fmt(hi) + "]");
+            fail(node, field,
+                 "value " + fmt(value) + " out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
         }
         return value;
     }
 
     std::string text(const YAML::Node& parent, const std::string& key,
-                      const std::string& field) const {
+                     const std::string& field) const {
         const YAML::Node node = parent[key];
         if (!node || !node.IsScalar()) fail(parent, field, "missing string");
         return node.as<std::string>();
@@ -106,9 +106,9 @@ public:
             if (im != 0.0) out.emplace_back(re, -std::abs(im));
         }
         if (out.size() != count) {
-            fail(node, field, "gives " + std::to_string(out.size()) +
-                                  " poles (complex ones count twice); need " +
-                                  std::to_string(count));
+            fail(node, field,
+                 "gives " + std::to_string(out.size()) +
+                     " poles (complex ones count twice); need " + std::to_string(count));
         }
         return out;
     }
@@ -119,7 +119,7 @@ public:
         return os.str();
     }
 
-private:
+  private:
     std::string origin_;
 };
 
@@ -127,11 +127,16 @@ private:
 
 const char* effector_name(int effector) noexcept {
     switch (effector) {
-        case kElevator: return "elevator";
-        case kAileron: return "aileron";
-        case kRudder: return "rudder";
-        case kThrust: return "thrust";
-        default: return "?";
+        case kElevator:
+            return "elevator";
+        case kAileron:
+            return "aileron";
+        case kRudder:
+            return "rudder";
+        case kThrust:
+            return "thrust";
+        default:
+            return "?";
     }
 }
 
@@ -174,15 +179,16 @@ Airframe parse_airframe(const std::string& yaml_text, const std::string& origin)
     af.gravity = rd.number(env, "gravity", "environment.gravity", 0.1, 30.0);
 
     const auto prop = rd.map(root, "propulsion", "propulsion", {"thrust_offset_z"});
-    af.thrust_offset_z = rd.number(prop, "thrust_offset_z", "propulsion.thrust_offset_z", -10.0,
-                                   10.0);
+    af.thrust_offset_z =
+        rd.number(prop, "thrust_offset_z", "propulsion.thrust_offset_z", -10.0, 10.0);
 
-    const auto aero = rd.map(root, "aero", "aero", {"lift", "drag", "pitch", "side", "roll", "yaw"});
+    const auto aero =
+        rd.map(root, "aero", "aero", {"lift", "drag", "pitch", "side", "roll", "yaw"});
     auto& c = af.aero;
     constexpr double kBig = 1000.0;
     {
-        const auto s = rd.map(aero, "lift", "aero.lift",
-                              {"cl0", "cl_alpha", "cl_alphadot", "cl_q", "cl_de"});
+        const auto s =
+            rd.map(aero, "lift", "aero.lift", {"cl0", "cl_alpha", "cl_alphadot", "cl_q", "cl_de"});
         c.cl0 = rd.number(s, "cl0", "aero.lift.cl0", -kBig, kBig);
         c.cl_alpha = rd.number(s, "cl_alpha", "aero.lift.cl_alpha", 0.0, kBig);
         c.cl_alphadot = rd.number(s, "cl_alphadot", "aero.lift.cl_alphadot", -kBig, kBig);
@@ -224,14 +230,13 @@ Airframe parse_airframe(const std::string& yaml_text, const std::string& origin)
         c.cn_dr = rd.number(s, "cn_dr", "aero.yaw.cn_dr", -kBig, kBig);
     }
 
-    const auto act = rd.map(root, "actuators", "actuators",
-                            {"elevator", "aileron", "rudder", "thrust"});
+    const auto act =
+        rd.map(root, "actuators", "actuators", {"elevator", "aileron", "rudder", "thrust"});
     for (int e = 0; e < kNumEffectors; ++e) {
         const std::string name = effector_name(e);
         const std::string field = "actuators." + name;
         const bool thrust = e == kThrust;
-        const auto s = rd.map(act, name, field,
-                              {"bandwidth", thrust ? "limit" : "limit_deg"});
+        const auto s = rd.map(act, name, field, {"bandwidth", thrust ? "limit" : "limit_deg"});
         af.actuators[e].bandwidth = rd.number(s, "bandwidth", field + ".bandwidth", 0.1, 1000.0);
         af.actuators[e].limit =
             thrust ? rd.number(s, "limit", field + ".limit", 1e-3, 1e4)
@@ -241,8 +246,8 @@ Airframe parse_airframe(const std::string& yaml_text, const std::string& origin)
     const auto trim = rd.map(root, "trim", "trim", {"speed"});
     af.trim_speed = rd.number(trim, "speed", "trim.speed", 1.0, 200.0);
 
-    const auto ctl = rd.map(root, "controller", "controller",
-                            {"longitudinal_poles", "lateral_poles"});
+    const auto ctl =
+        rd.map(root, "controller", "controller", {"longitudinal_poles", "lateral_poles"});
     af.longitudinal_poles = rd.poles(ctl, "longitudinal_poles", "controller.longitudinal_poles", 8);
     af.lateral_poles = rd.poles(ctl, "lateral_poles", "controller.lateral_poles", 9);
     return af;

@@ -170,8 +170,8 @@ PolePlacement place_poles(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
     }
     double sigma = 0.3;
     for (int it = 0; it < 1500; ++it) {
-        Eigen::MatrixXd g = best_g + sigma * best_g.norm() / std::sqrt(double(best_g.size())) *
-                                         random_g();
+        Eigen::MatrixXd g =
+            best_g + sigma * best_g.norm() / std::sqrt(double(best_g.size())) * random_g();
         if (build_x(blocks, g, x)) {
             const double c = condition(x);
             if (c < best) {
@@ -249,7 +249,8 @@ ServoDesign design_servo(const std::string& channel, const Eigen::MatrixXd& a,
     d.rank = numerical_rank(test);
     d.rank_required = static_cast<int>(n + p);
     if (d.rank != d.rank_required) {
-        throw ConfigError(channel + " controller: rank test of Eq. (30) failed: rank [A B; C 0] = " +
+        throw ConfigError(channel +
+                          " controller: rank test of Eq. (30) failed: rank [A B; C 0] = " +
                           std::to_string(d.rank) + " < n + p = " + std::to_string(n + p) +
                           " (the chosen outputs cannot all be held at zero error)");
     }

@@ -37,8 +37,8 @@ std::shared_ptr<const PlantDesign> design_plant(const Airframe& af, double trim_
     c_lat(1, 4) = 1.0;  // psi
     d->longitudinal = design_servo("longitudinal", d->lin.longitudinal.a, d->lin.longitudinal.b,
                                    c_long, {"u", "theta"}, af.longitudinal_poles);
-    d->lateral = design_servo("lateral", d->lin.lateral.a, d->lin.lateral.b, c_lat,
-                              {"v", "psi"}, af.lateral_poles);
+    d->lateral = design_servo("lateral", d->lin.lateral.a, d->lin.lateral.b, c_lat, {"v", "psi"},
+                              af.lateral_poles);
     const auto& act = af.actuators;
     d->long_lo = {-act[kElevator].limit - d->trim.elevator,
                   std::max(-act[kThrust].limit, -d->trim.thrust)};
@@ -63,8 +63,7 @@ std::shared_ptr<const PlantDesign> cached_design(const std::string& airframe_pat
 
 // ---------------------------------------------------------------------------------------------
 
-SixDofVehicle::SixDofVehicle(std::shared_ptr<const PlantDesign> design,
-                             const VehicleState& initial)
+SixDofVehicle::SixDofVehicle(std::shared_ptr<const PlantDesign> design, const VehicleState& initial)
     : design_(std::move(design)) {
     const Eigen::Vector3d& v = initial.velocity;
     last_yaw_ = std::hypot(v.x(), v.y()) > 1e-9 ? std::atan2(v.y(), v.x()) : initial.euler.z();
@@ -97,17 +96,16 @@ SixDofVehicle::Control SixDofVehicle::control(const Vec& s, const Refs& r) const
     const auto& d = *design_;
     const ServoOutput lo = servo_law(d.longitudinal, up.x_long, s.segment<2>(kXi), e_long,
                                      d.long_lo, d.long_hi, anti_windup_);
-    const ServoOutput la = servo_law(d.lateral, x_lat, s.segment<2>(kXi + 2), e_lat, d.lat_lo,
-                                     d.lat_hi, anti_windup_);
+    const ServoOutput la =
+        servo_law(d.lateral, x_lat, s.segment<2>(kXi + 2), e_lat, d.lat_lo, d.lat_hi, anti_windup_);
     Control c;
     c.u_long = lo.u;
     c.u_lat = la.u;
     c.xi_dot << lo.xi_dot, la.xi_dot;
     c.error << e_long, e_lat;
-    c.saturated = ((lo.saturated & 1U) ? 1U << kElevator : 0U) |
-                  ((lo.saturated & 2U) ? 1U << kThrust : 0U) |
-                  ((la.saturated & 1U) ? 1U << kAileron : 0U) |
-                  ((la.saturated & 2U) ? 1U << kRudder : 0U);
+    c.saturated =
+        ((lo.saturated & 1U) ? 1U << kElevator : 0U) | ((lo.saturated & 2U) ? 1U << kThrust : 0U) |
+        ((la.saturated & 1U) ? 1U << kAileron : 0U) | ((la.saturated & 2U) ? 1U << kRudder : 0U);
     return c;
 }
 
@@ -148,8 +146,8 @@ void SixDofVehicle::step_references(const GuidanceReferences& ref, double dt) no
     max_dev_ = max_dev_.cwiseMax(dev.cwiseAbs());
     Unpacked up;
     unpack(s_, up);
-    max_alpha_ = std::max(max_alpha_, std::abs(std::atan2(up.velocity_body.z(),
-                                                          up.velocity_body.x())));
+    max_alpha_ =
+        std::max(max_alpha_, std::abs(std::atan2(up.velocity_body.z(), up.velocity_body.x())));
     advance(refs_, dt);
 }
 
@@ -185,15 +183,32 @@ EffectorVector SixDofVehicle::effectors() const noexcept {
 }
 
 std::vector<std::string> SixDofVehicle::telemetry_names() const {
-    return {"speed [m/s]",        "speed_ref [m/s]",    "alpha [deg]",
-            "beta [deg]",         "p [deg/s]",          "q [deg/s]",
-            "r [deg/s]",          "roll [deg]",         "pitch [deg]",
-            "yaw [deg]",          "elevator_cmd [deg]", "aileron_cmd [deg]",
-            "rudder_cmd [deg]",   "thrust_cmd [N]",     "elevator [deg]",
-            "aileron [deg]",      "rudder [deg]",       "thrust [N]",
-            "u [m/s]",            "u_ref [m/s]",        "dtheta [deg]",
-            "dtheta_ref [deg]",   "v [m/s]",            "v_ref [m/s]",
-            "psi [deg]",          "psi_ref [deg]"};
+    return {"speed [m/s]",
+            "speed_ref [m/s]",
+            "alpha [deg]",
+            "beta [deg]",
+            "p [deg/s]",
+            "q [deg/s]",
+            "r [deg/s]",
+            "roll [deg]",
+            "pitch [deg]",
+            "yaw [deg]",
+            "elevator_cmd [deg]",
+            "aileron_cmd [deg]",
+            "rudder_cmd [deg]",
+            "thrust_cmd [N]",
+            "elevator [deg]",
+            "aileron [deg]",
+            "rudder [deg]",
+            "thrust [N]",
+            "u [m/s]",
+            "u_ref [m/s]",
+            "dtheta [deg]",
+            "dtheta_ref [deg]",
+            "v [m/s]",
+            "v_ref [m/s]",
+            "psi [deg]",
+            "psi_ref [deg]"};
 }
 
 void SixDofVehicle::telemetry(std::vector<double>& out) const {
@@ -290,8 +305,7 @@ SixDofVehicle::Vec Linear6Dof::plant_derivative(const Vec& s, const Eigen::Vecto
 // ---------------------------------------------------------------------------------------------
 // Nonlinear6Dof: s = [aircraft state (16) | xi (4)].
 
-Nonlinear6Dof::Nonlinear6Dof(std::shared_ptr<const PlantDesign> design,
-                             const VehicleState& initial)
+Nonlinear6Dof::Nonlinear6Dof(std::shared_ptr<const PlantDesign> design, const VehicleState& initial)
     : SixDofVehicle(std::move(design), initial) {
     s_.head<16>() = design_->trim.state;
     s_.segment<3>(kPn) = frames::world_to_ned(initial.position);

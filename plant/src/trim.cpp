@@ -59,13 +59,13 @@ std::vector<std::complex<double>> eigenvalues(const Eigen::MatrixXd& a) {
 // those of the rigid-body block plus the actuator diagonals: identify them structurally.
 void append_actuator_modes(const LinearModel& m, int first_actuator, std::vector<Mode>& modes) {
     for (int i = first_actuator; i < m.a.rows(); ++i) {
-        modes.push_back(make_mode(m.states[static_cast<std::size_t>(i)] + " lag",
-                                  {m.a(i, i), 0.0}));
+        modes.push_back(
+            make_mode(m.states[static_cast<std::size_t>(i)] + " lag", {m.a(i, i), 0.0}));
     }
 }
 
-LinearModel extract(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const int* states,
-                    int n, const int* inputs, int m) {
+LinearModel extract(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const int* states, int n,
+                    const int* inputs, int m) {
     LinearModel lm;
     lm.a.resize(n, n);
     lm.b.resize(n, m);
@@ -82,8 +82,9 @@ Trim trim_level_flight(const Airframe& af, double speed) {
     if (!(speed > 0.0)) throw ConfigError("trim: speed must be > 0 m/s");
     const double qbar_s = 0.5 * af.air_density * speed * speed * af.wing_area;
     const double cl_req = af.mass * af.gravity / qbar_s;
-    Eigen::Vector3d z((cl_req - af.aero.cl0) / af.aero.cl_alpha, 0.0,
-                      qbar_s * (af.aero.cd0 + af.aero.cd_k * std::pow(cl_req - af.aero.cd_cl_min, 2)));
+    Eigen::Vector3d z(
+        (cl_req - af.aero.cl0) / af.aero.cl_alpha, 0.0,
+        qbar_s * (af.aero.cd0 + af.aero.cd_k * std::pow(cl_req - af.aero.cd_cl_min, 2)));
     Trim t;
     t.speed = speed;
     Eigen::Vector3d r = trim_residual(af, speed, z);
@@ -99,8 +100,8 @@ Trim trim_level_flight(const Airframe& af, double speed) {
         }
         Eigen::Vector3d dz = jac.fullPivLu().solve(-r);
         // Damp large steps (angles by 0.1 rad, thrust by 10 N) so Newton stays in the basin.
-        const double scale = std::max({1.0, std::abs(dz[0]) / 0.1, std::abs(dz[1]) / 0.1,
-                                       std::abs(dz[2]) / 10.0});
+        const double scale =
+            std::max({1.0, std::abs(dz[0]) / 0.1, std::abs(dz[1]) / 0.1, std::abs(dz[2]) / 10.0});
         z += dz / scale;
         r = trim_residual(af, speed, z);
     }
@@ -145,7 +146,8 @@ Linearisation linearise(const Airframe& af, const Trim& trim, double step) {
             xp[j] += dh;
             xm[j] -= dh;
             a.col(j) = (aircraft_derivatives(af, xp, trim.command) -
-                        aircraft_derivatives(af, xm, trim.command)) / (2 * dh);
+                        aircraft_derivatives(af, xm, trim.command)) /
+                       (2 * dh);
         }
         for (int j = 0; j < kNumEffectors; ++j) {
             const double dh = h * std::max(1.0, std::abs(trim.command[j]));
@@ -153,7 +155,8 @@ Linearisation linearise(const Airframe& af, const Trim& trim, double step) {
             up[j] += dh;
             um[j] -= dh;
             b.col(j) = (aircraft_derivatives(af, trim.state, up) -
-                        aircraft_derivatives(af, trim.state, um)) / (2 * dh);
+                        aircraft_derivatives(af, trim.state, um)) /
+                       (2 * dh);
         }
     };
     Linearisation lin;

@@ -1,5 +1,7 @@
 // Airframe loader: the data file's numbers arrive in SI units, bad files are rejected with
 // file:line:column, the field and the allowed range.
+#include "swarm/plant/airframe.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "swarm/common/error.hpp"
-#include "swarm/plant/airframe.hpp"
 
 namespace swarm::plant {
 namespace {
@@ -33,7 +34,8 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 // Line (1-based) of the first occurrence of `needle` in `text`.
 int line_of(const std::string& text, const std::string& needle) {
     const auto pos = text.find(needle);
-    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+    return 1 +
+           static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
 std::string error_of(const std::string& text) {

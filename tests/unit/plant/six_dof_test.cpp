@@ -1,5 +1,7 @@
 // The 6-DOF vehicles under the servo controller: step tracking with zero steady-state error,
 // saturation and anti-windup, frames (world x forward, y left, z up), factory registration.
+#include "swarm/plant/six_dof.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "swarm/common/error.hpp"
 #include "swarm/plant/factory.hpp"
-#include "swarm/plant/six_dof.hpp"
 
 namespace swarm::plant {
 namespace {
@@ -16,9 +17,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kDt = 0.02;
 
-std::shared_ptr<const PlantDesign> design() {
-    return cached_design(default_airframe_path(), 11.3);
-}
+std::shared_ptr<const PlantDesign> design() { return cached_design(default_airframe_path(), 11.3); }
 
 VehicleState start() {
     VehicleState s;
@@ -28,7 +27,8 @@ VehicleState start() {
 
 template <class V>
 void run(V& v, const GuidanceReferences& r, double seconds) {
-    for (int i = 0; i < static_cast<int>(std::lround(seconds / kDt)); ++i) v.step_references(r, kDt);
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / kDt)); ++i)
+        v.step_references(r, kDt);
 }
 
 template <class V>
@@ -108,9 +108,9 @@ TEST(SixDof, WorldFrameIsXForwardYLeftZUp) {
 // A 20 deg climb for 20 s needs about 5 N more thrust than the +1.5 N available: the thrust
 // saturates and the speed cannot be held; then level flight is commanded again for 30 s.
 struct WindupRun {
-    double max_integrator = 0.0;     // |integral of the u error| [m]
-    double recovery_error = 0.0;     // max |u - u_d| over the last 20 s [m/s]
-    double final_error = 0.0;        // |u - u_d| at the end [m/s]
+    double max_integrator = 0.0;  // |integral of the u error| [m]
+    double recovery_error = 0.0;  // max |u - u_d| over the last 20 s [m/s]
+    double final_error = 0.0;     // |u - u_d| at the end [m/s]
     EffectorVector max_deviation = EffectorVector::Zero();
     double sat_frac = 0.0;
 };
@@ -124,8 +124,7 @@ WindupRun windup_run(bool anti_windup) {
         const bool climb = i < 1000;
         v.step_references({11.3, 0.0, climb ? 20 * kDeg : 0.0}, kDt);
         out.max_integrator = std::max(out.max_integrator, std::abs(v.integrators()[0]));
-        out.max_deviation =
-            out.max_deviation.cwiseMax((v.effectors() - trim.command).cwiseAbs());
+        out.max_deviation = out.max_deviation.cwiseMax((v.effectors() - trim.command).cwiseAbs());
         if (i >= 1500) out.recovery_error = std::max(out.recovery_error, std::abs(v.outputs()[0]));
     }
     out.final_error = std::abs(v.outputs()[0]);

@@ -1,4 +1,6 @@
 // Trim, numerical linearisation and modes of the nonlinear 6-DOF model.
+#include "swarm/plant/trim.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -6,7 +8,6 @@
 #include <numbers>
 
 #include "swarm/common/error.hpp"
-#include "swarm/plant/trim.hpp"
 
 namespace swarm::plant {
 namespace {
@@ -94,11 +95,11 @@ TEST_F(Fixture, JacobianHasTheStructureOfEqs22And23) {
     const double g = af->gravity, th = trim->alpha;
     EXPECT_NEAR(lo(0, 3), -g * std::cos(th), 1e-6);  // X_theta
     EXPECT_NEAR(lo(1, 3), -g * std::sin(th), 1e-6);  // Z_theta
-    EXPECT_NEAR(lo(3, 2), 1.0, 1e-8);                 // theta-dot = q
-    EXPECT_NEAR(lo(4, 4), -33.0, 1e-6);               // actuator lags
+    EXPECT_NEAR(lo(3, 2), 1.0, 1e-8);                // theta-dot = q
+    EXPECT_NEAR(lo(4, 4), -33.0, 1e-6);              // actuator lags
     EXPECT_NEAR(lo(5, 5), -33.0, 1e-6);
-    EXPECT_NEAR(la(0, 3), g * std::cos(th), 1e-6);    // Y_phi
-    EXPECT_NEAR(la(3, 1), 1.0, 1e-8);                 // phi-dot = p + tan(theta0) r
+    EXPECT_NEAR(la(0, 3), g * std::cos(th), 1e-6);  // Y_phi
+    EXPECT_NEAR(la(3, 1), 1.0, 1e-8);               // phi-dot = p + tan(theta0) r
     EXPECT_NEAR(la(3, 2), std::tan(th), 1e-8);
     EXPECT_NEAR(la(4, 2), 1.0 / std::cos(th), 1e-8);  // psi-dot = r / cos(theta0)
     EXPECT_NEAR(la.col(4).norm(), 0.0, 1e-9);         // nothing depends on heading
@@ -153,13 +154,13 @@ TEST_F(Fixture, ModesHaveTheExpectedCharacter) {
     EXPECT_LT(roll.eigenvalue.real(), -1.0);
     EXPECT_GT(dutch.eigenvalue.imag(), 0.0);
     EXPECT_LT(dutch.eigenvalue.real(), 0.0);
-    EXPECT_LT(std::abs(spiral.eigenvalue), 0.1);   // near neutral
+    EXPECT_LT(std::abs(spiral.eigenvalue), 0.1);  // near neutral
     EXPECT_LT(std::abs(spiral.eigenvalue), 0.05 * roll.frequency);
 
     // The structural identification lists exactly the eigenvalues of A.
     for (const auto* pair : {&lin->longitudinal, &lin->lateral}) {
-        const auto& modes = pair == &lin->longitudinal ? lin->longitudinal_modes
-                                                       : lin->lateral_modes;
+        const auto& modes =
+            pair == &lin->longitudinal ? lin->longitudinal_modes : lin->lateral_modes;
         Eigen::EigenSolver<Eigen::MatrixXd> es(pair->a, false);
         ASSERT_EQ(static_cast<Eigen::Index>(modes.size()), es.eigenvalues().size());
         for (const auto& m : modes) {

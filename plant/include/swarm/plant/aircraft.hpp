@@ -33,21 +33,32 @@ using EffectorVector = Eigen::Matrix<double, kNumEffectors, 1>;
 
 /// Indices into AircraftState.
 enum AircraftIndex : int {
-    kPn = 0, kPe = 1, kPd = 2,
-    kU = 3, kV = 4, kW = 5,
-    kPhi = 6, kTheta = 7, kPsi = 8,
-    kP = 9, kQ = 10, kR = 11,
-    kDe = 12, kDa = 13, kDr = 14, kT = 15,
+    kPn = 0,
+    kPe = 1,
+    kPd = 2,
+    kU = 3,
+    kV = 4,
+    kW = 5,
+    kPhi = 6,
+    kTheta = 7,
+    kPsi = 8,
+    kP = 9,
+    kQ = 10,
+    kR = 11,
+    kDe = 12,
+    kDa = 13,
+    kDr = 14,
+    kT = 15,
 };
 
 /// Aerodynamic angles and loads at a state (for telemetry and tests).
 struct AirData {
-    double airspeed = 0.0;   ///< V [m/s]
-    double alpha = 0.0;      ///< angle of attack [rad]
-    double beta = 0.0;       ///< sideslip [rad]
-    double alphadot = 0.0;   ///< [rad/s]
-    double cl = 0.0;         ///< lift coefficient [-]
-    double cd = 0.0;         ///< drag coefficient [-]
+    double airspeed = 0.0;  ///< V [m/s]
+    double alpha = 0.0;     ///< angle of attack [rad]
+    double beta = 0.0;      ///< sideslip [rad]
+    double alphadot = 0.0;  ///< [rad/s]
+    double cl = 0.0;        ///< lift coefficient [-]
+    double cd = 0.0;        ///< drag coefficient [-]
 };
 
 /// Direction cosine matrix body FRD -> NED, Rz(psi) Ry(theta) Rx(phi), from (phi, theta, psi).

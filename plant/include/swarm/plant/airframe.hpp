@@ -17,12 +17,12 @@ namespace swarm::plant {
 /// Cn < 0, positive aileron gives Cl > 0.
 struct AeroCoefficients {
     double cl0 = 0.0, cl_alpha = 0.0, cl_alphadot = 0.0, cl_q = 0.0, cl_de = 0.0;
-    double cd0 = 0.0;      ///< CD = cd0 + cd_k (CL - cd_cl_min)^2
+    double cd0 = 0.0;  ///< CD = cd0 + cd_k (CL - cd_cl_min)^2
     double cd_k = 0.0;
     double cd_cl_min = 0.0;
     double cm0 = 0.0, cm_alpha = 0.0, cm_q = 0.0, cm_de = 0.0;
     double cy_beta = 0.0, cy_p = 0.0, cy_r = 0.0, cy_dr = 0.0;
-    double cl_beta = 0.0, cl_p = 0.0, cl_r = 0.0, cl_da = 0.0;   ///< rolling moment Cl
+    double cl_beta = 0.0, cl_p = 0.0, cl_r = 0.0, cl_da = 0.0;  ///< rolling moment Cl
     double cn_beta = 0.0, cn_p = 0.0, cn_r = 0.0, cn_dr = 0.0;
 };
 
@@ -38,22 +38,22 @@ struct Actuator {
 enum Effector : int { kElevator = 0, kAileron = 1, kRudder = 2, kThrust = 3, kNumEffectors = 4 };
 
 struct Airframe {
-    std::string name;            ///< airframe id, e.g. "ultrastick25e"
-    std::string source;          ///< citation of the data
-    std::string file;            ///< path it was loaded from (empty if built in code)
-    double mass = 0.0;           ///< [kg]
+    std::string name;                        ///< airframe id, e.g. "ultrastick25e"
+    std::string source;                      ///< citation of the data
+    std::string file;                        ///< path it was loaded from (empty if built in code)
+    double mass = 0.0;                       ///< [kg]
     double ixx = 0.0, iyy = 0.0, izz = 0.0;  ///< principal-axis moments, body FRD [kg m^2]
-    double ixz = 0.0;            ///< product of inertia integral(x z dm), body FRD [kg m^2]
-                                 ///< (inertia tensor element J_xz = -ixz)
-    double wing_area = 0.0;      ///< S [m^2]
-    double span = 0.0;           ///< b [m]
-    double chord = 0.0;          ///< mean aerodynamic chord c [m]
-    double air_density = 1.225;  ///< rho [kg/m^3]
-    double gravity = 9.80665;    ///< g [m/s^2]
+    double ixz = 0.0;              ///< product of inertia integral(x z dm), body FRD [kg m^2]
+                                   ///< (inertia tensor element J_xz = -ixz)
+    double wing_area = 0.0;        ///< S [m^2]
+    double span = 0.0;             ///< b [m]
+    double chord = 0.0;            ///< mean aerodynamic chord c [m]
+    double air_density = 1.225;    ///< rho [kg/m^3]
+    double gravity = 9.80665;      ///< g [m/s^2]
     double thrust_offset_z = 0.0;  ///< thrust line below the CG along body +z [m]
     AeroCoefficients aero;
     Actuator actuators[kNumEffectors];
-    double trim_speed = 11.3;    ///< default V_trim [m/s]
+    double trim_speed = 11.3;  ///< default V_trim [m/s]
     /// Requested closed-loop poles [rad/s] of the augmented systems of Eq. (29):
     /// longitudinal 8 = 6 states + 2 integrators, lateral 9 = 7 states + 2 integrators.
     std::vector<std::complex<double>> longitudinal_poles;

@@ -19,11 +19,11 @@ namespace swarm::plant {
 
 /// Result of a pole placement A - B K with eigenvalues at `poles`.
 struct PolePlacement {
-    Eigen::MatrixXd k;                       ///< m x n gain
+    Eigen::MatrixXd k;                           ///< m x n gain
     std::vector<std::complex<double>> achieved;  ///< eig(A - B K), ordered like `requested`
     std::vector<std::complex<double>> requested;
-    double max_relative_error = 0.0;         ///< max |achieved - requested| / |requested|
-    double eigenvector_condition = 0.0;      ///< 2-norm condition of the normalised X
+    double max_relative_error = 0.0;     ///< max |achieved - requested| / |requested|
+    double eigenvector_condition = 0.0;  ///< 2-norm condition of the normalised X
 };
 
 /// Robust MIMO pole placement by the parametric (Sylvester) method: for a parameter matrix G,
@@ -69,9 +69,9 @@ struct ServoDesign {
 /// soon as the error would drive the input back inside its range, so the integral state stays
 /// bounded during saturation and the loop recovers without the overshoot of a wound-up integrator.
 struct ServoOutput {
-    Eigen::VectorXd u;      ///< saturated command (deviation from trim)
-    Eigen::VectorXd xi_dot; ///< integrator derivative
-    unsigned saturated = 0; ///< bit j set if input j was clipped
+    Eigen::VectorXd u;       ///< saturated command (deviation from trim)
+    Eigen::VectorXd xi_dot;  ///< integrator derivative
+    unsigned saturated = 0;  ///< bit j set if input j was clipped
 };
 [[nodiscard]] ServoOutput servo_law(const ServoDesign& d, const Eigen::VectorXd& x,
                                     const Eigen::VectorXd& xi, const Eigen::VectorXd& e,

@@ -31,8 +31,8 @@ struct PlantDesign {
     Airframe airframe;
     Trim trim;
     Linearisation lin;
-    ServoDesign longitudinal;   ///< outputs u, theta; inputs delta_e, delta_t
-    ServoDesign lateral;        ///< outputs v, psi; inputs delta_a, delta_r
+    ServoDesign longitudinal;          ///< outputs u, theta; inputs delta_e, delta_t
+    ServoDesign lateral;               ///< outputs v, psi; inputs delta_a, delta_r
     Eigen::Vector2d long_lo, long_hi;  ///< input bounds as deviations from trim (rad, N)
     Eigen::Vector2d lat_lo, lat_hi;
 };
@@ -57,7 +57,7 @@ struct GuidanceReferences {
 
 /// Common part of the two 6-DOF vehicles: references, controller, RK4, telemetry, statistics.
 class SixDofVehicle : public Vehicle {
-public:
+  public:
     static constexpr int kN = 20;  ///< size of the integrated vector (plant + 4 integrators)
     using Vec = Eigen::Matrix<double, kN, 1>;
 
@@ -80,14 +80,14 @@ public:
     [[nodiscard]] EffectorVector effectors() const noexcept;
     [[nodiscard]] const PlantDesign& design() const noexcept { return *design_; }
 
-protected:
+  protected:
     /// Quantities both models provide from their integrated vector.
     struct Unpacked {
         Eigen::Vector3d position_ned;
-        Eigen::Vector3d velocity_body;   ///< (u, v, w) absolute, FRD [m/s]
-        Eigen::Vector3d euler_ned;       ///< (phi, theta, psi), psi continuous [rad]
-        Eigen::Vector3d rates;           ///< (p, q, r) FRD [rad/s]
-        EffectorVector effectors;        ///< absolute (rad, N)
+        Eigen::Vector3d velocity_body;       ///< (u, v, w) absolute, FRD [m/s]
+        Eigen::Vector3d euler_ned;           ///< (phi, theta, psi), psi continuous [rad]
+        Eigen::Vector3d rates;               ///< (p, q, r) FRD [rad/s]
+        EffectorVector effectors;            ///< absolute (rad, N)
         Eigen::Matrix<double, 6, 1> x_long;  ///< Eq. (22) deviation states
         Eigen::Matrix<double, 7, 1> x_lat;   ///< Eq. (23), psi = psi - psi_ref0 (continuous)
     };
@@ -102,7 +102,7 @@ protected:
     Vec s_ = Vec::Zero();
     double psi_ref0_ = 0.0;  ///< NED heading the linear model is referred to [rad]
 
-private:
+  private:
     struct Refs {
         double du = 0.0;       ///< u_d - V_trim [m/s]
         double dtheta = 0.0;   ///< theta_d [rad]
@@ -113,7 +113,7 @@ private:
     struct Control {
         Eigen::Vector2d u_long, u_lat;
         Eigen::Vector4d xi_dot;
-        Eigen::Vector4d error;  ///< e_u, e_theta, e_v, e_psi
+        Eigen::Vector4d error;   ///< e_u, e_theta, e_v, e_psi
         unsigned saturated = 0;  ///< Effector bit mask
     };
     Control control(const Vec& s, const Refs& r) const noexcept;
@@ -134,21 +134,21 @@ private:
 };
 
 class Linear6Dof final : public SixDofVehicle {
-public:
+  public:
     Linear6Dof(std::shared_ptr<const PlantDesign> design, const VehicleState& initial);
     [[nodiscard]] std::string model_name() const override { return "linear6dof"; }
     [[nodiscard]] std::unique_ptr<Vehicle> clone() const override {
         return std::make_unique<Linear6Dof>(*this);
     }
 
-private:
+  private:
     void unpack(const Vec& s, Unpacked& out) const noexcept override;
     Vec plant_derivative(const Vec& s, const Eigen::Vector2d& u_long,
                          const Eigen::Vector2d& u_lat) const noexcept override;
 };
 
 class Nonlinear6Dof final : public SixDofVehicle {
-public:
+  public:
     Nonlinear6Dof(std::shared_ptr<const PlantDesign> design, const VehicleState& initial);
     [[nodiscard]] std::string model_name() const override { return "nonlinear6dof"; }
     [[nodiscard]] std::unique_ptr<Vehicle> clone() const override {
@@ -159,7 +159,7 @@ public:
     /// Perturbs the aircraft state (for tests), e.g. an initial pitch-rate disturbance.
     void perturb(const AircraftState& dx) noexcept { s_.head<16>() += dx; }
 
-private:
+  private:
     void unpack(const Vec& s, Unpacked& out) const noexcept override;
     Vec plant_derivative(const Vec& s, const Eigen::Vector2d& u_long,
                          const Eigen::Vector2d& u_lat) const noexcept override;

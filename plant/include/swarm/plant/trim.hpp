@@ -14,18 +14,18 @@ namespace swarm::plant {
 
 /// Straight and level trim at airspeed V (wings level, beta = 0, heading psi = 0 NED).
 struct Trim {
-    double speed = 0.0;       ///< V [m/s]
-    double alpha = 0.0;       ///< angle of attack = pitch theta_0 [rad]
-    double elevator = 0.0;    ///< delta_e0 [rad]
-    double thrust = 0.0;      ///< T_0 [N]
-    double u0 = 0.0;          ///< body forward velocity V cos(alpha) [m/s]
-    double w0 = 0.0;          ///< body vertical velocity V sin(alpha) [m/s]
-    double cl = 0.0;          ///< lift coefficient [-]
-    double cd = 0.0;          ///< drag coefficient [-]
-    double residual = 0.0;    ///< |xdot| over the dynamic states at the solution [SI]
-    int iterations = 0;       ///< Newton iterations used
-    AircraftState state;      ///< full trimmed state (position 0, psi 0)
-    EffectorVector command;   ///< trimmed commands (= actuator states)
+    double speed = 0.0;      ///< V [m/s]
+    double alpha = 0.0;      ///< angle of attack = pitch theta_0 [rad]
+    double elevator = 0.0;   ///< delta_e0 [rad]
+    double thrust = 0.0;     ///< T_0 [N]
+    double u0 = 0.0;         ///< body forward velocity V cos(alpha) [m/s]
+    double w0 = 0.0;         ///< body vertical velocity V sin(alpha) [m/s]
+    double cl = 0.0;         ///< lift coefficient [-]
+    double cd = 0.0;         ///< drag coefficient [-]
+    double residual = 0.0;   ///< |xdot| over the dynamic states at the solution [SI]
+    int iterations = 0;      ///< Newton iterations used
+    AircraftState state;     ///< full trimmed state (position 0, psi 0)
+    EffectorVector command;  ///< trimmed commands (= actuator states)
 };
 
 /// Solves udot = wdot = qdot = 0 for (alpha, delta_e, T) by Newton's method with a numerical
@@ -51,13 +51,13 @@ struct Mode {
 };
 
 struct Linearisation {
-    Eigen::MatrixXd a_full;           ///< d f / d x at trim, 16 x 16
-    Eigen::MatrixXd b_full;           ///< d f / d command at trim, 16 x 4
-    double step = 0.0;                ///< relative central-difference step used
-    double step_check = 0.0;          ///< max |J(h) - J(h/4)| / (1 + |J|) over entries [-]
-    double coupling = 0.0;            ///< max |entry| of the long/lat cross blocks [SI]
-    LinearModel longitudinal;         ///< Eq. (22): u, w, q, theta, delta_e, delta_t
-    LinearModel lateral;              ///< Eq. (23): v, p, r, phi, psi, delta_a, delta_r
+    Eigen::MatrixXd a_full;    ///< d f / d x at trim, 16 x 16
+    Eigen::MatrixXd b_full;    ///< d f / d command at trim, 16 x 4
+    double step = 0.0;         ///< relative central-difference step used
+    double step_check = 0.0;   ///< max |J(h) - J(h/4)| / (1 + |J|) over entries [-]
+    double coupling = 0.0;     ///< max |entry| of the long/lat cross blocks [SI]
+    LinearModel longitudinal;  ///< Eq. (22): u, w, q, theta, delta_e, delta_t
+    LinearModel lateral;       ///< Eq. (23): v, p, r, phi, psi, delta_a, delta_r
     std::vector<Mode> longitudinal_modes;
     std::vector<Mode> lateral_modes;
 };
