@@ -11,6 +11,7 @@
 #include "swarm/common/error.hpp"
 #include "swarm/common/version.hpp"
 #include "swarm/guidance/analysis.hpp"
+#include "swarm/sim/engine.hpp"
 
 namespace swarm::sim {
 
@@ -134,6 +135,13 @@ std::vector<guidance::Frame> read_trajectory_csv(const std::filesystem::path& fi
         f.velocity.emplace_back(v[5], v[6], v[7]);
     }
     return frames;
+}
+
+void assign_origins(std::span<guidance::Frame> frames, const Scenario& scenario) {
+    const Schedule schedule(scenario);
+    for (auto& f : frames) {
+        f.origin = schedule.formation_origin(std::llround(f.t / scenario.time.dt));
+    }
 }
 
 nlohmann::json make_summary(

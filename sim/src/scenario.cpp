@@ -875,9 +875,18 @@ std::string schema_markdown() {
     std::string out =
         "| field | type | unit | default | allowed | meaning |\n"
         "|---|---|---|---|---|---|\n";
+    auto cell = [](const std::string& text) {  // a '|' would end the Markdown cell
+        std::string escaped;
+        for (const char c : text) {
+            if (c == '|') escaped += '\\';
+            escaped += c;
+        }
+        return escaped;
+    };
     for (const auto& f : scenario_schema()) {
-        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " + f.default_value + " | " +
-               f.range + " | " + f.description + " |\n";
+        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " +
+               cell(f.default_value) + " | " + cell(f.range) + " | " + cell(f.description) +
+               " |\n";
     }
     return out;
 }

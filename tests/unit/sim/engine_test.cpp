@@ -175,3 +175,45 @@ TEST(Output, TrajectoryCsvRoundTripsExactly) {
         EXPECT_EQ(back[k].velocity, out.frames[k].velocity);
     }
 }
+
+TEST(Output, SummaryFromRecordedFramesEqualsSummaryFromTheEngine) {
+    // Frames in, summary out: a run read back from trajectory.csv (origins recomputed from the
+    // schedule) gives the same phase metrics as the in-memory frames.
+    const auto s = make();
+    sim::Engine e(s);
+    const auto out = sim::run(e, s);
+    const auto file = std::filesystem::temp_directory_path() / "swarm_sim_summary_test.csv";
+    sim::write_trajectory_csv(file, out.frames);
+    auto back = sim::read_trajectory_csv(file);
+    std::filesystem::remove(file);
+    sim::assign_origins(back, s);
+    for (std::size_t k = 0; k < back.size(); ++k) {
+        EXPECT_NEAR((back[k].origin - out.frames[k].origin).norm(), 0.0, 1e-12);
+    }
+    sim::RunInfo info;
+    const auto a = sim::make_summary(s, out.frames, info);
+    const auto b = sim::make_summary(s, back, info);
+    ASSERT_EQ(a["phases"].size(), 2u);
+    EXPECT_EQ(a["engine"], "sim");
+    EXPECT_EQ(a["seed"], s.seed);
+    for (std::size_t p = 0; p < 2; ++p) {
+        EXPECT_EQ(a["phases"][p]["name"], b["phases"][p]["name"]);
+        EXPECT_EQ(a["phases"][p]["rings"].size(), b["phases"][p]["rings"].size());
+        EXPECT_NEAR(a["phases"][p]["min_separation"].get<double>(),
+                    b["phases"][p]["min_separation"].get<double>(), 1e-9);
+        EXPECT_NEAR(a["phases"][p]["energy_end"].get<double>(),
+                    b["phases"][p]["energy_end"].get<double>(), 1e-9);
+    }
+    EXPECT_NEAR(a["global"]["max_speed_dev"].get<double>(),
+                b["global"]["max_speed_dev"].get<double>(), 1e-12);
+    // The summary's separation is the real minimum over the frames (brute force here).
+    double min_sep = 1e9;
+    for (const auto& f : out.frames) {
+        for (std::size_t i = 0; i < f.position.size(); ++i) {
+            for (std::size_t j = 0; j < i; ++j) {
+                min_sep = std::min(min_sep, (f.position[i] - f.position[j]).norm());
+            }
+        }
+    }
+    EXPECT_NEAR(a["global"]["min_separation"].get<double>(), min_sep, 1e-12);
+}

@@ -31,6 +31,11 @@ void write_telemetry_csv(const std::filesystem::path& file, std::span<const guid
 /// caller, e.g. from the scenario's Schedule). Throws RuntimeError on a malformed file.
 [[nodiscard]] std::vector<guidance::Frame> read_trajectory_csv(const std::filesystem::path& file);
 
+/// Sets every frame's formation origin from the scenario's schedule (step k = round(t / dt),
+/// sim::Schedule::formation_origin), for frames read back from trajectory.csv or recorded by a
+/// distributed run.
+void assign_origins(std::span<guidance::Frame> frames, const Scenario& scenario);
+
 /// Who produced the run, recorded in summary.json.
 struct RunInfo {
     std::string engine = "sim";                       ///< "sim", "dds", ...
