@@ -2,6 +2,7 @@
 # metrics. Plain structs and Eigen only; no DDS, no printing.
 add_library(swarm_guidance STATIC
   src/potential.cpp
+  src/link_model.cpp
 )
 add_library(swarm::guidance ALIAS swarm_guidance)
 target_include_directories(swarm_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
