@@ -3,6 +3,7 @@
 add_library(swarm_agent STATIC
   src/peer_table.cpp
   src/link_filter.cpp
+  src/neighbours.cpp
 )
 add_library(swarm::agent ALIAS swarm_agent)
 target_include_directories(swarm_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
