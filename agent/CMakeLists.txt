@@ -1,11 +1,25 @@
-# The distributed agent. swarm_agent: the pure parts (peer table, link filter, neighbour
-# selection, step logic) plus the runtime that binds them to the middleware seam.
-add_library(swarm_agent STATIC
+# The distributed agent.
+# swarm_agent_core: the pure parts (peer table, link filter, neighbour selection, step logic);
+# no DDS, unit-tested. swarm_agent: the runtime binding them to the middleware seam and a time
+# source, and the `swarm agent` command.
+add_library(swarm_agent_core STATIC
   src/peer_table.cpp
   src/link_filter.cpp
   src/neighbours.cpp
+  src/core.cpp
+)
+add_library(swarm::agent_core ALIAS swarm_agent_core)
+target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarm_agent_core PUBLIC swarm::guidance swarm::plant swarm::sim swarm::common
+                      PRIVATE swarm::warnings swarm::sanitizers)
+
+add_library(swarm_agent STATIC
+  src/time_source.cpp
+  src/runtime.cpp
 )
 add_library(swarm::agent ALIAS swarm_agent)
-target_include_directories(swarm_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarm_agent PUBLIC swarm::guidance swarm::common
-                      PRIVATE swarm::warnings swarm::sanitizers)
+target_link_libraries(swarm_agent PUBLIC swarm::agent_core swarm::mw
+                      PRIVATE swarm::app_api spdlog::spdlog nlohmann_json::nlohmann_json
+                              swarm::warnings swarm::sanitizers)
+
+swarm_add_command(swarm_cmd_agent SOURCES src/agent_command.cpp LIBS swarm::agent spdlog::spdlog)

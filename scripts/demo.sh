@@ -6,5 +6,8 @@ scripts/setup.sh
 scripts/build.sh default
 out="${1:-results/demo}"
 mkdir -p "$out"
-build/bin/swarm sim scenarios/paper_table1.yaml --seed 1 --out "$out"
-echo "demo: results in $out"
+# The paper's Table 2 schedule flown by 9 point-mass agents, each its own process and DDS
+# participant on the default vendor (Cyclone DDS), loopback only; 300 s in real time.
+build/bin/swarm launch scenarios/paper_table2_pointmass.yaml --dds cyclonedds --seed 1 \
+    --domain "${SWARM_DEMO_DOMAIN:-0}" --out "$out"
+echo "demo: results in $out (summary.json, trajectory.csv, states.csv, per-process logs)"

@@ -9,11 +9,16 @@ namespace swarm::agent {
 
 std::string_view reject_name(Reject r) noexcept {
     switch (r) {
-        case Reject::kUnknownId: return "unknown_id";
-        case Reject::kOwnId: return "own_id";
-        case Reject::kNonFinite: return "non_finite";
-        case Reject::kOutOfBounds: return "out_of_bounds";
-        case Reject::kOlder: return "older";
+        case Reject::kUnknownId:
+            return "unknown_id";
+        case Reject::kOwnId:
+            return "own_id";
+        case Reject::kNonFinite:
+            return "non_finite";
+        case Reject::kOutOfBounds:
+            return "out_of_bounds";
+        case Reject::kOlder:
+            return "older";
     }
     return "?";
 }
@@ -37,16 +42,15 @@ PeerTable::PeerTable(const PeerTableConfig& config) : config_(config) {
     if (config_.agent_count == 0) throw ConfigError("peer table: agent count must be > 0");
     if (config_.self_id >= config_.agent_count) {
         throw ConfigError("--id " + std::to_string(config_.self_id) + " out of range [0, " +
-                          std::to_string(config_.agent_count - 1) + "] (agents.count = " +
-                          std::to_string(config_.agent_count) + ")");
+                          std::to_string(config_.agent_count - 1) +
+                          "] (agents.count = " + std::to_string(config_.agent_count) + ")");
     }
-    if (!(config_.stale_timeout > 0.0)) {
+    if (!(config_.stale_timeout >= 0.0)) {
         throw ConfigError("network.stale_timeout = " + std::to_string(config_.stale_timeout) +
-                          ": must be > 0 s");
+                          ": must be >= 0 s");
     }
     slots_.resize(config_.agent_count);
 }
-
 
 std::optional<Reject> PeerTable::update(const PeerState& s, double now) noexcept {
     if (auto r = validate_peer_state(s, config_)) return r;

@@ -66,9 +66,7 @@ std::uint64_t hash_key(std::uint64_t seed, std::uint32_t sender, std::uint32_t r
     return splitmix64(h ^ stream);
 }
 
-double uniform01(std::uint64_t h) noexcept {
-    return static_cast<double>(h >> 11) * 0x1.0p-53;
-}
+double uniform01(std::uint64_t h) noexcept { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
 void validate_link_config(const LinkConfig& c, const std::string& where) {
     check_probability(c.loss, where, "loss");
@@ -89,8 +87,7 @@ void validate_link_config(const LinkConfig& c, const std::string& where) {
     check_non_negative(c.jitter, where, "jitter");
 }
 
-LinkModel::LinkModel(const LinkConfig& config, std::uint64_t seed)
-    : config_(config), seed_(seed) {
+LinkModel::LinkModel(const LinkConfig& config, std::uint64_t seed) : config_(config), seed_(seed) {
     validate_link_config(config_);
     const bool ge_can_drop =
         config_.gilbert_elliott &&

@@ -1,11 +1,11 @@
 // The receive path: link model decisions, latency queue and counters, under random hostile input.
+#include "swarm/agent/link_filter.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include "swarm/agent/link_filter.hpp"
 
 namespace swarm::agent {
 namespace {
@@ -109,10 +109,20 @@ TEST(LinkFilter, RandomHostileTrafficNeverEntersTheTableAndCountersBalance) {
     for (int i = 0; i < 20000; ++i, t += 0.001) {
         PeerState s = sample(id(rng), static_cast<std::uint64_t>(i), t);
         switch (kind(rng)) {
-            case 0: s.position.z() = nan; ++hostile; break;
-            case 1: s.velocity.x() = 1e9; ++hostile; break;
-            case 2: s.seq = 0; s.t = 0.0; break;  // replay: rejected unless the entry expired
-            default: break;
+            case 0:
+                s.position.z() = nan;
+                ++hostile;
+                break;
+            case 1:
+                s.velocity.x() = 1e9;
+                ++hostile;
+                break;
+            case 2:
+                s.seq = 0;
+                s.t = 0.0;
+                break;  // replay: rejected unless the entry expired
+            default:
+                break;
         }
         (void)f.offer(s, t, t, Eigen::Vector3d::Zero());
         f.advance(t);

@@ -1,10 +1,10 @@
 // Neighbour selection over the peer table equals a brute-force scan, in ascending id.
+#include "swarm/agent/neighbours.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "swarm/agent/neighbours.hpp"
 
 namespace swarm::agent {
 namespace {

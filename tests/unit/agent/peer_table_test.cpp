@@ -1,10 +1,11 @@
 // Peer table rules: newest sample wins, hostile samples are rejected by kind, stale entries expire.
+#include "swarm/agent/peer_table.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "swarm/agent/peer_table.hpp"
 #include "swarm/common/error.hpp"
 
 namespace swarm::agent {
@@ -37,9 +38,9 @@ TEST(PeerTable, KeepsTheNewestSampleAndRejectsOlderOrDuplicate) {
     EXPECT_FALSE(table.update(newer, 1.02));
     EXPECT_EQ(table.find(1)->state.position.x(), 7.0);
 
-    EXPECT_EQ(table.update(sample(1, 9, 0.98), 1.03), Reject::kOlder);     // seq backwards
-    EXPECT_EQ(table.update(sample(1, 11, 1.02), 1.03), Reject::kOlder);    // duplicate
-    EXPECT_EQ(table.update(sample(1, 12, 1.00), 1.03), Reject::kOlder);    // time backwards
+    EXPECT_EQ(table.update(sample(1, 9, 0.98), 1.03), Reject::kOlder);   // seq backwards
+    EXPECT_EQ(table.update(sample(1, 11, 1.02), 1.03), Reject::kOlder);  // duplicate
+    EXPECT_EQ(table.update(sample(1, 12, 1.00), 1.03), Reject::kOlder);  // time backwards
     EXPECT_EQ(table.find(1)->state.seq, 11u);
     EXPECT_EQ(table.find(1)->state.position.x(), 7.0);
     EXPECT_EQ(table.size(), 1u);
@@ -56,11 +57,21 @@ TEST(PeerTable, RejectsHostileSamplesByKind) {
         for (double bad : {nan, inf, -inf}) {
             PeerState s = sample(1, 1, 0.0);
             switch (field) {
-                case 0: s.t = bad; break;
-                case 1: s.position.y() = bad; break;
-                case 2: s.velocity.z() = bad; break;
-                case 3: s.euler.x() = bad; break;
-                case 4: s.body_rates.y() = bad; break;
+                case 0:
+                    s.t = bad;
+                    break;
+                case 1:
+                    s.position.y() = bad;
+                    break;
+                case 2:
+                    s.velocity.z() = bad;
+                    break;
+                case 3:
+                    s.euler.x() = bad;
+                    break;
+                case 4:
+                    s.body_rates.y() = bad;
+                    break;
             }
             EXPECT_EQ(table.update(s, 0.0), Reject::kNonFinite) << "field " << field;
         }
@@ -109,7 +120,7 @@ TEST(PeerTable, RejectsBadConfiguration) {
     c.agent_count = 0;
     EXPECT_THROW(PeerTable{c}, ConfigError);
     c = config();
-    c.stale_timeout = 0.0;
+    c.stale_timeout = -0.1;
     EXPECT_THROW(PeerTable{c}, ConfigError);
 }
 

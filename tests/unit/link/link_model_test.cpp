@@ -1,5 +1,7 @@
 // Link impairment model: empirical rates and moments against their definitions, determinism
 // independent of call order, and the ideal default.
+#include "swarm/guidance/link_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "swarm/common/error.hpp"
-#include "swarm/guidance/link_model.hpp"
 
 namespace swarm::guidance {
 namespace {
@@ -41,7 +42,8 @@ TEST(LinkModel, DefaultConfigIsAnIdealLink) {
     ge.gilbert_elliott = true;
     LinkModel ge_model(ge, kSeed);
     EXPECT_TRUE(ge_model.ideal());
-    for (std::uint64_t seq = 0; seq < 10000; ++seq) ASSERT_FALSE(ge_model.decide(3, 4, seq, 0).dropped);
+    for (std::uint64_t seq = 0; seq < 10000; ++seq)
+        ASSERT_FALSE(ge_model.decide(3, 4, seq, 0).dropped);
 }
 
 TEST(LinkModel, BernoulliLossRateMatchesProbability) {

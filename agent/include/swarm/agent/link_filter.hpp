@@ -28,11 +28,11 @@ struct LinkCounters {
     std::uint64_t used = 0;      ///< entered the peer table
     std::uint64_t rejected = 0;  ///< rejected (malformed or older than the table entry)
     std::array<std::uint64_t, kRejectKinds> rejected_by{};  ///< rejected, by Reject kind
-    std::uint64_t expired = 0;   ///< times this peer's entry expired (stale)
+    std::uint64_t expired = 0;  ///< times this peer's entry expired (stale)
 };
 
 class LinkFilter {
-public:
+  public:
     /// model decides per (seed, sender, receiver = table.self_id, seq).
     LinkFilter(const PeerTableConfig& table, const guidance::LinkModel& model);
 
@@ -59,7 +59,7 @@ public:
     [[nodiscard]] std::uint64_t rejected_total() const noexcept;
     [[nodiscard]] std::size_t queued() const noexcept { return queue_.size(); }
 
-private:
+  private:
     struct Pending {
         double usable_at;
         std::uint64_t order;  ///< arrival order: ties leave in arrival order

@@ -14,18 +14,16 @@
 namespace swarm::agent {
 
 class NeighbourSelector {
-public:
+  public:
     /// Selects the table entries with |p - own| <= radius [m] (+inf: all entries).
     void select(const PeerTable& table, const Eigen::Vector3d& own_position, double radius);
 
     /// Ids of the selected peers, ascending.
     [[nodiscard]] std::span<const std::uint32_t> ids() const noexcept { return ids_; }
     /// Their positions, world frame [m], in the order of ids().
-    [[nodiscard]] std::span<const Eigen::Vector3d> positions() const noexcept {
-        return positions_;
-    }
+    [[nodiscard]] std::span<const Eigen::Vector3d> positions() const noexcept { return positions_; }
 
-private:
+  private:
     guidance::NeighbourIndex index_;
     std::vector<Eigen::Vector3d> points_;
     std::vector<std::uint32_t> point_ids_;

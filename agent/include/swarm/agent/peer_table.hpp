@@ -19,16 +19,16 @@ namespace swarm::agent {
 
 /// A peer's state as received (the domain fields of msg::AgentState, Eigen-typed).
 struct PeerState {
-    std::uint32_t id = 0;     ///< agent id
-    std::uint64_t seq = 0;    ///< per-writer sequence number
-    std::uint64_t step = 0;   ///< simulation step index of the state
-    double t = 0.0;           ///< simulation time of the state [s]
+    std::uint32_t id = 0;                                  ///< agent id
+    std::uint64_t seq = 0;                                 ///< per-writer sequence number
+    std::uint64_t step = 0;                                ///< simulation step index of the state
+    double t = 0.0;                                        ///< simulation time of the state [s]
     Eigen::Vector3d position = Eigen::Vector3d::Zero();    ///< world frame [m]
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    ///< world frame [m/s]
     Eigen::Vector3d euler = Eigen::Vector3d::Zero();       ///< roll, pitch, yaw [rad]
     Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();  ///< p, q, r body FRD [rad/s]
-    std::uint32_t phase = 0;       ///< phase index the peer is applying
-    std::uint32_t neighbours = 0;  ///< neighbours the peer used [-]
+    std::uint32_t phase = 0;                               ///< phase index the peer is applying
+    std::uint32_t neighbours = 0;                          ///< neighbours the peer used [-]
 };
 
 enum class Reject {
@@ -44,7 +44,7 @@ inline constexpr int kRejectKinds = 5;
 struct PeerTableConfig {
     std::uint32_t self_id = 0;      ///< own agent id
     std::uint32_t agent_count = 0;  ///< ids 0..agent_count-1 are valid
-    double stale_timeout = 0.5;     ///< entry lifetime after its state time [s] (> 0)
+    double stale_timeout = 0.5;     ///< entry lifetime after its state time [s] (>= 0)
     double max_position = 1e6;      ///< bound on |position| [m]
     double max_velocity = 1e3;      ///< bound on |velocity| [m/s]
 };
@@ -54,13 +54,13 @@ struct PeerTableConfig {
                                                         const PeerTableConfig& config) noexcept;
 
 class PeerTable {
-public:
+  public:
     struct Entry {
         PeerState state;
         double updated_at = 0.0;  ///< local time the entry was last written [s]
     };
 
-    /// Throws ConfigError if agent_count == 0, self_id >= agent_count or stale_timeout <= 0.
+    /// Throws ConfigError if agent_count == 0, self_id >= agent_count or stale_timeout < 0.
     explicit PeerTable(const PeerTableConfig& config);
 
     /// Validates and, if newer, stores the sample. Returns the reason of a rejection.
@@ -76,7 +76,7 @@ public:
     [[nodiscard]] std::size_t size() const noexcept { return size_; }
     [[nodiscard]] const PeerTableConfig& config() const noexcept { return config_; }
 
-private:
+  private:
     PeerTableConfig config_;
     std::vector<std::optional<Entry>> slots_;  ///< indexed by id
     std::size_t size_ = 0;

@@ -1,0 +1,40 @@
+#pragma once
+// The agent process: binds AgentCore (step logic) and a TimeSource to the middleware seam.
+// One process, one participant; topics and QoS profiles as in mw/participant.hpp and qos/.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/agent/peer_table.hpp"
+#include "swarm/mw/messages.hpp"
+#include "swarm/mw/participant.hpp"
+
+namespace swarm::agent {
+
+struct AgentOptions {
+    std::uint32_t id = 0;                ///< agent id, [0, agents.count)
+    std::string scenario;                ///< scenario YAML
+    std::vector<std::string> overrides;  ///< FIELD=VALUE (--set)
+    std::optional<std::uint64_t> seed;   ///< run seed override
+    std::optional<double> duration;      ///< time.duration override [s]
+    mw::Vendor vendor = mw::Vendor::kCycloneDds;
+    std::uint32_t domain = 0;     ///< DDS domain id
+    std::string network_config;   ///< vendor XML; empty = loopback defaults
+    std::string counters_file;    ///< per-link counters JSON (rewritten every report)
+    double stats_interval = 1.0;  ///< LinkStats / counters period [s]
+    double start_timeout = 60.0;  ///< give up if no RunControl within this [s]
+    double stop_grace = 10.0;     ///< wait this long past the duration for "stop" [s]
+};
+
+/// Runs the agent until RunControl stop or SIGINT/SIGTERM. Returns the exit code:
+/// 0 stopped by the supervisor, 130 by a signal, 1 no start or no stop (supervisor lost).
+/// Throws ConfigError on a bad scenario or id, RuntimeError if the middleware fails to start.
+int run_agent(const AgentOptions& options);
+
+/// Conversions between the wire messages and the agent's structs.
+[[nodiscard]] PeerState from_message(const msg::AgentState& m) noexcept;
+[[nodiscard]] msg::AgentState to_message(const PeerState& s) noexcept;
+
+}  // namespace swarm::agent

@@ -1,0 +1,47 @@
+#pragma once
+// When an agent may compute a step: the "time source", kept apart from the step logic
+// (AgentCore) so that a second time mode (lockstep grants, issue 5) is another implementation
+// of this interface, not a change of the agent loop.
+
+#include <chrono>
+#include <cstdint>
+
+namespace swarm::agent {
+
+class TimeSource {
+  public:
+    virtual ~TimeSource() = default;
+    /// True once step k (t_k = k dt) may be computed.
+    [[nodiscard]] virtual bool step_due(std::int64_t k) const noexcept = 0;
+    /// Block at most `max` or until step k may be due, whichever is first.
+    virtual void wait_for(std::int64_t k, std::chrono::milliseconds max) noexcept = 0;
+    /// Current simulation time [s].
+    [[nodiscard]] virtual double now() const noexcept = 0;
+    /// The instant a received sample's latency counts from [s], from its state time [s] and its
+    /// reception time (CLOCK_REALTIME, ns; 0 if unknown).
+    [[nodiscard]] virtual double latency_base(double state_t,
+                                              std::int64_t reception_ns) const noexcept = 0;
+};
+
+/// Free-running realtime mode: t = (CLOCK_REALTIME - epoch) on every process of the machine;
+/// step k is due at epoch + k dt; latency counts from the reception time.
+class RealtimeClock final : public TimeSource {
+  public:
+    RealtimeClock(std::int64_t epoch_ns, double dt) noexcept : epoch_ns_(epoch_ns), dt_(dt) {}
+    [[nodiscard]] bool step_due(std::int64_t k) const noexcept override;
+    void wait_for(std::int64_t k, std::chrono::milliseconds max) noexcept override;
+    [[nodiscard]] double now() const noexcept override;
+    [[nodiscard]] double latency_base(double state_t,
+                                      std::int64_t reception_ns) const noexcept override;
+    /// Simulation time of a CLOCK_REALTIME instant [s].
+    [[nodiscard]] double to_sim(std::int64_t realtime_ns) const noexcept;
+
+  private:
+    std::int64_t epoch_ns_;
+    double dt_;
+};
+
+/// CLOCK_REALTIME now [ns].
+[[nodiscard]] std::int64_t realtime_ns() noexcept;
+
+}  // namespace swarm::agent

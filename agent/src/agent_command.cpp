@@ -1,0 +1,55 @@
+// `swarm agent`: one UAV as one process and one DDS participant (realtime mode).
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+
+#include "swarm/agent/runtime.hpp"
+#include "swarm/app/command.hpp"
+#include "swarm/common/error.hpp"
+
+namespace {
+
+struct Cli {
+    swarm::agent::AgentOptions options;
+    std::string vendor = "cyclonedds";
+    std::string log_level = "info";
+};
+
+const swarm::app::CommandRegistrar kRegisterAgent{
+    "agent", "Run one agent of a scenario as its own DDS participant (realtime mode)",
+    [](CLI::App& cmd) {
+        auto cli = std::make_shared<Cli>();
+        auto& o = cli->options;
+        cmd.add_option("--id", o.id, "Agent id, 0 .. agents.count-1")->required();
+        cmd.add_option("--scenario", o.scenario, "Scenario YAML")->required();
+        cmd.add_option("--dds", cli->vendor, "Middleware: fastdds | cyclonedds")
+            ->capture_default_str();
+        cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+        cmd.add_option("--seed", o.seed, "Run seed (overrides the scenario's)");
+        cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
+        cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
+        cmd.add_option("--network-config", o.network_config,
+                       "Vendor network XML (default: loopback-only files in qos/)");
+        cmd.add_option("--counters", o.counters_file,
+                       "Write the per-link counters as JSON to this file every report");
+        cmd.add_option("--stats-interval", o.stats_interval, "LinkStats period [s]")
+            ->capture_default_str();
+        cmd.add_option("--start-timeout", o.start_timeout,
+                       "Give up without a supervisor's start after this [s]")
+            ->capture_default_str();
+        cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
+            ->capture_default_str();
+        return [cli] {
+            const auto level = spdlog::level::from_str(cli->log_level);
+            if (level == spdlog::level::off && cli->log_level != "off") {
+                throw swarm::ConfigError("--log-level " + cli->log_level +
+                                         ": unknown (trace|debug|info|warn|error|off)");
+            }
+            spdlog::set_level(level);
+            cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
+            return swarm::agent::run_agent(cli->options);
+        };
+    }};
+
+}  // namespace

@@ -1,0 +1,36 @@
+#include "swarm/agent/time_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace swarm::agent {
+
+std::int64_t realtime_ns() noexcept {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+double RealtimeClock::to_sim(std::int64_t t_ns) const noexcept {
+    return static_cast<double>(t_ns - epoch_ns_) * 1e-9;
+}
+
+double RealtimeClock::now() const noexcept { return to_sim(realtime_ns()); }
+
+bool RealtimeClock::step_due(std::int64_t k) const noexcept {
+    return now() >= static_cast<double>(k) * dt_;
+}
+
+void RealtimeClock::wait_for(std::int64_t k, std::chrono::milliseconds max) noexcept {
+    const double wait_s = static_cast<double>(k) * dt_ - now();
+    if (wait_s <= 0.0) return;
+    const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(std::ceil(wait_s * 1e9)));
+    std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(wait, max));
+}
+
+double RealtimeClock::latency_base(double /*state_t*/, std::int64_t reception_ns) const noexcept {
+    return reception_ns > 0 ? to_sim(reception_ns) : now();
+}
+
+}  // namespace swarm::agent

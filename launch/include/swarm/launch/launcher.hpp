@@ -1,0 +1,45 @@
+#pragma once
+// `swarm launch`: a whole distributed run on this machine (loopback only): the supervisor and N
+// agent processes, each with its log file in the output directory, a built-in state logger,
+// Ctrl-C forwarding, and summary.json computed from the logged states by the same summary
+// writer as `swarm sim`.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::launch {
+
+/// A scheduled action on one agent at a simulation time.
+struct AgentEvent {
+    std::uint32_t id = 0;
+    double t = 0.0;  ///< simulation time [s]
+};
+
+struct LaunchOptions {
+    std::string scenario;
+    std::optional<int> agents;       ///< agents.count override
+    std::string dds = "cyclonedds";  ///< fastdds | cyclonedds | mixed (even ids Cyclone)
+    std::optional<std::uint64_t> seed;
+    std::optional<double> duration;      ///< [s]
+    std::vector<std::string> overrides;  ///< FIELD=VALUE, passed to every process
+    std::string out;                     ///< output directory
+    std::uint32_t domain = 0;
+    std::string log_level = "info";
+    double start_delay = 1.0;             ///< supervisor: epoch after the agents announced [s]
+    double grace = 5.0;                   ///< SIGINT/SIGTERM -> SIGKILL after this [s]
+    std::vector<AgentEvent> start_late;   ///< start these agents at t instead of at once
+    std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
+    std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
+    bool progress = true;                 ///< progress line every 2 s
+};
+
+/// "ID=T" -> AgentEvent; throws ConfigError naming the option.
+[[nodiscard]] AgentEvent parse_agent_event(const std::string& text, const std::string& option);
+
+/// Runs everything to the end. Exit code: 0 all agents and the supervisor exited cleanly,
+/// 1 any of them failed, 130 interrupted.
+int run_launch(const LaunchOptions& options);
+
+}  // namespace swarm::launch

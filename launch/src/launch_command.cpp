@@ -1,0 +1,55 @@
+// `swarm launch`: the supervisor and N agents on this machine, with a state logger.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+
+#include "swarm/app/command.hpp"
+#include "swarm/common/error.hpp"
+#include "swarm/launch/launcher.hpp"
+
+namespace {
+
+struct Cli {
+    swarm::launch::LaunchOptions options;
+    std::vector<std::string> late, kill;
+};
+
+const swarm::app::CommandRegistrar kRegisterLaunch{
+    "launch", "Run a scenario as a distributed swarm of agent processes on this machine",
+    [](CLI::App& cmd) {
+        auto cli = std::make_shared<Cli>();
+        auto& o = cli->options;
+        cmd.add_option("scenario", o.scenario, "Scenario YAML")->required();
+        cmd.add_option("--agents", o.agents, "Number of agents (overrides agents.count)");
+        cmd.add_option("--dds", o.dds, "fastdds | cyclonedds | mixed (half each)")
+            ->capture_default_str();
+        cmd.add_option("--seed", o.seed, "Run seed");
+        cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
+        cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
+        cmd.add_option("--out", o.out, "Output directory")->required();
+        cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+        cmd.add_option("--log-level", o.log_level, "Log level of the child processes")
+            ->capture_default_str();
+        cmd.add_option("--start-delay", o.start_delay,
+                       "Epoch this long after every agent announced itself [s]")
+            ->capture_default_str();
+        cmd.add_option("--grace", o.grace, "SIGKILL children this long after SIGTERM [s]")
+            ->capture_default_str();
+        cmd.add_option("--start-late", cli->late, "ID=T: start agent ID at simulation time T");
+        cmd.add_option("--kill", cli->kill, "ID=T: SIGKILL agent ID at simulation time T");
+        cmd.add_option("--agent-arg", o.agent_args, "Extra argument for every agent");
+        cmd.add_flag("!--no-progress", o.progress, "No progress lines");
+        return [cli] {
+            for (const auto& s : cli->late) {
+                cli->options.start_late.push_back(
+                    swarm::launch::parse_agent_event(s, "--start-late"));
+            }
+            for (const auto& s : cli->kill) {
+                cli->options.kill.push_back(swarm::launch::parse_agent_event(s, "--kill"));
+            }
+            return swarm::launch::run_launch(cli->options);
+        };
+    }};
+
+}  // namespace

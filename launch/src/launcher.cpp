@@ -1,0 +1,429 @@
+#include "swarm/launch/launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "swarm/app/command.hpp"
+#include "swarm/common/error.hpp"
+#include "swarm/launch/state_log.hpp"
+#include "swarm/mw/participant.hpp"
+#include "swarm/sim/engine.hpp"
+#include "swarm/sim/output.hpp"
+#include "swarm/sim/scenario.hpp"
+
+extern char** environ;
+
+namespace swarm::launch {
+
+namespace {
+
+std::shared_ptr<spdlog::logger> logger() {
+    static auto log = [] {
+        auto l = spdlog::get("launch");
+        if (!l) l = spdlog::stderr_color_mt("launch");
+        return l;
+    }();
+    return log;
+}
+
+std::int64_t realtime_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+std::string self_exe() {
+    std::error_code ec;
+    auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) throw RuntimeError("cannot resolve /proc/self/exe: " + ec.message());
+    return p.string();
+}
+
+struct Child {
+    std::string name;
+    pid_t pid = -1;
+    bool running = false;
+    int exit_code = -1;  ///< exit status, or 128 + signal
+    bool expected_kill = false;
+};
+
+/// Spawns argv with stdout and stderr appended to log_file, in its own process group (so a
+/// terminal's Ctrl-C reaches only the launcher, which forwards it in order).
+pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log_file) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_file.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) throw RuntimeError("cannot start " + argv[0] + ": " + std::strerror(rc));
+    return pid;
+}
+
+void reap(std::vector<Child>& children) {
+    for (auto& c : children) {
+        if (!c.running) continue;
+        int status = 0;
+        const pid_t r = waitpid(c.pid, &status, WNOHANG);
+        if (r == c.pid) {
+            c.running = false;
+            c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status)
+                                            : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+        }
+    }
+}
+
+bool any_running(const std::vector<Child>& children) {
+    for (const auto& c : children) {
+        if (c.running) return true;
+    }
+    return false;
+}
+
+/// SIGTERM to every running child, SIGKILL after the grace period.
+void stop_all(std::vector<Child>& children, double grace) {
+    for (auto& c : children) {
+        if (c.running) kill(c.pid, SIGTERM);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    while (any_running(children)) {
+        reap(children);
+        if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(grace)) {
+            for (auto& c : children) {
+                if (c.running) {
+                    logger()->warn("{} did not stop within {} s: SIGKILL", c.name, grace);
+                    kill(c.pid, SIGKILL);
+                }
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            reap(children);
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+}
+
+}  // namespace
+
+AgentEvent parse_agent_event(const std::string& text, const std::string& option) {
+    const auto eq = text.find('=');
+    try {
+        if (eq == std::string::npos) throw std::invalid_argument("no '='");
+        AgentEvent e;
+        e.id = static_cast<std::uint32_t>(std::stoul(text.substr(0, eq)));
+        e.t = std::stod(text.substr(eq + 1));
+        if (!(e.t >= 0.0)) throw std::invalid_argument("negative time");
+        return e;
+    } catch (const std::exception&) {
+        throw ConfigError(option + " " + text + ": expected ID=T (agent id, time >= 0 s)");
+    }
+}
+
+int run_launch(const LaunchOptions& o) {
+    using namespace std::chrono_literals;
+    auto log = logger();
+    if (o.out.empty()) throw ConfigError("--out DIR is required");
+    if (o.dds != "fastdds" && o.dds != "cyclonedds" && o.dds != "mixed") {
+        throw ConfigError("--dds " + o.dds + ": expected fastdds, cyclonedds or mixed");
+    }
+    // One list of overrides for every process, so they all load the same scenario.
+    std::vector<std::string> common = o.overrides;
+    if (o.agents) common.push_back("agents.count=" + std::to_string(*o.agents));
+    if (o.duration) common.push_back("time.duration=" + std::to_string(*o.duration));
+    if (o.seed) common.push_back("seed=" + std::to_string(*o.seed));
+    const sim::Scenario scenario = sim::load_scenario(o.scenario, common);
+    const int n = scenario.agents.count;
+    for (const auto& e : o.start_late) {
+        if (e.id >= static_cast<std::uint32_t>(n))
+            throw ConfigError("--start-late: no agent " + std::to_string(e.id));
+    }
+    for (const auto& e : o.kill) {
+        if (e.id >= static_cast<std::uint32_t>(n))
+            throw ConfigError("--kill: no agent " + std::to_string(e.id));
+    }
+    const double dt = 1.0 / scenario.network.state_rate_hz;
+
+    const std::filesystem::path dir(o.out);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw RuntimeError(dir.string() + ": cannot create directory: " + ec.message());
+
+    const auto vendor_of = [&](std::uint32_t id) -> std::string {
+        if (o.dds != "mixed") return o.dds;
+        return id % 2 == 0 ? "cyclonedds" : "fastdds";
+    };
+    const std::string logger_vendor = o.dds == "mixed" ? "cyclonedds" : o.dds;
+    const std::string supervisor_vendor = o.dds == "mixed" ? "fastdds" : o.dds;
+
+    // The state logger joins first so that it sees every sample.
+    mw::ParticipantConfig pc;
+    pc.vendor = mw::parse_vendor(logger_vendor);
+    pc.domain = o.domain;
+    pc.name = "launch_logger";
+    auto participant = mw::make_participant(pc);
+    auto states_in = participant->state_reader(std::string(mw::kStateTopic), "state_record");
+    auto stats_in = participant->stats_reader(std::string(mw::kLinkStatsTopic), "stats");
+    auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
+
+    const std::string exe = self_exe();
+    const auto base_args = [&](const std::string& cmd, const std::string& vendor) {
+        std::vector<std::string> a{
+            exe,           cmd,        "--scenario", o.scenario,
+            "--dds",       vendor,     "--domain",   std::to_string(o.domain),
+            "--log-level", o.log_level};
+        for (const auto& s : common) {
+            a.push_back("--set");
+            a.push_back(s);
+        }
+        return a;
+    };
+    std::vector<Child> agents(static_cast<std::size_t>(n));
+    const auto start_agent = [&](std::uint32_t id) {
+        auto a = base_args("agent", vendor_of(id));
+        a.insert(a.end(), {"--id", std::to_string(id), "--counters",
+                           (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
+        a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
+        Child& c = agents[id];
+        c.name = "agent " + std::to_string(id);
+        c.pid = spawn(a, dir / ("agent_" + std::to_string(id) + ".log"));
+        c.running = true;
+    };
+    std::map<std::uint32_t, double> late;
+    for (const auto& e : o.start_late) late[e.id] = e.t;
+    for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
+        if (!late.count(id)) start_agent(id);
+    }
+    std::vector<Child> supervisor(1);
+    {
+        auto a = base_args("supervisor", supervisor_vendor);
+        a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
+                           "--start-delay", std::to_string(o.start_delay)});
+        supervisor[0].name = "supervisor";
+        supervisor[0].pid = spawn(a, dir / "supervisor.log");
+        supervisor[0].running = true;
+    }
+    log->info("{}: {} agents over {} on domain {}, {} s -> {}", scenario.name, n, o.dds, o.domain,
+              scenario.time.duration, dir.string());
+
+    StateLog states;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStats> link_stats;
+    std::vector<mw::Received<msg::AgentState>> sbuf;
+    std::vector<mw::Received<msg::LinkStats>> lbuf;
+    std::vector<mw::Received<msg::RunControl>> rbuf;
+    std::optional<std::int64_t> epoch;
+    std::map<std::uint32_t, double> kills;
+    for (const auto& e : o.kill) kills[e.id] = e.t;
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto last_progress = wall0;
+    const double wall_limit = scenario.time.duration + 120.0;
+    bool interrupted = false;
+    bool timed_out = false;
+    std::size_t last_samples = 0;
+    std::uint64_t skipped = 0;  // malformed or foreign samples not logged
+
+    const auto drain = [&] {
+        sbuf.clear();
+        states_in->take(sbuf);
+        for (const auto& r : sbuf) {
+            // The logger records the swarm, not what hostile writers inject (the agents count
+            // those): ids outside the scenario and non-finite states are skipped.
+            const auto& p = r.data.position;
+            const auto& v = r.data.velocity;
+            if (r.data.id >= static_cast<std::uint32_t>(n) || !std::isfinite(r.data.t) ||
+                !std::isfinite(p[0] + p[1] + p[2]) || !std::isfinite(v[0] + v[1] + v[2]) ||
+                std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) > 1e6) {
+                ++skipped;
+                continue;
+            }
+            states.add(r.data, r.info.reception_timestamp_ns);
+        }
+        lbuf.clear();
+        stats_in->take(lbuf);
+        for (const auto& r : lbuf) link_stats[{r.data.receiver, r.data.sender}] = r.data;
+        rbuf.clear();
+        run_in->take(rbuf);
+        for (const auto& r : rbuf) {
+            if (r.data.state == 0 && !epoch) epoch = r.data.epoch_ns;
+        }
+    };
+
+    while (true) {
+        drain();
+        reap(agents);
+        reap(supervisor);
+        if (app::stop_requested()) {
+            log->warn("interrupted: stopping every process");
+            interrupted = true;
+            break;
+        }
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        if (wall > wall_limit) {
+            log->error("run did not end within {} s: stopping every process", wall_limit);
+            timed_out = true;
+            break;
+        }
+        const double t = epoch ? static_cast<double>(realtime_ns() - *epoch) * 1e-9 : -1.0;
+        if (epoch) {
+            for (auto it = late.begin(); it != late.end();) {
+                if (t >= it->second) {
+                    log->info("starting agent {} late at t = {:.2f} s", it->first, t);
+                    start_agent(it->first);
+                    it = late.erase(it);
+                } else {
+                    ++it;
+                }
+            }
+            for (auto it = kills.begin(); it != kills.end();) {
+                Child& c = agents[it->first];
+                if (t >= it->second && c.running) {
+                    log->info("SIGKILL agent {} at t = {:.2f} s", it->first, t);
+                    kill(c.pid, SIGKILL);
+                    c.expected_kill = true;
+                    it = kills.erase(it);
+                } else {
+                    ++it;
+                }
+            }
+        }
+        if (!any_running(agents) && !any_running(supervisor) && late.empty()) break;
+        if (!supervisor[0].running && supervisor[0].exit_code != 0) {
+            log->error("the supervisor failed (exit {}): stopping the agents",
+                       supervisor[0].exit_code);
+            break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (o.progress && now - last_progress >= 2s) {
+            int alive = 0;
+            for (const auto& c : agents) alive += c.running;
+            const double span = std::chrono::duration<double>(now - last_progress).count();
+            log->info(
+                "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
+                "expected)",
+                std::max(t, 0.0), scenario.time.duration, alive, n,
+                static_cast<double>(states.samples() - last_samples) / span, alive / dt);
+            last_samples = states.samples();
+            last_progress = now;
+        }
+        std::this_thread::sleep_for(20ms);
+    }
+    if (interrupted || timed_out || any_running(agents) || any_running(supervisor)) {
+        stop_all(supervisor, o.grace);
+        stop_all(agents, o.grace);
+    }
+    drain();
+    const double wall_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+    // Results: states.csv, link_stats.csv, trajectory.csv, summary.json.
+    states.write_csv(dir / "states.csv");
+    {
+        std::ofstream ls(dir / "link_stats.csv");
+        ls << "receiver,sender,t,offered,dropped,delayed,used,rejected\n";
+        for (const auto& [key, m] : link_stats) {
+            ls << m.receiver << ',' << m.sender << ',' << m.t << ',' << m.offered << ','
+               << m.dropped << ',' << m.delayed << ',' << m.used << ',' << m.rejected << '\n';
+        }
+    }
+    sim::Scenario on_grid = scenario;  // the agents' step is the control period
+    on_grid.time.dt = dt;
+    const sim::Schedule schedule(on_grid);
+    const auto frames =
+        states.frames(dt, std::max(dt, scenario.time.output_interval), scenario.time.duration, 0.5,
+                      [&](double t) { return schedule.formation_origin(std::llround(t / dt)); });
+    sim::write_trajectory_csv(dir / "trajectory.csv", frames);
+
+    bool failed = timed_out;
+    nlohmann::json exits = nlohmann::json::object();
+    nlohmann::json killed = nlohmann::json::array();
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+        const Child& c = agents[i];
+        exits[std::to_string(i)] = c.exit_code;
+        if (c.expected_kill) {
+            killed.push_back(i);
+            continue;
+        }
+        const bool ok = c.exit_code == 0 || (interrupted && c.exit_code == kExitInterrupted);
+        if (!ok) {
+            failed = true;
+            log->error("{} failed (exit {}), see {}", c.name, c.exit_code,
+                       (dir / ("agent_" + std::to_string(i) + ".log")).string());
+        }
+    }
+    if (!(supervisor[0].exit_code == 0 ||
+          (interrupted && supervisor[0].exit_code == kExitInterrupted))) {
+        failed = true;
+        log->error("supervisor failed (exit {}), see {}", supervisor[0].exit_code,
+                   (dir / "supervisor.log").string());
+    }
+
+    sim::RunInfo info;
+    info.engine = "dds-" + o.dds;
+    info.command_line = app::command_line();
+    info.interrupted = interrupted;
+    info.wall_time_s = wall_time;
+    std::uint64_t offered = 0, dropped = 0, used = 0, rejected = 0, delayed = 0;
+    for (const auto& [key, m] : link_stats) {
+        offered += m.offered;
+        dropped += m.dropped;
+        delayed += m.delayed;
+        used += m.used;
+        rejected += m.rejected;
+    }
+    info.extra["dds"] = {{"vendor", o.dds},
+                         {"domain", o.domain},
+                         {"control_dt", dt},
+                         {"exit_codes", exits},
+                         {"killed", killed},
+                         {"states_logged", states.samples()},
+                         {"states_skipped", skipped},
+                         {"links",
+                          {{"offered", offered},
+                           {"dropped", dropped},
+                           {"delayed", delayed},
+                           {"used", used},
+                           {"rejected", rejected}}}};
+    const nlohmann::json summary = sim::make_summary(on_grid, frames, info);
+    sim::write_json(dir / "summary.json", summary);
+    for (const auto& p : summary["phases"]) {
+        std::string rings;
+        for (const auto& r : p["rings"]) {
+            rings += fmt::format(" {}@{:.2f}m", r["count"].get<int>(), r["radius"].get<double>());
+        }
+        log->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
+                  p["name"].get<std::string>(), p["t_start"].get<double>(),
+                  p["t_end"].get<double>(), rings,
+                  p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
+                  p["converged"].get<bool>() ? "yes" : "no");
+    }
+    log->info("{} states logged in {:.1f} s; wrote {}/summary.json{}", states.samples(), wall_time,
+              dir.string(), failed ? " (run FAILED)" : "");
+    if (interrupted) return kExitInterrupted;
+    return failed ? kExitFailure : kExitOk;
+}
+
+}  // namespace swarm::launch

@@ -1,0 +1,47 @@
+#pragma once
+// The supervisor: owns the run's clock origin and the phase schedule. It publishes RunControl
+// (the start epoch, then "stop") and each phase's FormationCommand, RELIABLE + TRANSIENT_LOCAL,
+// so that a late or restarted agent receives the run and the recent phases at once.
+//
+// Timeline (wall clock, CLOCK_REALTIME):
+//   [optional] wait until --wait-agents distinct agents announce their initial state;
+//   epoch = now + start_delay; phase 0's command, then RunControl{running, epoch};
+//   phase i > 0: its command is published `lead` seconds before its t_start (effective at
+//   t_start, so every agent switches on the same step), and a log line at the switch;
+//   at t = duration: RunControl{stop}; linger briefly so reliable delivery completes; exit.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/mw/messages.hpp"
+#include "swarm/mw/participant.hpp"
+#include "swarm/sim/scenario.hpp"
+
+namespace swarm::supervisor {
+
+struct SupervisorOptions {
+    std::string scenario;                ///< scenario YAML
+    std::vector<std::string> overrides;  ///< FIELD=VALUE
+    std::optional<std::uint64_t> seed;   ///< run seed override
+    std::optional<double> duration;      ///< time.duration override [s]
+    mw::Vendor vendor = mw::Vendor::kCycloneDds;
+    std::uint32_t domain = 0;
+    std::string network_config;
+    double start_delay = 1.0;    ///< epoch = (time agents are ready) + this [s]
+    double lead = 0.5;           ///< publish a phase's command this long before it applies [s]
+    int wait_agents = 0;         ///< wait for this many announced agents before the epoch
+    double wait_timeout = 30.0;  ///< give up waiting for agents after this, and start [s]
+    double linger = 1.0;         ///< stay this long after "stop" [s]
+};
+
+/// The FormationCommand of phase i of the scenario.
+[[nodiscard]] msg::FormationCommand phase_command(const sim::Scenario& scenario, std::size_t i,
+                                                  std::uint64_t seq);
+
+/// Runs the supervisor. Returns 0 after a complete run, 130 if interrupted (it still publishes
+/// "stop"). Throws ConfigError / RuntimeError.
+int run_supervisor(const SupervisorOptions& options);
+
+}  // namespace swarm::supervisor

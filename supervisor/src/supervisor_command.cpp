@@ -1,0 +1,49 @@
+// `swarm supervisor`: the run's epoch, the phase schedule and the stop.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <string>
+
+#include "swarm/app/command.hpp"
+#include "swarm/supervisor/supervisor.hpp"
+
+namespace {
+
+struct Cli {
+    swarm::supervisor::SupervisorOptions options;
+    std::string vendor = "cyclonedds";
+    std::string log_level = "info";
+};
+
+const swarm::app::CommandRegistrar kRegisterSupervisor{
+    "supervisor", "Publish a scenario's start epoch and phase commands to the agents, then stop",
+    [](CLI::App& cmd) {
+        auto cli = std::make_shared<Cli>();
+        auto& o = cli->options;
+        cmd.add_option("--scenario", o.scenario, "Scenario YAML")->required();
+        cmd.add_option("--dds", cli->vendor, "Middleware: fastdds | cyclonedds")
+            ->capture_default_str();
+        cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+        cmd.add_option("--seed", o.seed, "Run seed (overrides the scenario's)");
+        cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
+        cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
+        cmd.add_option("--network-config", o.network_config, "Vendor network XML");
+        cmd.add_option("--start-delay", o.start_delay, "Epoch = ready time + this [s]")
+            ->capture_default_str();
+        cmd.add_option("--lead", o.lead, "Publish phase commands this early [s]")
+            ->capture_default_str();
+        cmd.add_option("--wait-agents", o.wait_agents,
+                       "Wait for this many agents to announce themselves before the epoch")
+            ->capture_default_str();
+        cmd.add_option("--wait-timeout", o.wait_timeout, "Stop waiting for agents after [s]")
+            ->capture_default_str();
+        cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
+            ->capture_default_str();
+        return [cli] {
+            spdlog::set_level(spdlog::level::from_str(cli->log_level));
+            cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
+            return swarm::supervisor::run_supervisor(cli->options);
+        };
+    }};
+
+}  // namespace

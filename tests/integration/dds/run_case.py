@@ -1,0 +1,301 @@
+#!/usr/bin/env python3
+"""Integration tests of the distributed swarm: real `swarm launch` runs (supervisor, agent
+processes, DDS on loopback), assertions on the recorded data (states.csv, summary.json,
+link_stats.csv, the agents' counters files), never on log lines.
+
+    run_case.py --swarm BIN --scenario YAML --case NAME --domain D --out DIR [--inject BIN]
+
+Time compression: the Table 2 schedule (phases at 0/100/200 s, 300 s) is flown SPEEDUP times
+faster by multiplying every amplitude of the field (C_h, C_e, C_r) by SPEEDUP: the field
+xdot - u_c scales linearly with them, so the trajectories in the moving frame are the same,
+traversed SPEEDUP times faster (docs/agent.md).
+"""
+import argparse
+import bisect
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from collections import defaultdict
+
+FAILURES = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    if not cond:
+        FAILURES.append(what)
+
+
+def compressed(speedup, t_b, t_c, duration):
+    return ["--set", f"phases[0].c_h={1.0 * speedup}", "--set", f"phases[0].c_e={5.0 * speedup}",
+            "--set", f"phases[0].c_r={10.0 * speedup}", "--set", f"phases[1].t_start={t_b}",
+            "--set", f"phases[2].t_start={t_c}", "--set",
+            f"constraints.max_speed_dev={3.8 * speedup}", "--set",
+            f"metrics.speed_tol={0.05 * speedup}", "--duration", str(duration)]
+
+
+def launch(a, out, extra, dds="cyclonedds", agents=None, timeout=150):
+    if os.path.isdir(out):
+        shutil.rmtree(out)
+    cmd = [a.swarm, "launch", a.scenario, "--out", out, "--domain", str(a.domain), "--dds", dds,
+           "--seed", "1", "--no-progress"] + extra
+    if agents:
+        cmd += ["--agents", str(agents)]
+    print("$ " + " ".join(cmd), flush=True)
+    return subprocess.Popen(cmd)
+
+
+def wait(proc, timeout=150):
+    try:
+        return proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.terminate()
+        proc.wait(10)
+        return -1
+
+
+def read_states(out):
+    rows = []
+    with open(os.path.join(out, "states.csv")) as f:
+        for r in csv.DictReader(f):
+            rows.append({"t": float(r["t"]), "id": int(r["id"]), "step": int(r["step"]),
+                         "phase": int(r["phase"]), "n": int(r["neighbours"]),
+                         "p": (float(r["x"]), float(r["y"]), float(r["z"])),
+                         "rx": int(r["reception_ns"]) * 1e-9})
+    return rows
+
+
+def counters(out, i):
+    with open(os.path.join(out, f"agent_{i}.counters.json")) as f:
+        return json.load(f)
+
+
+def dist(p, q):
+    return math.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
+
+
+def case_converge(a, dds):
+    """Compressed Table 2, 9 agents: every phase converges to the pattern `swarm sim` finds."""
+    s, tb, tc, dur = 5, 20, 40, 60
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, compressed(s, tb, tc, dur), dds=dds))
+    check(rc == 0, f"swarm launch --dds {dds} exits 0 (got {rc})")
+    ref = os.path.join(a.out, "sim")
+    cmd = [a.swarm, "sim", a.scenario, "--seed", "1", "--out", ref] + compressed(s, tb, tc, dur)
+    check(subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode == 0, "swarm sim runs")
+    with open(os.path.join(out, "summary.json")) as f:
+        d = json.load(f)
+    with open(os.path.join(ref, "summary.json")) as f:
+        r = json.load(f)
+    check(d["engine"] == "dds-" + dds, f"engine recorded as dds-{dds}")
+    check(d["dds"]["states_logged"] >= 0.95 * 9 * 50 * dur,
+          f"states logged: {d['dds']['states_logged']} of {9 * 50 * dur} published")
+    for pd, pr in zip(d["phases"], r["phases"]):
+        name = pd["name"]
+        check(pr["converged"], f"phase {name}: swarm sim converges (reference)")
+        # The pattern at phase end (radii and plane, the errata item 8 criteria); the full
+        # "converged" flag also needs |v - u_c| <= speed_tol in every later frame, which
+        # realtime asynchrony noise can break under load: reported, not asserted.
+        check(pd["max_radius_error"] <= 0.5,
+              f"phase {name}: every agent on an expected ring at phase end (max radius error "
+              f"{pd['max_radius_error']:.3f} <= 0.5 m)")
+        print(f"info phase {name}: converged flag {pd['converged']} (sim {pr['converged']})")
+        rings_d = [(x["count"], x["radius"]) for x in pd["rings"]]
+        rings_r = [(x["count"], x["radius"]) for x in pr["rings"]]
+        check([c for c, _ in rings_d] == [c for c, _ in rings_r],
+              f"phase {name}: ring counts {rings_d} == sim {rings_r}")
+        if len(rings_d) == len(rings_r):
+            err = max(abs(x[1] - y[1]) for x, y in zip(rings_d, rings_r))
+            check(err <= 0.25, f"phase {name}: ring radii within 0.25 m of sim (max diff {err:.3f})")
+        check(pd["max_abs_sigma"] <= 0.25, f"phase {name}: |sigma| {pd['max_abs_sigma']:.3g} <= 0.25 m")
+        check(pd["min_separation"] >= 0.8 * pr["min_separation"],
+              f"phase {name}: min separation {pd['min_separation']:.2f} m vs sim "
+              f"{pr['min_separation']:.2f} m (>= 80 %)")
+        # Reported, not asserted: in realtime mode an agent sometimes steps with a peer state
+        # one period old (0.23 m behind at 11.3 m/s), velocity noise that can hold
+        # |v - u_c| above speed_tol until late in a phase (docs/agent.md).
+        if pd["converged"] and pr["converged"]:
+            print(f"info phase {name}: t_converge {pd['t_converge']:.2f} s vs sim "
+                  f"{pr['t_converge']:.2f} s", flush=True)
+
+
+def case_late(a):
+    """An agent started during phase B applies phase B at once, then switches to C on time."""
+    s, tb, tc, dur, late = 10, 6, 12, 16, 8.0
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, compressed(s, tb, tc, dur) + ["--start-late", f"3={late}"],
+                     agents=4))
+    check(rc == 0, f"launch exits 0 (got {rc})")
+    rows = [r for r in read_states(out) if r["id"] == 3]
+    check(len(rows) > 0, "the late agent published states")
+    if not rows:
+        return
+    first = min(rows, key=lambda r: r["t"])
+    check(first["t"] >= late - 0.1, f"its first state is at t = {first['t']:.2f} >= {late} s")
+    stepped = [r for r in rows if r["t"] > first["t"]]
+    wrong = [r for r in stepped if r["phase"] != (1 if r["t"] <= tc else 2)]
+    check(len(stepped) > 100 and not wrong,
+          f"every state of the late agent applies the phase in force ({len(wrong)} wrong of "
+          f"{len(stepped)})")
+    c = counters(out, 3)
+    check(c["peers_in_table"] == 3 or c["links"][0]["used"] > 0, "the late agent hears its peers")
+
+
+def case_kill(a):
+    """SIGKILL one agent: it expires from its peers' tables; the others keep flying."""
+    n, t_kill, dur, stale = 5, 4.0, 10.0, 0.5
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, ["--duration", str(dur), "--kill", f"4={t_kill}",
+                              "--set", f"network.stale_timeout={stale}"], agents=n))
+    check(rc == 0, f"launch exits 0 with the killed agent expected (got {rc})")
+    rows = read_states(out)
+    last_killed = max((r["t"] for r in rows if r["id"] == 4), default=0.0)
+    check(t_kill - 0.5 <= last_killed <= t_kill + 0.5,
+          f"agent 4 stops publishing at the kill (last t = {last_killed:.2f})")
+    others = [r for r in rows if r["id"] != 4]
+    before = [r for r in others if 1.0 <= r["t"] <= last_killed - 0.1]
+    after = [r for r in others if r["t"] >= last_killed + stale + 0.2]
+    check(before and all(r["n"] == n - 1 for r in before),
+          f"before the kill every agent uses {n - 1} neighbours")
+    check(after and all(r["n"] == n - 2 for r in after),
+          f"{stale} s after the kill every agent uses {n - 2} neighbours")
+    for i in range(n - 1):
+        last = max(r["t"] for r in others if r["id"] == i)
+        check(last >= dur - 0.1, f"agent {i} keeps flying to the end (last t = {last:.2f})")
+        check(counters(out, i)["links"][4]["expired"] >= 1, f"agent {i} counted agent 4 expired")
+
+
+def case_loss(a):
+    """100 % loss: no agent ever uses a neighbour."""
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, ["--duration", "4", "--set", "network.links.loss=1"], agents=4))
+    check(rc == 0, f"launch exits 0 (got {rc})")
+    rows = read_states(out)
+    check(len(rows) > 4 * 150, f"states were recorded ({len(rows)})")
+    check(all(r["n"] == 0 for r in rows), "every state reports 0 neighbours")
+    for i in range(4):
+        c = counters(out, i)
+        offered = sum(l["offered"] for l in c["links"])
+        used = sum(l["used"] for l in c["links"])
+        dropped = sum(l["dropped"] for l in c["links"])
+        check(offered > 0 and used == 0 and dropped == offered - sum(
+            l["rejected"] for l in c["links"]), f"agent {i}: offered {offered}, dropped "
+              f"{dropped}, used {used}")
+
+
+def case_radius(a):
+    """Sensing radius R: no neighbour beyond R is ever used, and R does exclude peers."""
+    R, n, dur = 7.0, 9, 8.0
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, ["--duration", str(dur), "--set", f"network.sensing_radius={R}"],
+                     agents=n, dds="fastdds"))
+    check(rc == 0, f"launch exits 0 (got {rc})")
+    for i in range(n):
+        m = counters(out, i)["max_neighbour_distance"]
+        check(m <= R, f"agent {i}: farthest neighbour used {m:.3f} <= R = {R} m")
+    # Recorded data: the neighbours agent i used in step s (reported in its state of step
+    # s + 1) lay within R of its position x_s. They were peer states the agent had received
+    # before it published that state (at wall time W) and not older than the stale timeout, so
+    # at least that many peers have a logged state received in [W - 0.5 s - slack, W + slack]
+    # within R + margin of x_s (the logger's reception time stands in for the agent's).
+    states = read_states(out)
+    own_at = {(r["id"], r["step"]): r["p"] for r in states}
+    by_peer = defaultdict(list)
+    for r in states:
+        by_peer[r["id"]].append((r["rx"], r["p"]))
+    for samples in by_peer.values():
+        samples.sort()
+    margin, slack, checked, partial, bad = 0.5, 0.1, 0, 0, []
+    for r in states:
+        own = own_at.get((r["id"], r["step"] - 1))
+        if own is None or r["step"] < 2:
+            continue
+        w = r["rx"]
+        near = 0
+        for j, samples in by_peer.items():
+            if j == r["id"]:
+                continue
+            lo = bisect.bisect_left(samples, (w - 0.5 - slack,))
+            hi = bisect.bisect_right(samples, (w + slack, (math.inf,) * 3))
+            near += any(dist(p, own) <= R + margin for _, p in samples[lo:hi])
+        checked += 1
+        partial += 0 < r["n"] < n - 1
+        if r["n"] > near:
+            bad.append((r["id"], r["step"], r["n"], near))
+    check(checked > n * 200, f"{checked} states checked against recorded positions")
+    check(not bad, f"no state uses more neighbours than peers within R + {margin} m ({bad[:5]})")
+    check(partial > checked // 10, f"the radius excludes peers in {partial} states")
+
+
+def case_nan(a):
+    """NaN / huge / unknown-id samples from a test publisher are rejected and counted."""
+    out = os.path.join(a.out, "dds")
+    proc = launch(a, out, ["--duration", "8"], agents=3)
+    time.sleep(4.0)
+    inj = subprocess.run([a.inject, "--dds", "cyclonedds", "--domain", str(a.domain), "--id", "1",
+                          "--seconds", "2"], capture_output=True, text=True)
+    print(inj.stdout.strip(), inj.stderr.strip(), flush=True)
+    check(inj.returncode == 0, "the injector ran")
+    rc = wait(proc)
+    check(rc == 0, f"launch exits 0: the agents survived (got {rc})")
+    stats = defaultdict(dict)
+    with open(os.path.join(out, "link_stats.csv")) as f:
+        for r in csv.DictReader(f):
+            stats[int(r["receiver"])][int(r["sender"])] = r
+    for i in (0, 2):
+        c = counters(out, i)
+        by = c["links"][1]["rejected_by"]
+        # The injector shares agent 1's instance, so the reader (KEEP_LAST 1) sees one of
+        # the two writers' samples per step: thresholds are a fraction of the 200 injected.
+        check(by["non_finite"] >= 10, f"agent {i}: {by['non_finite']} NaN samples rejected")
+        check(by["out_of_bounds"] >= 10, f"agent {i}: {by['out_of_bounds']} huge samples rejected")
+        check(c["unknown_sender"] >= 40, f"agent {i}: {c['unknown_sender']} unknown-id samples")
+        pub = int(stats[i][1]["rejected"]) if 1 in stats[i] else 0
+        total = sum(by.values())
+        check(20 <= pub <= total,
+              f"agent {i}: published LinkStats 1->{i} rejected = {pub} (counters file {total})")
+        check(int(stats[i][1]["used"]) > 200 if 1 in stats[i] else False,
+              f"agent {i} still uses the real agent 1")
+    c1 = counters(out, 1)
+    check(c1["links"][1]["rejected_by"]["own_id"] >= 20,
+          f"agent 1 rejects samples claiming its own id ({c1['links'][1]['rejected_by']['own_id']})")
+    rows = read_states(out)
+    check(all(math.isfinite(x) for r in rows for x in r["p"]) and all(r["id"] < 3 for r in rows),
+          "the logger recorded only the real agents' finite states")
+    with open(os.path.join(out, "summary.json")) as f:
+        check(json.load(f)["dds"]["states_skipped"] > 0, "the logger counted the skipped samples")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--swarm", required=True)
+    p.add_argument("--scenario", required=True)
+    p.add_argument("--case", required=True)
+    p.add_argument("--domain", type=int, required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--inject")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    t0 = time.time()
+    cases = {
+        "converge_cyclonedds": lambda: case_converge(a, "cyclonedds"),
+        "converge_fastdds": lambda: case_converge(a, "fastdds"),
+        "converge_mixed": lambda: case_converge(a, "mixed"),
+        "late": lambda: case_late(a),
+        "kill": lambda: case_kill(a),
+        "loss": lambda: case_loss(a),
+        "radius": lambda: case_radius(a),
+        "nan": lambda: case_nan(a),
+    }
+    cases[a.case]()
+    print(f"{a.case}: {len(FAILURES)} failure(s) in {time.time() - t0:.1f} s")
+    sys.exit(1 if FAILURES else 0)
+
+
+if __name__ == "__main__":
+    main()
