@@ -2,6 +2,7 @@
 # metrics. Plain structs and Eigen only; no DDS, no printing.
 add_library(swarm_guidance STATIC
   src/potential.cpp
+  src/link_model.cpp
   src/neighbours.cpp
   src/analysis.cpp
   src/commands.cpp
