@@ -37,3 +37,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mw/mw_probe.cpp)
   swarm_deploy_test(deploy_netns_mixed 90
     ${SWARM_DEPLOY_TESTS}/netns_mixed.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mw_probe> 87 88)
 endif()
+
+# The real swarm on 3 namespace hosts (mixed vendors): converges and is fully recorded; and the
+# same with host 3's link cut mid-run. Skipped until `swarm agent/supervisor/record` exist.
+swarm_deploy_test(deploy_netns_swarm 200
+  ${SWARM_DEPLOY_TESTS}/netns_swarm.sh ${PROJECT_SOURCE_DIR} ${SWARM_BIN} 89 converge)
+swarm_deploy_test(deploy_netns_swarm_partition 200
+  ${SWARM_DEPLOY_TESTS}/netns_swarm.sh ${PROJECT_SOURCE_DIR} ${SWARM_BIN} 90 partition)
