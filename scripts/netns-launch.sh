@@ -293,11 +293,16 @@ done
 # The recorder ends by itself after the run's stop; give it the grace period, then SIGINT.
 if [ -n "${rec_idx:-}" ]; then
   for _ in $(seq 1 $(( grace_s * 10 ))); do kill -0 "${pids[$rec_idx]}" 2>/dev/null || break; sleep 0.1; done
-  kill -INT "${pids[$rec_idx]}" 2>/dev/null || true
-  for _ in $(seq 1 50); do kill -0 "${pids[$rec_idx]}" 2>/dev/null || break; sleep 0.1; done
+  # SIGINT first (the recorder closes its file); TERM, then KILL if it does not react (a
+  # program that keeps the SIGINT disposition "ignored" of a background job never sees it).
+  for sig in INT TERM KILL; do
+    kill -0 "${pids[$rec_idx]}" 2>/dev/null || break
+    kill -"$sig" "${pids[$rec_idx]}" 2>/dev/null || true
+    for _ in $(seq 1 50); do kill -0 "${pids[$rec_idx]}" 2>/dev/null || break; sleep 0.1; done
+  done
   rrc=0; wait "${pids[$rec_idx]}" 2>/dev/null || rrc=$?
   event "exit ${names[$rec_idx]} rc=$rrc"
-  case "$rrc" in 0|130) ;; *) log "recorder exited with $rrc"; rc=1 ;; esac
+  case "$rrc" in 0|130|143) ;; *) log "recorder exited with $rrc"; rc=1 ;; esac
 fi
 for i in "${main_idx[@]}"; do
   if [ -n "${status[$i]:-}" ] && [ "${status[$i]}" -ne 0 ]; then

@@ -44,3 +44,7 @@ swarm_deploy_test(deploy_netns_swarm 200
   ${SWARM_DEPLOY_TESTS}/netns_swarm.sh ${PROJECT_SOURCE_DIR} ${SWARM_BIN} 89 converge)
 swarm_deploy_test(deploy_netns_swarm_partition 200
   ${SWARM_DEPLOY_TESTS}/netns_swarm.sh ${PROJECT_SOURCE_DIR} ${SWARM_BIN} 90 partition)
+
+# Swarm-mode placement, vendor assignment, end of run and failure propagation (stand-in swarm).
+swarm_deploy_test(deploy_netns_placement 90
+  ${SWARM_DEPLOY_TESTS}/netns_placement.sh ${PROJECT_SOURCE_DIR})

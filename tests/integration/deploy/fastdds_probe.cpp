@@ -1,9 +1,10 @@
 // Fast DDS stand-in participant for the deployment tests (what ddsperf is for Cyclone): loads a
 // network profiles XML (profile "swarm_participant"), publishes "<name> <count>" at 10 Hz on the
 // topic "deploy_probe" and reports every other participant it hears from. Exits 0 once it has
-// heard `--expect N` distinct others and ran for `--duration` seconds, 1 otherwise.
+// heard `--expect N` distinct others, ran for at least `--duration` seconds and heard nobody new
+// for 2 s (so that a slow starter hears it too); 1 if that has not happened after `--timeout`.
 //
-//   deploy_fastdds_probe --xml FILE --domain D --name NAME --expect N --duration S
+//   deploy_fastdds_probe --xml FILE --domain D --name NAME --expect N --duration S [--timeout S]
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -70,6 +71,7 @@ struct Options {
     std::string name = "probe";
     std::size_t expect = 1;
     double duration_s = 5.0;
+    double timeout_s = 20.0;
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -81,6 +83,7 @@ bool parse(int argc, char** argv, Options& o) {
         else if (k == "--name") o.name = v;
         else if (k == "--expect") o.expect = std::stoul(v);
         else if (k == "--duration") o.duration_s = std::stod(v);
+        else if (k == "--timeout") o.timeout_s = std::stod(v);
         else return false;
     }
     return argc % 2 == 1 && !o.xml.empty();
@@ -131,6 +134,8 @@ int main(int argc, char** argv) {
 
     std::set<std::string> heard;
     const auto t0 = std::chrono::steady_clock::now();
+    auto last_new = t0;
+    constexpr double kLingerS = 2.0;
     for (unsigned count = 0;; ++count) {
         ProbeSample s;
         std::snprintf(s.text.data(), s.text.size(), "%s %u", o.name.c_str(), count);
@@ -142,12 +147,18 @@ int main(int argc, char** argv) {
             const std::string text(in.text.data());
             const std::string who = text.substr(0, text.find(' '));
             if (who != o.name && heard.insert(who).second) {
+                last_new = std::chrono::steady_clock::now();
                 std::printf("probe %s: heard %s\n", o.name.c_str(), who.c_str());
                 std::fflush(stdout);
             }
         }
-        const std::chrono::duration<double> t = std::chrono::steady_clock::now() - t0;
-        if (t.count() >= o.duration_s) break;
+        const auto now = std::chrono::steady_clock::now();
+        const std::chrono::duration<double> t = now - t0;
+        const std::chrono::duration<double> quiet = now - last_new;
+        if (heard.size() >= o.expect && t.count() >= o.duration_s && quiet.count() >= kLingerS) {
+            break;
+        }
+        if (t.count() >= o.timeout_s) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     std::printf("probe %s: heard %zu of %zu expected\n", o.name.c_str(), heard.size(), o.expect);
