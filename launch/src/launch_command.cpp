@@ -40,6 +40,8 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_option("--kill", cli->kill, "ID=T: SIGKILL agent ID at simulation time T");
         cmd.add_option("--agent-arg", o.agent_args, "Extra argument for every agent");
         cmd.add_flag("!--no-progress", o.progress, "No progress lines");
+        cmd.add_flag("!--no-record", o.record,
+                     "Do not record the run's topics (default: swarm record -> OUT/record.swrec)");
         return [cli] {
             for (const auto& s : cli->late) {
                 cli->options.start_late.push_back(

@@ -201,6 +201,20 @@ int run_launch(const LaunchOptions& o) {
         }
         return a;
     };
+    // The recorder (a separate `swarm record` process, the same one a user would run) joins
+    // before the agents so the record holds the whole run; it stops on the run's stop command.
+    std::vector<Child> recorder;
+    if (o.record) {
+        std::vector<std::string> a{exe,          "record",   "--out",
+                                   (dir / "record.swrec").string(), "--overwrite",
+                                   "--dds",      logger_vendor, "--domain",
+                                   std::to_string(o.domain), "--scenario", o.scenario};
+        if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
+        recorder.resize(1);
+        recorder[0].name = "recorder";
+        recorder[0].pid = spawn(a, dir / "recorder.log");
+        recorder[0].running = true;
+    }
     std::vector<Child> agents(static_cast<std::size_t>(n));
     const auto start_agent = [&](std::uint32_t id) {
         auto a = base_args("agent", vendor_of(id));
@@ -335,6 +349,12 @@ int run_launch(const LaunchOptions& o) {
         stop_all(supervisor, o.grace);
         stop_all(agents, o.grace);
     }
+    // The recorder ends by itself shortly after the supervisor's stop; give it the grace period.
+    for (int i = 0; any_running(recorder) && i < static_cast<int>(o.grace * 50); ++i) {
+        reap(recorder);
+        std::this_thread::sleep_for(20ms);
+    }
+    stop_all(recorder, o.grace);
     drain();
     const double wall_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -381,6 +401,14 @@ int run_launch(const LaunchOptions& o) {
                    (dir / "supervisor.log").string());
     }
 
+    // A recorder that had to be stopped by SIGTERM still flushed everything (exit 130).
+    if (!recorder.empty() &&
+        !(recorder[0].exit_code == 0 || recorder[0].exit_code == kExitInterrupted)) {
+        failed = true;
+        log->error("recorder failed (exit {}), see {}", recorder[0].exit_code,
+                   (dir / "recorder.log").string());
+    }
+
     sim::RunInfo info;
     info.engine = "dds-" + o.dds;
     info.command_line = app::command_line();
@@ -400,6 +428,7 @@ int run_launch(const LaunchOptions& o) {
                          {"exit_codes", exits},
                          {"killed", killed},
                          {"states_logged", states.samples()},
+                         {"record", o.record ? (dir / "record.swrec").string() : ""},
                          {"states_skipped", skipped},
                          {"links",
                           {{"offered", offered},

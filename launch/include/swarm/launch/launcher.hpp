@@ -33,6 +33,7 @@ struct LaunchOptions {
     std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
     std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
     bool progress = true;                 ///< progress line every 2 s
+    bool record = true;                   ///< run `swarm record` into <out>/record.swrec
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.
