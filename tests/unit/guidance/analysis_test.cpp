@@ -1,3 +1,4 @@
+#include "paper_params.hpp"
 #include "swarm/guidance/analysis.hpp"
 
 #include <gtest/gtest.h>
@@ -14,34 +15,8 @@ namespace {
 
 using Eigen::Vector3d;
 using namespace swarm::guidance;
-
-PhaseParams table1(double mu, double r, const Vector3d& k) {
-    PhaseParams p;
-    p.mu = mu;
-    p.r = r;
-    p.c_r = 10.0;
-    p.l_r = 1.0;
-    p.c_h = 1.0;
-    p.c_e = 1.5;
-    p.l_e = 1.5;
-    p.k = k;
-    p.u_x = 1.0;
-    return p;
-}
-
-PhaseParams table2(double mu, const Vector3d& k) {
-    PhaseParams p;
-    p.mu = mu;
-    p.r = 8.0;
-    p.c_r = 10.0;
-    p.l_r = 1.8;
-    p.c_h = 1.0;
-    p.c_e = 5.0;
-    p.l_e = 9.0;
-    p.k = k;
-    p.u_x = 11.3;
-    return p;
-}
+using swarm::guidance::testing::table1;
+using swarm::guidance::testing::table2;
 
 // Independent reference: sign changes of U'(d)/d on a fine grid, refined by bisection.
 std::vector<double> bracket_nonzero_roots(const PhaseParams& p) {

@@ -1,3 +1,4 @@
+#include "paper_params.hpp"
 #include "swarm/guidance/metrics.hpp"
 
 #include <gtest/gtest.h>
@@ -14,21 +15,9 @@ namespace {
 
 using Eigen::Vector3d;
 using namespace swarm::guidance;
+using swarm::guidance::testing::table1;
+using swarm::guidance::testing::table2;
 constexpr double kPi = std::numbers::pi;
-
-PhaseParams table1(double mu, double r, const Vector3d& k) {
-    PhaseParams p;
-    p.mu = mu;
-    p.r = r;
-    p.c_r = 10.0;
-    p.l_r = 1.0;
-    p.c_h = 1.0;
-    p.c_e = 1.5;
-    p.l_e = 1.5;
-    p.k = k;
-    p.u_x = 1.0;
-    return p;
-}
 
 // n agents evenly on a circle of the given radius around `origin` in the plane normal to `k`.
 std::vector<Vector3d> circle(std::size_t n, double radius, const Vector3d& k,
