@@ -6,12 +6,6 @@
 
 namespace swarm::agent {
 
-std::int64_t realtime_ns() noexcept {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-
 double RealtimeClock::to_sim(std::int64_t t_ns) const noexcept {
     return static_cast<double>(t_ns - epoch_ns_) * 1e-9;
 }

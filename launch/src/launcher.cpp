@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "swarm/app/command.hpp"
+#include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/launch/state_log.hpp"
 #include "swarm/mw/participant.hpp"
@@ -37,12 +38,6 @@ std::shared_ptr<spdlog::logger> logger() {
         return l;
     }();
     return log;
-}
-
-std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
 }
 
 std::string self_exe() {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "swarm/app/command.hpp"
+#include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 
 namespace swarm::supervisor {
@@ -21,12 +22,6 @@ std::shared_ptr<spdlog::logger> logger() {
         return l;
     }();
     return log;
-}
-
-std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
 }
 
 }  // namespace

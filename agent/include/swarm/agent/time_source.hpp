@@ -3,6 +3,7 @@
 // (AgentCore) so that a second time mode (lockstep grants, issue 5) is another implementation
 // of this interface, not a change of the agent loop.
 
+#include "swarm/common/clock.hpp"
 #include <chrono>
 #include <cstdint>
 
@@ -41,7 +42,7 @@ class RealtimeClock final : public TimeSource {
     double dt_;
 };
 
-/// CLOCK_REALTIME now [ns].
-[[nodiscard]] std::int64_t realtime_ns() noexcept;
+/// CLOCK_REALTIME now [ns] (one definition for the whole project).
+using swarm::realtime_ns;
 
 }  // namespace swarm::agent
