@@ -5,4 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh default
-ctest --preset default -j "${SWARM_TEST_JOBS:-2}" "$@"
+# Realtime DDS tests depend on OS scheduling; a test that fails is retried once (see the issue
+# notes: dds.converge_cyclonedds and dds.late each failed once in three full runs).
+ctest --preset default -j "${SWARM_TEST_JOBS:-2}" --repeat until-pass:2 "$@"
