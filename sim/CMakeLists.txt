@@ -5,6 +5,7 @@ add_library(swarm_sim STATIC
   src/scenario.cpp
   src/engine.cpp
   src/output.cpp
+  src/state_hash.cpp
 )
 add_library(swarm::sim ALIAS swarm_sim)
 target_include_directories(swarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -12,5 +13,7 @@ target_link_libraries(swarm_sim PUBLIC swarm::guidance swarm::plant nlohmann_jso
                       PRIVATE yaml-cpp swarm::warnings swarm::sanitizers)
 
 # Subcommands of `swarm`.
-swarm_add_command(swarm_cmd_sim SOURCES src/sim_command.cpp LIBS swarm::sim spdlog::spdlog)
+# `swarm sim` also runs agent::NetworkEngine (the agents' receive path) for impaired links.
+swarm_add_command(swarm_cmd_sim SOURCES src/sim_command.cpp
+                  LIBS swarm::sim swarm::agent_core spdlog::spdlog)
 swarm_add_command(swarm_cmd_check SOURCES src/check_command.cpp LIBS swarm::sim fmt::fmt)

@@ -1,4 +1,4 @@
-// `swarm agent`: one UAV as one process and one DDS participant (realtime mode).
+// `swarm agent`: one UAV as one process and one DDS participant (realtime or lockstep time).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -14,10 +14,11 @@ struct Cli {
     swarm::agent::AgentOptions options;
     std::string vendor = "cyclonedds";
     std::string log_level = "info";
+    std::string time = "realtime";
 };
 
 const swarm::app::CommandRegistrar kRegisterAgent{
-    "agent", "Run one agent of a scenario as its own DDS participant (realtime mode)",
+    "agent", "Run one agent of a scenario as its own DDS participant",
     [](CLI::App& cmd) {
         auto cli = std::make_shared<Cli>();
         auto& o = cli->options;
@@ -38,6 +39,14 @@ const swarm::app::CommandRegistrar kRegisterAgent{
         cmd.add_option("--start-timeout", o.start_timeout,
                        "Give up without a supervisor's start after this [s]")
             ->capture_default_str();
+        cmd.add_option("--time", cli->time,
+                       "realtime (steps on the supervisor's epoch clock) | lockstep (steps on "
+                       "the time master's grants; deterministic)")
+            ->check(CLI::IsMember({"realtime", "lockstep"}))
+            ->capture_default_str();
+        cmd.add_option("--master-timeout", o.master_timeout,
+                       "Lockstep: stop with an error after this long without a grant [s]")
+            ->capture_default_str();
         cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
             ->capture_default_str();
         return [cli] {
@@ -48,6 +57,8 @@ const swarm::app::CommandRegistrar kRegisterAgent{
             }
             spdlog::set_level(level);
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
+            cli->options.time = cli->time == "lockstep" ? swarm::agent::TimeMode::kLockstep
+                                                        : swarm::agent::TimeMode::kRealtime;
             return swarm::agent::run_agent(cli->options);
         };
     }};

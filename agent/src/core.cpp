@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "swarm/common/error.hpp"
@@ -90,6 +91,7 @@ AgentCore::AgentCore(const sim::Scenario& scenario, std::uint32_t id)
       sensing_radius_(scenario.network.sensing_radius),
       seed_(scenario.seed),
       perturb_(scenario.perturbation.enabled && scenario.perturbation.amplitude > 0.0),
+      dead_reckoning_(scenario.network.dead_reckoning),
       amplitude_(scenario.perturbation.amplitude),
       vehicle_config_(scenario.vehicle),
       vehicle_(initial_vehicle(scenario, id)),
@@ -130,7 +132,8 @@ AgentStepResult AgentCore::step(std::int64_t k) noexcept {
     const double t = static_cast<double>(k) * dt_;
     filter_.advance(t);
     const Eigen::Vector3d own = vehicle_->state().position;
-    selector_.select(filter_.table(), own, sensing_radius_);
+    selector_.select(filter_.table(), own, sensing_radius_,
+                     dead_reckoning_ ? t : std::numeric_limits<double>::quiet_NaN());
     neighbours_ = static_cast<std::uint32_t>(selector_.ids().size());
     out.neighbours = neighbours_;
     for (const Eigen::Vector3d& p : selector_.positions()) {

@@ -11,9 +11,11 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "swarm/agent/core.hpp"
+#include "swarm/agent/lockstep.hpp"
 #include "swarm/agent/time_source.hpp"
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
@@ -35,7 +37,7 @@ std::shared_ptr<spdlog::logger> logger() {
 Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
 msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-PhaseCommand from_message(const msg::FormationCommand& m) {
+PhaseCommand command_from_message(const msg::FormationCommand& m) {
     PhaseCommand c;
     c.seq = m.seq;
     c.phase = m.phase;
@@ -139,68 +141,78 @@ msg::AgentState to_message(const PeerState& s) noexcept {
     return m;
 }
 
-int run_agent(const AgentOptions& o) {
-    using namespace std::chrono_literals;
-    std::vector<std::string> overrides = o.overrides;
-    if (o.duration) overrides.push_back("time.duration=" + std::to_string(*o.duration));
-    if (o.seed) overrides.push_back("seed=" + std::to_string(*o.seed));
-    const sim::Scenario scenario = sim::load_scenario(o.scenario, overrides);
-    AgentCore core(scenario, o.id);
-    auto log = logger();
+namespace {
 
-    mw::ParticipantConfig pc;
-    pc.vendor = o.vendor;
-    pc.domain = o.domain;
-    pc.name = "agent_" + std::to_string(o.id);
-    pc.network_config = o.network_config;
-    auto participant = mw::make_participant(pc);
-    auto state_out = participant->state_writer(std::string(mw::kStateTopic), "state");
-    auto state_in = participant->state_reader(std::string(mw::kStateTopic), "state");
-    auto commands = participant->command_reader(std::string(mw::kCommandTopic), "command");
-    auto run = participant->run_reader(std::string(mw::kRunTopic), "run");
-    auto stats_out = participant->stats_writer(std::string(mw::kLinkStatsTopic), "stats");
-    log->info("agent {} of {} ({}, domain {}): dt {} s, sensing radius {} m, seed {}", o.id,
-              scenario.agents.count, mw::vendor_name(o.vendor), o.domain, core.dt(),
-              scenario.network.sensing_radius, scenario.seed);
-
+/// What both time modes share: the scenario, the step logic, the participant and its endpoints,
+/// the own publication and the periodic reports.
+struct Session {
+    const AgentOptions& o;
+    sim::Scenario scenario;
+    AgentCore core;
+    std::shared_ptr<spdlog::logger> log = logger();
+    std::unique_ptr<mw::Participant> participant;
+    std::unique_ptr<mw::Writer<msg::AgentState>> state_out;
+    std::unique_ptr<mw::Reader<msg::AgentState>> state_in;
+    std::unique_ptr<mw::Reader<msg::FormationCommand>> commands;
+    std::unique_ptr<mw::Reader<msg::RunControl>> run;
+    std::unique_ptr<mw::Writer<msg::LinkStats>> stats_out;
+    std::unique_ptr<mw::Reader<msg::ClockGrant>> grants;  // lockstep only
+    OwnEcho echo;
+    std::uint64_t seq = 0;      ///< realtime: +1 per publication; lockstep: step + 1
+    std::int64_t k = 0;         ///< next step to compute
+    std::uint64_t late_steps = 0;
+    std::uint64_t max_command_seq = 0;
+    double max_neighbour_distance = 0.0;
+    std::uint64_t rejected_reported = 0;
+    double next_reject_warning = 0.0;
+    double next_stats;
+    std::string stop_reason;
     std::vector<mw::Received<msg::AgentState>> states;
     std::vector<mw::Received<msg::FormationCommand>> cmds;
     std::vector<mw::Received<msg::RunControl>> runs;
-    std::optional<RealtimeClock> clock;
-    std::optional<std::uint64_t> run_id;
-    OwnEcho echo;
-    std::uint64_t seq = 0;
-    std::int64_t k = 0;
-    bool started = false;
-    std::uint64_t late_steps = 0;
-    double max_neighbour_distance = 0.0;
-    std::uint64_t rejected_reported = 0;
-    const double dt = core.dt();
-    const std::int64_t total = core.total_steps();
-    const auto wall0 = std::chrono::steady_clock::now();
-    auto last_initial = wall0 - 1s;
-    double next_stats = o.stats_interval;
-    double next_reject_warning = 0.0;
-    int exit_code = kExitOk;
-    std::string stop_reason;
 
-    const auto publish = [&](PeerState s) {
-        s.seq = ++seq;
+    Session(const AgentOptions& options, sim::Scenario s)
+        : o(options), scenario(std::move(s)), core(scenario, o.id), next_stats(o.stats_interval) {
+        mw::ParticipantConfig pc;
+        pc.vendor = o.vendor;
+        pc.domain = o.domain;
+        pc.name = "agent_" + std::to_string(o.id);
+        pc.network_config = o.network_config;
+        participant = mw::make_participant(pc);
+        const bool lockstep = o.time == TimeMode::kLockstep;
+        const char* state_qos = lockstep ? "state_lockstep" : "state";
+        state_out = participant->state_writer(std::string(mw::kStateTopic), state_qos);
+        state_in = participant->state_reader(std::string(mw::kStateTopic), state_qos);
+        commands = participant->command_reader(std::string(mw::kCommandTopic), "command");
+        run = participant->run_reader(std::string(mw::kRunTopic), "run");
+        stats_out = participant->stats_writer(std::string(mw::kLinkStatsTopic), "stats");
+        if (lockstep) grants = participant->clock_reader(std::string(mw::kClockTopic), "clock");
+        log->info("agent {} of {} ({}, domain {}, {}): dt {} s, sensing radius {} m, seed {}", o.id,
+                  scenario.agents.count, mw::vendor_name(o.vendor), o.domain,
+                  lockstep ? "lockstep" : "realtime", core.dt(), scenario.network.sensing_radius,
+                  scenario.seed);
+    }
+
+    void publish(PeerState s, std::uint64_t number) {
+        s.seq = number;
         const msg::AgentState m = to_message(s);
         echo.published(m);
         (void)state_out->write(m);
-    };
-    const auto take_states = [&](double now) {
-        states.clear();
-        state_in->take(states);
-        for (const auto& r : states) {
-            if (r.data.id == o.id && echo.is_echo(r.data)) continue;
-            const double base =
-                clock ? clock->latency_base(r.data.t, r.info.reception_timestamp_ns) : now;
-            (void)core.offer(from_message(r.data), base, now);
+    }
+
+    void take_commands() {
+        cmds.clear();
+        commands->take(cmds);
+        for (const auto& c : cmds) {
+            max_command_seq = std::max(max_command_seq, c.data.seq);
+            if (core.command(command_from_message(c.data))) {
+                log->debug("command seq {}: phase {} from t = {} s", c.data.seq, c.data.phase,
+                           c.data.t_effective);
+            }
         }
-    };
-    const auto report = [&](double t) {
+    }
+
+    void report(double t) {
         const auto& counters = core.links().counters();
         for (std::uint32_t j = 0; j < counters.size(); ++j) {
             const LinkCounters& c = counters[j];
@@ -218,133 +230,312 @@ int run_agent(const AgentOptions& o) {
         }
         write_counters(o.counters_file,
                        counters_json(core, t, k, late_steps, max_neighbour_distance));
-    };
+    }
 
+    /// Logging and reports after step k (t = t_k) was computed.
+    void after_step(const AgentStepResult& res, double t) {
+        max_neighbour_distance = std::max(max_neighbour_distance, res.max_neighbour_distance);
+        if (res.phase_changed) {
+            const std::string name = res.phase < scenario.phases.size()
+                                         ? scenario.phases[res.phase].name
+                                         : std::to_string(res.phase);
+            log->info("phase {} ({}) from t = {:.2f} s, {} neighbours", res.phase, name, t,
+                      res.neighbours);
+        }
+        if (t >= next_stats) {
+            report(t);
+            next_stats += o.stats_interval;
+        }
+        const std::uint64_t rejected = core.links().rejected_total();
+        if (rejected > rejected_reported && t >= next_reject_warning) {
+            log->warn("rejected {} peer samples since the last warning ({} in total)",
+                      rejected - rejected_reported, rejected);
+            rejected_reported = rejected;
+            next_reject_warning = t + 5.0;
+        }
+    }
+};
+
+/// Runs `body` until it returns an exit code; an exception (anything a peer could cause) is
+/// logged and the loop goes on, a persistent failure ends the run.
+template <class Body>
+int guarded_loop(Session& s, Body&& body) {
     std::uint64_t loop_errors = 0;
     while (true) {
         try {
             if (app::stop_requested()) {
-                stop_reason = "signal";
-                exit_code = kExitInterrupted;
-                break;
+                s.stop_reason = "signal";
+                return kExitInterrupted;
             }
-            runs.clear();
-            run->take(runs);
-            bool stop = false;
-            for (const auto& r : runs) {
-                if (r.data.state == 0 && !clock) {
-                    clock.emplace(r.data.epoch_ns, dt);
-                    run_id = r.data.run_id;
-                    log->info("run {}: epoch received, t = {:.3f} s", r.data.run_id, clock->now());
-                } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
-                    stop = true;
-                }
-            }
-            if (stop) {
-                stop_reason = "supervisor stop";
-                break;
-            }
-            cmds.clear();
-            commands->take(cmds);
-            for (const auto& c : cmds) {
-                if (core.command(from_message(c.data))) {
-                    log->debug("command seq {}: phase {} from t = {} s", c.data.seq, c.data.phase,
-                               c.data.t_effective);
-                }
-            }
-
-            // Waiting for the start (the epoch, and a phase in force now, so that a late joiner
-            // knows where the formation is): announce the initial state.
-            const bool can_start =
-                clock &&
-                (started || core.ready(std::max<std::int64_t>(
-                                0, static_cast<std::int64_t>(std::floor(clock->now() / dt)))));
-            if (!can_start) {
-                const auto now_wall = std::chrono::steady_clock::now();
-                if (std::chrono::duration<double>(now_wall - wall0).count() > o.start_timeout) {
-                    log->error("no {} from a supervisor within {} s",
-                               clock ? "FormationCommand" : "RunControl", o.start_timeout);
-                    exit_code = kExitFailure;
-                    stop_reason = "no start";
-                    break;
-                }
-                take_states(0.0);
-                if (now_wall - last_initial >= 100ms) {
-                    publish(core.state());
-                    last_initial = now_wall;
-                }
-                std::this_thread::sleep_for(10ms);
-                continue;
-            }
-            if (!started) {
-                started = true;
-                const auto k0 = static_cast<std::int64_t>(std::floor(clock->now() / dt));
-                if (k0 > static_cast<std::int64_t>(std::lround(1.0 / dt))) {
-                    core.start_at(k0);
-                    k = k0;
-                    log->info("joining a running swarm at t = {:.2f} s (step {})", k0 * dt, k0);
-                    publish(core.state());
-                }
-            }
-            if (k >= total) {  // the run is over for this agent: wait for the supervisor's stop
-                if (clock->now() > static_cast<double>(total) * dt + o.stop_grace) {
-                    log->error("no stop from the supervisor {} s after the end", o.stop_grace);
-                    exit_code = kExitFailure;
-                    stop_reason = "no stop";
-                    break;
-                }
-                take_states(clock->now());
-                std::this_thread::sleep_for(20ms);
-                continue;
-            }
-            if (!clock->step_due(k)) {
-                clock->wait_for(k, 5ms);
-                continue;
-            }
-            const double t = static_cast<double>(k) * dt;
-            take_states(t);
-            if (!core.ready(k) && k % 50 == 0)
-                log->warn("no formation command for t = {:.2f} s", t);
-            const AgentStepResult res = core.step(k);
-            ++k;
-            publish(res.state);
-            if (clock->now() - static_cast<double>(k) * dt > dt) ++late_steps;
-
-            max_neighbour_distance = std::max(max_neighbour_distance, res.max_neighbour_distance);
-            if (res.phase_changed) {
-                const std::string name = res.phase < scenario.phases.size()
-                                             ? scenario.phases[res.phase].name
-                                             : std::to_string(res.phase);
-                log->info("phase {} ({}) from t = {:.2f} s, {} neighbours", res.phase, name, t,
-                          res.neighbours);
-            }
-            if (t >= next_stats) {
-                report(t);
-                next_stats += o.stats_interval;
-            }
-            const std::uint64_t rejected = core.links().rejected_total();
-            if (rejected > rejected_reported && t >= next_reject_warning) {
-                log->warn("rejected {} peer samples since the last warning ({} in total)",
-                          rejected - rejected_reported, rejected);
-                rejected_reported = rejected;
-                next_reject_warning = t + 5.0;
-            }
+            if (auto rc = body()) return *rc;
         } catch (const std::exception& e) {
-            // The loop must survive anything a peer can cause; a persistent failure ends the run.
-            if (++loop_errors <= 3) log->error("step loop: {}", e.what());
+            if (++loop_errors <= 3) s.log->error("step loop: {}", e.what());
             if (loop_errors > 1000) {
-                exit_code = kExitFailure;
-                stop_reason = "repeated errors";
-                break;
+                s.stop_reason = "repeated errors";
+                return kExitFailure;
             }
         }
     }
+}
 
-    const double t_end = static_cast<double>(k) * dt;
-    report(t_end);
-    std::this_thread::sleep_for(300ms);  // let the reliable LinkStats reach their readers
-    log->info("stopped ({}) at t = {:.2f} s after {} steps, {} late; rejected {} samples",
-              stop_reason, t_end, k, late_steps, core.links().rejected_total());
+/// The run's time mode does not match ours: a clear error instead of a hang.
+std::optional<int> check_time_mode(Session& s, const msg::RunControl& r) {
+    const std::uint8_t ours = s.o.time == TimeMode::kLockstep ? 1 : 0;
+    if (r.time_mode == ours) return std::nullopt;
+    s.log->error("the supervisor runs run {} in {} mode but this agent was started with --time {}",
+                 r.run_id, r.time_mode == 1 ? "lockstep" : "realtime",
+                 ours == 1 ? "lockstep" : "realtime");
+    s.stop_reason = "time mode mismatch";
+    return kExitFailure;
+}
+
+int realtime_loop(Session& s) {
+    using namespace std::chrono_literals;
+    const AgentOptions& o = s.o;
+    AgentCore& core = s.core;
+    std::optional<RealtimeClock> clock;
+    std::optional<std::uint64_t> run_id;
+    bool started = false;
+    const double dt = core.dt();
+    const std::int64_t total = core.total_steps();
+    const auto wall0 = std::chrono::steady_clock::now();
+    auto last_initial = wall0 - 1s;
+    const auto next_seq = [&] { return ++s.seq; };
+
+    const auto take_states = [&](double now) {
+        s.states.clear();
+        s.state_in->take(s.states);
+        for (const auto& r : s.states) {
+            if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
+            const double base =
+                clock ? clock->latency_base(r.data.t, r.info.reception_timestamp_ns) : now;
+            (void)core.offer(from_message(r.data), base, now);
+        }
+    };
+
+    return guarded_loop(s, [&]() -> std::optional<int> {
+        s.runs.clear();
+        s.run->take(s.runs);
+        for (const auto& r : s.runs) {
+            if (auto rc = check_time_mode(s, r.data)) return rc;
+            if (r.data.state == 0 && !clock) {
+                clock.emplace(r.data.epoch_ns, dt);
+                run_id = r.data.run_id;
+                s.log->info("run {}: epoch received, t = {:.3f} s", r.data.run_id, clock->now());
+            } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
+                s.stop_reason = "supervisor stop";
+                return kExitOk;
+            }
+        }
+        s.take_commands();
+
+        // Waiting for the start (the epoch, and a phase in force now, so that a late joiner
+        // knows where the formation is).
+        const std::int64_t k_now =
+            clock ? std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(clock->now() / dt)))
+                  : 0;
+        const bool joining_late = k_now > static_cast<std::int64_t>(std::lround(1.0 / dt));
+        const bool can_start = clock && (started || core.ready(k_now));
+        if (!can_start) {
+            const auto now_wall = std::chrono::steady_clock::now();
+            if (std::chrono::duration<double>(now_wall - wall0).count() > o.start_timeout) {
+                s.log->error("no {} from a supervisor within {} s",
+                             clock ? "FormationCommand" : "RunControl", o.start_timeout);
+                s.stop_reason = "no start";
+                return kExitFailure;
+            }
+            take_states(0.0);
+            // Announce the initial state so the supervisor can count the agents; not when the
+            // run is already under way: a late joiner's t = 0 state would be a lie (it starts
+            // where the formation is now, start_at below).
+            if (!(clock && joining_late) && now_wall - last_initial >= 100ms) {
+                s.publish(core.state(), next_seq());
+                last_initial = now_wall;
+            }
+            std::this_thread::sleep_for(10ms);
+            return std::nullopt;
+        }
+        if (!started) {
+            started = true;
+            if (joining_late) {
+                core.start_at(k_now);
+                s.k = k_now;
+                s.log->info("joining a running swarm at t = {:.2f} s (step {})", k_now * dt, k_now);
+                s.publish(core.state(), next_seq());
+            }
+        }
+        if (s.k >= total) {  // the run is over for this agent: wait for the supervisor's stop
+            if (clock->now() > static_cast<double>(total) * dt + o.stop_grace) {
+                s.log->error("no stop from the supervisor {} s after the end", o.stop_grace);
+                s.stop_reason = "no stop";
+                return kExitFailure;
+            }
+            take_states(clock->now());
+            std::this_thread::sleep_for(20ms);
+            return std::nullopt;
+        }
+        if (!clock->step_due(s.k)) {
+            clock->wait_for(s.k, 5ms);
+            return std::nullopt;
+        }
+        const double t = static_cast<double>(s.k) * dt;
+        take_states(t);
+        if (!core.ready(s.k) && s.k % 50 == 0)
+            s.log->warn("no formation command for t = {:.2f} s", t);
+        const AgentStepResult res = core.step(s.k);
+        ++s.k;
+        s.publish(res.state, next_seq());
+        if (clock->now() - static_cast<double>(s.k) * dt > dt) ++s.late_steps;
+        s.after_step(res, t);
+        return std::nullopt;
+    });
+}
+
+int lockstep_loop(Session& s) {
+    using namespace std::chrono_literals;
+    using Clock = std::chrono::steady_clock;
+    const AgentOptions& o = s.o;
+    AgentCore& core = s.core;
+    const double dt = core.dt();
+    const std::int64_t total = core.total_steps();
+    LockstepInbox inbox(o.id, static_cast<std::uint32_t>(s.scenario.agents.count));
+    LockstepClock clock(dt);
+    std::optional<std::uint64_t> run_id;
+    std::optional<msg::ClockGrant> grant;  // the grant of step s.k, once received
+    std::vector<mw::Received<msg::ClockGrant>> gbuf;
+    const auto wall0 = Clock::now();
+    auto last_progress = wall0;  // last grant or state that moved the run on
+    auto last_initial = wall0 - 1s;
+    std::uint64_t refused = 0, missing_states = 0;
+
+    const auto take_states = [&] {
+        s.states.clear();
+        s.state_in->take(s.states);
+        for (const auto& r : s.states) {
+            if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
+            const auto added = inbox.add(from_message(r.data));
+            if (added != LockstepInbox::Added::kStored &&
+                added != LockstepInbox::Added::kDuplicate && added != LockstepInbox::Added::kOld) {
+                ++refused;
+            }
+        }
+    };
+
+    return guarded_loop(s, [&]() -> std::optional<int> {
+        s.runs.clear();
+        s.run->take(s.runs);
+        for (const auto& r : s.runs) {
+            if (auto rc = check_time_mode(s, r.data)) return rc;
+            if (r.data.state == 0 && !run_id) {
+                run_id = r.data.run_id;
+                s.log->info("run {}: lockstep, waiting for grants", r.data.run_id);
+            } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
+                s.stop_reason = "supervisor stop";
+                return kExitOk;
+            }
+        }
+        s.take_commands();
+        gbuf.clear();
+        s.grants->take(gbuf);
+        for (const auto& g : gbuf) {
+            if (!run_id || g.data.run_id != *run_id) continue;
+            if (g.data.step != static_cast<std::uint64_t>(s.k)) continue;  // old (or not ours)
+            if (std::find(g.data.members.begin(), g.data.members.end(), o.id) ==
+                g.data.members.end()) {
+                s.log->error("removed from the run's membership at step {} (t = {:.2f} s)",
+                             g.data.step, g.data.t);
+                s.stop_reason = "removed from membership";
+                return kExitFailure;
+            }
+            grant = g.data;
+            last_progress = Clock::now();
+        }
+        take_states();
+        const auto now = Clock::now();
+        const double idle = std::chrono::duration<double>(now - last_progress).count();
+
+        if (s.k == 0 && !grant) {  // announce x_0 until the first grant
+            if (now - last_initial >= 50ms) {
+                PeerState x0 = core.state();
+                x0.neighbours = static_cast<std::uint32_t>(inbox.count(0));  // peers seen
+                s.publish(x0, 1);
+                last_initial = now;
+            }
+            const double limit = run_id ? o.master_timeout : o.start_timeout;
+            if (std::chrono::duration<double>(now - wall0).count() > limit && idle > limit) {
+                s.log->error("no {} from a time master within {} s",
+                             run_id ? "ClockGrant" : "RunControl", limit);
+                s.stop_reason = "no start";
+                return kExitFailure;
+            }
+            (void)s.grants->wait(5ms);
+            return std::nullopt;
+        }
+        if (!grant) {
+            if (idle > (s.k >= total ? o.stop_grace : o.master_timeout)) {
+                s.log->error("time master lost: no {} for {:.1f} s at step {} (t = {:.2f} s)",
+                             s.k >= total ? "stop" : "ClockGrant", idle, s.k,
+                             static_cast<double>(s.k) * dt);
+                s.stop_reason = "time master lost";
+                return kExitFailure;
+            }
+            (void)s.grants->wait(2ms);
+            return std::nullopt;
+        }
+        // Grant k held: wait for its command and for x_k of every other member.
+        const bool commands_held = s.max_command_seq >= grant->command_seq;
+        const bool states_held = inbox.complete(grant->step, grant->members);
+        if (!commands_held || !states_held) {
+            if (idle <= o.peer_wait) {
+                (void)s.state_in->wait(2ms);
+                return std::nullopt;
+            }
+            if (!commands_held) {
+                s.log->error("step {}: FormationCommand {} not received within {} s", grant->step,
+                             grant->command_seq, o.peer_wait);
+                s.stop_reason = "command missing";
+                return kExitFailure;
+            }
+            const auto missing = inbox.missing(grant->step, grant->members);
+            missing_states += missing.size();
+            s.log->warn("step {}: no state from {} member(s) (first: agent {}) within {} s; "
+                        "computing without them",
+                        grant->step, missing.size(), missing.front(), o.peer_wait);
+        }
+        const double t = static_cast<double>(s.k) * dt;
+        clock.grant(s.k);
+        for (const PeerState& p : inbox.take(grant->step, grant->members)) {
+            (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
+        }
+        const AgentStepResult res = core.step(s.k);
+        ++s.k;
+        s.publish(res.state, static_cast<std::uint64_t>(s.k) + 1);
+        grant.reset();
+        last_progress = Clock::now();
+        s.after_step(res, t);
+        if (s.k == total) {
+            s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused, {} missing",
+                        total, std::chrono::duration<double>(Clock::now() - wall0).count(),
+                        refused, missing_states);
+        }
+        return std::nullopt;
+    });
+}
+
+}  // namespace
+
+int run_agent(const AgentOptions& o) {
+    std::vector<std::string> overrides = o.overrides;
+    if (o.duration) overrides.push_back("time.duration=" + std::to_string(*o.duration));
+    if (o.seed) overrides.push_back("seed=" + std::to_string(*o.seed));
+    Session s(o, sim::load_scenario(o.scenario, overrides));
+    const int exit_code = o.time == TimeMode::kLockstep ? lockstep_loop(s) : realtime_loop(s);
+
+    const double t_end = static_cast<double>(s.k) * s.core.dt();
+    s.report(t_end);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable LinkStats delivery
+    s.log->info("stopped ({}) at t = {:.2f} s after {} steps, {} late; rejected {} samples",
+                s.stop_reason, t_end, s.k, s.late_steps, s.core.links().rejected_total());
     return exit_code;
 }
 

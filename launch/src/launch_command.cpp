@@ -39,6 +39,26 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_option("--start-late", cli->late, "ID=T: start agent ID at simulation time T");
         cmd.add_option("--kill", cli->kill, "ID=T: SIGKILL agent ID at simulation time T");
         cmd.add_option("--agent-arg", o.agent_args, "Extra argument for every agent");
+        cmd.add_option("--time", o.time,
+                       "realtime: agents step on the wall clock | lockstep: the supervisor "
+                       "grants every step; deterministic, equal to `swarm sim`, faster than "
+                       "real time")
+            ->check(CLI::IsMember({"realtime", "lockstep"}))
+            ->capture_default_str();
+        cmd.add_option("--rtf", o.rtf,
+                       "Lockstep: pace the run to this real-time factor (default 0: as fast as "
+                       "possible)")
+            ->check(CLI::NonNegativeNumber)
+            ->capture_default_str();
+        cmd.add_option("--member-timeout", o.member_timeout,
+                       "Lockstep: remove an agent that does not answer a grant within this [s]")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str();
+        cmd.add_option("--wall-limit", o.wall_limit,
+                       "Stop every process after this wall time [s] (default: realtime "
+                       "duration + 120 s; lockstep 4 x duration + 300 s, or duration / rtf + "
+                       "120 s)")
+            ->check(CLI::PositiveNumber);
         cmd.add_flag("!--no-progress", o.progress, "No progress lines");
         cmd.add_flag("!--no-record", o.record,
                      "Do not record the run's topics (default: swarm record -> OUT/record.swrec)");

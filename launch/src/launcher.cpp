@@ -161,6 +161,20 @@ int run_launch(const LaunchOptions& o) {
             throw ConfigError("--kill: no agent " + std::to_string(e.id));
     }
     const double dt = 1.0 / scenario.network.state_rate_hz;
+    const bool lockstep = o.time == "lockstep";
+    if (o.time != "realtime" && !lockstep) {
+        throw ConfigError("--time " + o.time + ": expected realtime or lockstep");
+    }
+    if (lockstep && !o.start_late.empty()) {
+        throw ConfigError("--start-late is not available with --time lockstep: the members of a "
+                          "lockstep run are fixed when it starts");
+    }
+    if (lockstep && std::abs(scenario.time.dt - dt) > 1e-12 * dt) {
+        log->warn("time.dt = {} s differs from the control period 1 / network.state_rate_hz = {} "
+                  "s: lockstep agents step at the control period, so `swarm sim` of this "
+                  "scenario differs unless it uses the network engine",
+                  scenario.time.dt, dt);
+    }
 
     const std::filesystem::path dir(o.out);
     std::error_code ec;
@@ -183,6 +197,9 @@ int run_launch(const LaunchOptions& o) {
     auto states_in = participant->state_reader(std::string(mw::kStateTopic), "state_record");
     auto stats_in = participant->stats_reader(std::string(mw::kLinkStatsTopic), "stats");
     auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
+    // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
+    auto clock_in =
+        lockstep ? participant->clock_reader(std::string(mw::kClockTopic), "clock") : nullptr;
 
     const std::string exe = self_exe();
     const auto base_args = [&](const std::string& cmd, const std::string& vendor) {
@@ -194,6 +211,7 @@ int run_launch(const LaunchOptions& o) {
             a.push_back("--set");
             a.push_back(s);
         }
+        if (cmd != "record") a.insert(a.end(), {"--time", o.time});
         return a;
     };
     // The recorder (a separate `swarm record` process, the same one a user would run) joins
@@ -231,6 +249,11 @@ int run_launch(const LaunchOptions& o) {
         auto a = base_args("supervisor", supervisor_vendor);
         a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
                            "--start-delay", std::to_string(o.start_delay)});
+        if (lockstep) {
+            a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",
+                               std::to_string(o.member_timeout), "--result",
+                               (dir / "lockstep.json").string()});
+        }
         supervisor[0].name = "supervisor";
         supervisor[0].pid = spawn(a, dir / "supervisor.log");
         supervisor[0].running = true;
@@ -248,7 +271,13 @@ int run_launch(const LaunchOptions& o) {
     for (const auto& e : o.kill) kills[e.id] = e.t;
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_progress = wall0;
-    const double wall_limit = scenario.time.duration + 120.0;
+    const double wall_limit =
+        o.wall_limit ? *o.wall_limit
+        : !lockstep  ? scenario.time.duration + 120.0
+        : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
+                     : 4.0 * scenario.time.duration + 300.0;
+    std::vector<mw::Received<msg::ClockGrant>> gbuf;
+    double granted_t = -1.0;  // lockstep: t of the latest grant
     bool interrupted = false;
     bool timed_out = false;
     std::size_t last_samples = 0;
@@ -278,6 +307,11 @@ int run_launch(const LaunchOptions& o) {
         for (const auto& r : rbuf) {
             if (r.data.state == 0 && !epoch) epoch = r.data.epoch_ns;
         }
+        if (clock_in) {
+            gbuf.clear();
+            clock_in->take(gbuf);
+            for (const auto& g : gbuf) granted_t = std::max(granted_t, g.data.t);
+        }
     };
 
     while (true) {
@@ -296,7 +330,9 @@ int run_launch(const LaunchOptions& o) {
             timed_out = true;
             break;
         }
-        const double t = epoch ? static_cast<double>(realtime_ns() - *epoch) * 1e-9 : -1.0;
+        const double t = lockstep ? (epoch ? granted_t : -1.0)
+                         : epoch  ? static_cast<double>(realtime_ns() - *epoch) * 1e-9
+                                  : -1.0;
         if (epoch) {
             for (auto it = late.begin(); it != late.end();) {
                 if (t >= it->second) {
@@ -330,11 +366,17 @@ int run_launch(const LaunchOptions& o) {
             int alive = 0;
             for (const auto& c : agents) alive += c.running;
             const double span = std::chrono::duration<double>(now - last_progress).count();
-            log->info(
-                "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
-                "expected)",
-                std::max(t, 0.0), scenario.time.duration, alive, n,
-                static_cast<double>(states.samples() - last_samples) / span, alive / dt);
+            if (lockstep) {
+                log->info("t = {:7.2f} / {:.1f} s | agents running {}/{} | {:.1f}x real time",
+                          std::max(t, 0.0), scenario.time.duration, alive, n,
+                          std::max(t, 0.0) / std::max(1e-9, wall));
+            } else {
+                log->info(
+                    "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
+                    "expected)",
+                    std::max(t, 0.0), scenario.time.duration, alive, n,
+                    static_cast<double>(states.samples() - last_samples) / span, alive / dt);
+            }
             last_samples = states.samples();
             last_progress = now;
         }
@@ -431,6 +473,24 @@ int run_launch(const LaunchOptions& o) {
                            {"delayed", delayed},
                            {"used", used},
                            {"rejected", rejected}}}};
+    if (lockstep) {
+        // The time master's result: steps, membership changes and the hash of every state.
+        info.engine = "lockstep-" + o.dds;
+        std::ifstream in(dir / "lockstep.json");
+        nlohmann::json result = nlohmann::json::parse(in, nullptr, false);
+        if (result.is_discarded() || !result.is_object()) {
+            failed = true;
+            log->error("{}: no lockstep result from the supervisor", (dir / "lockstep.json").string());
+        } else {
+            info.extra["lockstep"] = result;
+            info.extra["states"] = result["states"];
+            if (!result.value("complete", false) && !interrupted) {
+                failed = true;
+                log->error("the lockstep run did not complete ({} of {} steps)",
+                           result.value("steps", 0), result.value("total_steps", 0));
+            }
+        }
+    }
     const nlohmann::json summary = sim::make_summary(on_grid, frames, info);
     sim::write_json(dir / "summary.json", summary);
     for (const auto& p : summary["phases"]) {

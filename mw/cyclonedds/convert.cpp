@@ -71,6 +71,7 @@ void to_wire(const msg::RunControl& in, swarm_RunControl& out) {
     out.epoch_ns = in.epoch_ns;
     out.duration = in.duration;
     out.run_state = in.state;
+    out.time_mode = in.time_mode;
 }
 
 void from_wire(const swarm_RunControl& in, msg::RunControl& out) {
@@ -78,11 +79,14 @@ void from_wire(const swarm_RunControl& in, msg::RunControl& out) {
     out.epoch_ns = in.epoch_ns;
     out.duration = in.duration;
     out.state = in.run_state;
+    out.time_mode = in.time_mode;
 }
 
 void to_wire(const msg::ClockGrant& in, swarm_ClockGrant& out) {
     out.step = in.step;
     out.t = in.t;
+    out.run_id = in.run_id;
+    out.command_seq = in.command_seq;
     const auto n = static_cast<std::uint32_t>(in.members.size());
     out.members._maximum = n;
     out.members._length = n;
@@ -94,6 +98,8 @@ void to_wire(const msg::ClockGrant& in, swarm_ClockGrant& out) {
 void from_wire(const swarm_ClockGrant& in, msg::ClockGrant& out) {
     out.step = in.step;
     out.t = in.t;
+    out.run_id = in.run_id;
+    out.command_seq = in.command_seq;
     if (in.members._buffer == nullptr) {
         out.members.clear();
     } else {

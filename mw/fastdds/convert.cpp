@@ -63,6 +63,7 @@ void to_wire(const msg::RunControl& in, ::swarm::RunControl& out) {
     out.epoch_ns(in.epoch_ns);
     out.duration(in.duration);
     out.run_state(in.state);
+    out.time_mode(in.time_mode);
 }
 
 void from_wire(const ::swarm::RunControl& in, msg::RunControl& out) {
@@ -70,17 +71,22 @@ void from_wire(const ::swarm::RunControl& in, msg::RunControl& out) {
     out.epoch_ns = in.epoch_ns();
     out.duration = in.duration();
     out.state = in.run_state();
+    out.time_mode = in.time_mode();
 }
 
 void to_wire(const msg::ClockGrant& in, ::swarm::ClockGrant& out) {
     out.step(in.step);
     out.t(in.t);
+    out.run_id(in.run_id);
+    out.command_seq(in.command_seq);
     out.members(in.members);
 }
 
 void from_wire(const ::swarm::ClockGrant& in, msg::ClockGrant& out) {
     out.step = in.step();
     out.t = in.t();
+    out.run_id = in.run_id();
+    out.command_seq = in.command_seq();
     out.members = in.members();
 }
 

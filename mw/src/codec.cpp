@@ -120,6 +120,7 @@ Bytes encode(const msg::RunControl& m) {
     w.put(m.epoch_ns);
     w.put(m.duration);
     w.put(m.state);
+    w.put(m.time_mode);
     return std::move(w).take();
 }
 
@@ -127,6 +128,8 @@ Bytes encode(const msg::ClockGrant& m) {
     Writer w;
     w.put(m.step);
     w.put(m.t);
+    w.put(m.run_id);
+    w.put(m.command_seq);
     w.put(static_cast<std::uint32_t>(m.members.size()));
     for (std::uint32_t id : m.members) w.put(id);
     return std::move(w).take();
@@ -183,6 +186,7 @@ bool decode(std::span<const std::uint8_t> bytes, msg::RunControl& m) noexcept {
     m.epoch_ns = r.get<std::int64_t>();
     m.duration = r.get<double>();
     m.state = r.get<std::uint8_t>();
+    m.time_mode = r.get<std::uint8_t>();
     return r.done();
 }
 
@@ -190,6 +194,8 @@ bool decode(std::span<const std::uint8_t> bytes, msg::ClockGrant& m) noexcept {
     Reader r(bytes);
     m.step = r.get<std::uint64_t>();
     m.t = r.get<double>();
+    m.run_id = r.get<std::uint64_t>();
+    m.command_seq = r.get<std::uint64_t>();
     const auto n = r.get<std::uint32_t>();
     if (n > r.remaining() / sizeof(std::uint32_t)) return false;  // length beyond the payload
     try {

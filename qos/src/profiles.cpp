@@ -36,8 +36,10 @@ const std::array<Profile, 7>& table() {
     static const std::array<Profile, 7> t{
         keep_last("state", kBestEffort, kVolatile, 1, kMaxAgents),
         // Lockstep: a fast peer may publish step k+1 before a slow reader took step k, so keep
-        // several samples per instance and repair losses.
-        keep_last("state_lockstep", kReliable, kVolatile, 8, kMaxAgents),
+        // several samples per instance and repair losses. Deep enough that a recorder lagging
+        // by a few dozen steps loses nothing (a KEEP_LAST writer drops unacknowledged samples
+        // beyond the depth).
+        keep_last("state_lockstep", kReliable, kVolatile, 64, kMaxAgents),
         // Recorders of the state topic: matches both state writers (BEST_EFFORT reader), with a
         // deep per-instance history so that a take loop slower than 50 Hz loses nothing.
         keep_last("state_record", kBestEffort, kVolatile, 64, kMaxAgents),

@@ -58,19 +58,22 @@ inline void csv_fields(std::string& s, const msg::FormationCommand& m) {
     csv_double(s, m.u_x);
 }
 
-inline const char* csv_header(const msg::RunControl*) { return "run_id,epoch_ns,duration_s,state"; }
+inline const char* csv_header(const msg::RunControl*) { return "run_id,epoch_ns,duration_s,state,time_mode"; }
 inline void csv_fields(std::string& s, const msg::RunControl& m) {
     csv_int(s, m.run_id); s += ',';
     csv_int(s, m.epoch_ns); s += ',';
     csv_double(s, m.duration); s += ',';
-    csv_int(s, unsigned{m.state});
+    csv_int(s, unsigned{m.state}); s += ',';
+    csv_int(s, unsigned{m.time_mode});
 }
 
 /// members: agent ids separated by spaces in one column.
-inline const char* csv_header(const msg::ClockGrant*) { return "step,t_s,members"; }
+inline const char* csv_header(const msg::ClockGrant*) { return "step,t_s,run_id,command_seq,members"; }
 inline void csv_fields(std::string& s, const msg::ClockGrant& m) {
     csv_int(s, m.step); s += ',';
     csv_double(s, m.t); s += ',';
+    csv_int(s, m.run_id); s += ',';
+    csv_int(s, m.command_seq); s += ',';
     for (std::size_t i = 0; i < m.members.size(); ++i) {
         if (i) s += ' ';
         csv_int(s, m.members[i]);

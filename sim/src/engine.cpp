@@ -6,6 +6,7 @@
 #include "swarm/common/error.hpp"
 #include "swarm/plant/factory.hpp"
 #include "swarm/sim/random.hpp"
+#include "swarm/sim/state_hash.hpp"
 
 namespace swarm::sim {
 
@@ -160,13 +161,20 @@ void Engine::snapshot(guidance::Frame& frame) const {
     }
 }
 
-RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
+RunOutput run(Stepper& engine, const Scenario& scenario, const RunHooks& hooks) {
     RunOutput out;
     const auto every =
         std::max<std::int64_t>(1, std::llround(scenario.time.output_interval / scenario.time.dt));
     const bool has_telemetry = engine.size() > 0 && !engine.vehicle(0).telemetry_names().empty();
     if (has_telemetry) out.telemetry_names = engine.vehicle(0).telemetry_names();
-    const auto total = engine.schedule().total_steps();
+    const auto total = engine.total_steps();
+    StateHash hash;
+    const auto hash_states = [&] {
+        const auto k = static_cast<std::uint64_t>(engine.step_index());
+        for (std::size_t i = 0; i < engine.size(); ++i) {
+            hash.add(static_cast<std::uint32_t>(i), k, engine.vehicle(i).state());
+        }
+    };
     out.frames.reserve(static_cast<std::size_t>(std::min<std::int64_t>(total / every + 2, 100000)));
 
     auto record = [&] {
@@ -177,6 +185,7 @@ RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
             for (std::size_t i = 0; i < engine.size(); ++i) engine.vehicle(i).telemetry(rows[i]);
         }
     };
+    hash_states();
     while (!engine.done()) {
         if (engine.step_index() % every == 0) record();
         if (hooks.stop && hooks.stop()) {
@@ -184,6 +193,7 @@ RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
             break;
         }
         engine.step();
+        hash_states();
         if (hooks.progress && engine.step_index() % hooks.progress_interval_steps == 0) {
             hooks.progress(static_cast<double>(engine.step_index()) / static_cast<double>(total),
                            engine.time());
@@ -193,6 +203,9 @@ RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks) {
     for (std::size_t i = 0; i < engine.size(); ++i) {
         out.vehicle_statistics.push_back(engine.vehicle(i).statistics());
     }
+    out.state_hash = hash.value();
+    out.state_count = hash.count();
+    out.state_hash_hex = hash.hex();
     return out;
 }
 

@@ -284,6 +284,16 @@ std::vector<Spec> build_specs() {
     v.push_back(number("network.stale_timeout", "s", Range{0, 1e4},
                        "peer states older than this are ignored (distributed runs)",
                        SCN(network.stale_timeout)));
+    v.push_back(Spec{
+        "network.dead_reckoning",
+        Kind::kBool,
+        "-",
+        {},
+        {},
+        "extrapolate each neighbour's last state by its velocity and age (mitigation)",
+        [](Scenario& s, Phase&, const Value& x) { s.network.dead_reckoning = std::get<bool>(x); },
+        [](const Scenario& s, const Phase&) -> Value { return s.network.dead_reckoning; },
+        {}});
     v.push_back(number("network.links.loss", "-", prob, "Bernoulli loss probability per sample",
                        SCN(network.links.loss)));
     v.push_back(Spec{

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/agent/network_engine.hpp"
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/sim/engine.hpp"
@@ -24,6 +25,7 @@ struct SimOptions {
     std::optional<double> duration;
     std::vector<std::string> overrides;
     std::string neighbours = "kdtree";
+    std::string engine = "auto";
 };
 
 std::shared_ptr<spdlog::logger> logger() {
@@ -51,12 +53,29 @@ int run_sim(const SimOptions& o) {
     std::filesystem::create_directories(out_dir, ec);
     if (ec) throw RuntimeError(out_dir.string() + ": cannot create directory: " + ec.message());
 
-    const auto search =
-        o.neighbours == "brute" ? sim::NeighbourSearch::kBruteForce : sim::NeighbourSearch::kKdTree;
-    sim::Engine engine(scenario, search);
     auto log = logger();
-    log->info("{}: {} agents, {} s at dt = {} s, seed {} -> {}", scenario.name, engine.size(),
-              scenario.time.duration, scenario.time.dt, scenario.seed, out_dir.string());
+    const bool network = o.engine == "network" ||
+                         (o.engine == "auto" && agent::NetworkEngine::required(scenario));
+    std::unique_ptr<sim::Stepper> stepper;
+    if (network) {
+        // The agents' receive path steps at their control period.
+        const sim::Scenario grid = agent::on_control_grid(scenario);
+        if (grid.time.dt != scenario.time.dt) {
+            log->warn("network engine: dt = 1 / network.state_rate_hz = {} s (time.dt = {} s "
+                      "is not used)",
+                      grid.time.dt, scenario.time.dt);
+        }
+        scenario = grid;
+        stepper = std::make_unique<agent::NetworkEngine>(scenario);
+    } else {
+        const auto search = o.neighbours == "brute" ? sim::NeighbourSearch::kBruteForce
+                                                    : sim::NeighbourSearch::kKdTree;
+        stepper = std::make_unique<sim::Engine>(scenario, search);
+    }
+    sim::Stepper& engine = *stepper;
+    log->info("{}: {} agents, {} s at dt = {} s, seed {}, {} engine -> {}", scenario.name,
+              engine.size(), scenario.time.duration, engine.dt(), scenario.seed,
+              network ? "network (agents' link model)" : "snapshot", out_dir.string());
 
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_report = wall0;
@@ -84,11 +103,24 @@ int run_sim(const SimOptions& o) {
                                  result.telemetry);
     }
     sim::RunInfo info;
-    info.engine = "sim";
+    info.engine = network ? "sim-network" : "sim";
     info.command_line = app::command_line();
     info.interrupted = result.interrupted;
     info.wall_time_s = wall;
-    info.extra["neighbour_search"] = o.neighbours;
+    info.extra["neighbour_search"] = network ? "kdtree-per-agent" : o.neighbours;
+    info.extra["states"] = {{"count", result.state_count}, {"hash", result.state_hash_hex}};
+    if (network) {
+        const agent::LinkTotals l = static_cast<agent::NetworkEngine&>(engine).totals();
+        info.extra["links"] = {{"offered", l.offered}, {"dropped", l.dropped},
+                               {"delayed", l.delayed}, {"used", l.used},
+                               {"rejected", l.rejected}, {"expired", l.expired}};
+    } else {
+        // Ideal links: every agent receives every other agent's state at every step.
+        const auto n = static_cast<std::uint64_t>(engine.size());
+        const auto delivered = n * (n > 0 ? n - 1 : 0) * static_cast<std::uint64_t>(engine.step_index());
+        info.extra["links"] = {{"offered", delivered}, {"dropped", 0}, {"delayed", 0},
+                               {"used", delivered}, {"rejected", 0}, {"expired", 0}};
+    }
     const auto summary =
         sim::make_summary(scenario, result.frames, info, result.vehicle_statistics);
     sim::write_json(out_dir / "summary.json", summary);
@@ -140,6 +172,14 @@ const swarm::app::CommandRegistrar kRegisterSim{
                        "Neighbour search for a finite sensing radius: kdtree (default) or brute "
                        "(linear scan, same result)")
             ->check(CLI::IsMember({"kdtree", "brute"}));
+        cmd.add_option("--engine", o->engine,
+                       "auto (default): the network engine when links are impaired or "
+                       "network.dead_reckoning is set, else the snapshot engine | snapshot: one "
+                       "kd-tree per step, every agent sees every state at once | network: the "
+                       "distributed agents' receive path in memory (link model, latency queue, "
+                       "peer table), equal to `swarm launch --time lockstep`")
+            ->check(CLI::IsMember({"auto", "snapshot", "network"}))
+            ->capture_default_str();
         cmd.footer(
             "Exit codes: 0 done, 1 run-time failure, 2 bad scenario or command line, 130 "
             "interrupted (Ctrl-C; the outputs then hold the run so far).\n"

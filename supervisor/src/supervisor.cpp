@@ -4,12 +4,18 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/sim/state_hash.hpp"
+#include "swarm/supervisor/time_master.hpp"
 
 namespace swarm::supervisor {
 
@@ -22,6 +28,210 @@ std::shared_ptr<spdlog::logger> logger() {
         return l;
     }();
     return log;
+}
+
+Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+void hash_state(sim::StateHash& h, const msg::AgentState& s) {
+    h.add(s.id, s.step, vec(s.position), vec(s.velocity), vec(s.euler), vec(s.body_rates));
+}
+
+struct Endpoints {
+    mw::Writer<msg::RunControl>& run_out;
+    mw::Writer<msg::FormationCommand>& cmd_out;
+};
+
+void write_result(const std::string& file, const nlohmann::json& j) {
+    if (file.empty()) return;
+    const std::string tmp = file + ".tmp";
+    {
+        std::ofstream out(tmp);
+        if (!out) throw RuntimeError(file + ": cannot write the lockstep result");
+        out << j.dump(1) << '\n';
+    }
+    std::rename(tmp.c_str(), file.c_str());
+}
+
+/// The lockstep time master (time_master.hpp). Returns the exit code.
+int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
+                    mw::Participant& participant, Endpoints out) {
+    using namespace std::chrono_literals;
+    using Clock = std::chrono::steady_clock;
+    auto log = logger();
+    const double dt = 1.0 / scenario.network.state_rate_hz;
+    const std::int64_t total = std::llround(scenario.time.duration / dt);
+    const auto lead_steps = static_cast<std::int64_t>(std::llround(o.lead / dt));
+    auto states = participant.state_reader(std::string(mw::kStateTopic), "state_lockstep");
+    auto grants = participant.clock_writer(std::string(mw::kClockTopic), "clock");
+    std::vector<mw::Received<msg::AgentState>> buf;
+
+    // Membership: every agent that announced its x_0. Start once each member holds every
+    // other member's x_0 (its announcement's `neighbours`), so the state topic is fully matched.
+    const int expected = o.wait_agents > 0 ? o.wait_agents : scenario.agents.count;
+    std::map<std::uint32_t, msg::AgentState> x0;
+    std::map<std::uint32_t, std::uint32_t> seen;  // id -> peers whose x_0 it holds
+    const auto mesh_complete = [&] {
+        if (static_cast<int>(x0.size()) < expected) return false;
+        for (const auto& [id, n] : seen) {
+            if (n + 1 < x0.size()) return false;
+        }
+        return true;
+    };
+    const auto t_wait = Clock::now();
+    while (!mesh_complete()) {
+        if (app::stop_requested()) return kExitInterrupted;
+        if (Clock::now() - t_wait > std::chrono::duration<double>(o.wait_timeout)) {
+            log->warn("after {} s: {} of {} agents announced; not every one sees all others "
+                      "(non-deterministic start); starting anyway",
+                      o.wait_timeout, x0.size(), expected);
+            break;
+        }
+        (void)states->wait(20ms);
+        buf.clear();
+        states->take(buf);
+        for (const auto& r : buf) {
+            const auto& d = r.data;
+            if (d.step == 0 && d.id < static_cast<std::uint32_t>(scenario.agents.count)) {
+                x0.try_emplace(d.id, d);
+                seen[d.id] = std::max(seen[d.id], d.neighbours);
+            }
+        }
+    }
+    if (x0.empty()) {
+        log->error("no agent announced itself within {} s: nothing to run", o.wait_timeout);
+        return kExitFailure;
+    }
+    std::vector<std::uint32_t> ids;
+    for (const auto& [id, s] : x0) ids.push_back(id);
+    Membership members(ids);
+    log->info("lockstep: {} members after {:.2f} s", ids.size(),
+              std::chrono::duration<double>(Clock::now() - t_wait).count());
+
+    msg::RunControl rc;
+    rc.epoch_ns = realtime_ns();
+    rc.run_id = static_cast<std::uint64_t>(rc.epoch_ns) ^ (scenario.seed << 1);
+    rc.duration = scenario.time.duration;
+    rc.state = 0;
+    rc.time_mode = 1;
+
+    std::uint64_t seq = 0;
+    std::size_t next_command = 0;
+    const auto publish_due_commands = [&](std::int64_t k) {
+        while (next_command < scenario.phases.size()) {
+            const auto start = std::llround(scenario.phases[next_command].t_start / dt);
+            if (next_command > 0 && start - lead_steps > k) break;
+            if (!out.cmd_out.write(phase_command(scenario, next_command, ++seq))) {
+                throw RuntimeError("command of phase " + std::to_string(next_command) +
+                                   " refused by the middleware");
+            }
+            ++next_command;
+        }
+    };
+    publish_due_commands(0);
+    if (!out.run_out.write(rc)) throw RuntimeError("RunControl refused by the middleware");
+    log->info("run {}: lockstep, {} agents, {} steps of {} s, {}", rc.run_id, ids.size(), total,
+              dt, o.rtf > 0 ? "paced to " + std::to_string(o.rtf) + "x real time"
+                            : std::string("as fast as possible"));
+
+    sim::StateHash hash;
+    for (const auto& [id, s] : x0) hash_state(hash, s);
+    nlohmann::json removed = nlohmann::json::array();
+    std::map<std::uint32_t, msg::AgentState> got;
+    const auto wall0 = Clock::now();
+    auto last_progress = wall0;
+    std::size_t next_switch = 1;
+    int exit_code = kExitOk;
+    std::int64_t k = 0;
+    for (; k < total; ++k) {
+        publish_due_commands(k);
+        while (next_switch < scenario.phases.size() &&
+               std::llround(scenario.phases[next_switch].t_start / dt) <= k) {
+            const auto& ph = scenario.phases[next_switch];
+            log->info("phase {} ({}) at t = {:.2f} s: mu {} r {} k ({}, {}, {}) u_x {}",
+                      next_switch, ph.name, ph.t_start, ph.params.mu, ph.params.r,
+                      ph.params.k.x(), ph.params.k.y(), ph.params.k.z(), ph.params.u_x);
+            ++next_switch;
+        }
+        if (o.rtf > 0) {
+            std::this_thread::sleep_until(
+                wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                            static_cast<double>(k) * dt / o.rtf)));
+        }
+        msg::ClockGrant g;
+        g.step = static_cast<std::uint64_t>(k);
+        g.t = static_cast<double>(k) * dt;
+        g.run_id = rc.run_id;
+        g.command_seq = seq;
+        g.members = members.members();
+        if (!grants->write(g)) throw RuntimeError("ClockGrant refused by the middleware");
+
+        members.expect(static_cast<std::uint64_t>(k) + 1);
+        got.clear();
+        const auto granted = Clock::now();
+        while (!members.complete()) {
+            if (app::stop_requested()) break;
+            if (Clock::now() - granted > std::chrono::duration<double>(o.member_timeout)) {
+                for (std::uint32_t id : members.remove_missing()) {
+                    log->warn("agent {} removed from membership at step {} (t = {:.2f} s): no "
+                              "state for {} s",
+                              id, k, g.t, o.member_timeout);
+                    removed.push_back({{"id", id}, {"step", k}, {"t", g.t}});
+                }
+                break;
+            }
+            (void)states->wait(1ms);
+            buf.clear();
+            states->take(buf);
+            for (const auto& r : buf) {
+                if (members.arrive(r.data.id, r.data.step)) got.emplace(r.data.id, r.data);
+            }
+        }
+        if (app::stop_requested()) {
+            log->warn("interrupted at step {} (t = {:.2f} s)", k, g.t);
+            exit_code = kExitInterrupted;
+            break;
+        }
+        for (std::uint32_t id : members.members()) hash_state(hash, got.at(id));
+        if (members.members().empty()) {
+            log->error("every agent left the run at step {} (t = {:.2f} s)", k, g.t);
+            exit_code = kExitFailure;
+            ++k;
+            break;
+        }
+        const auto now = Clock::now();
+        if (o.progress_interval > 0 &&
+            now - last_progress >= std::chrono::duration<double>(o.progress_interval)) {
+            const double wall = std::chrono::duration<double>(now - wall0).count();
+            log->info("step {} / {} (t = {:.1f} s), {} members, {:.1f}x real time", k + 1, total,
+                      static_cast<double>(k + 1) * dt, members.members().size(),
+                      static_cast<double>(k + 1) * dt / wall);
+            last_progress = now;
+        }
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+    const double simulated = static_cast<double>(k) * dt;
+    rc.state = 1;
+    if (!out.run_out.write(rc)) log->error("stop refused by the middleware");
+    log->info("stop published after {} steps ({:.1f} simulated s in {:.2f} wall s, {:.1f}x real "
+              "time); {} removed; state hash {} over {} states",
+              k, simulated, wall, wall > 0 ? simulated / wall : 0.0, removed.size(), hash.hex(),
+              hash.count());
+    nlohmann::json result = {{"time_mode", "lockstep"},
+                             {"run_id", rc.run_id},
+                             {"steps", k},
+                             {"total_steps", total},
+                             {"control_dt", dt},
+                             {"initial_members", ids},
+                             {"final_members", members.members()},
+                             {"removed", removed},
+                             {"states", {{"count", hash.count()}, {"hash", hash.hex()}}},
+                             {"wall_time_s", wall},
+                             {"rtf_target", o.rtf},
+                             {"rtf_achieved", wall > 0 ? simulated / wall : 0.0},
+                             {"complete", exit_code == kExitOk && k == total}};
+    write_result(o.result_file, result);
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.linger));
+    return exit_code;
 }
 
 }  // namespace
@@ -64,6 +274,12 @@ int run_supervisor(const SupervisorOptions& o) {
     auto participant = mw::make_participant(pc);
     auto run_out = participant->run_writer(std::string(mw::kRunTopic), "run");
     auto cmd_out = participant->command_writer(std::string(mw::kCommandTopic), "command");
+    if (o.lockstep) {
+        if (!(o.rtf >= 0.0) || !(o.member_timeout > 0.0)) {
+            throw ConfigError("--rtf must be >= 0 and --member-timeout > 0 s");
+        }
+        return run_time_master(o, scenario, *participant, {*run_out, *cmd_out});
+    }
     auto states = o.wait_agents > 0
                       ? participant->state_reader(std::string(mw::kStateTopic), "state")
                       : nullptr;

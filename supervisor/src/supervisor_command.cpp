@@ -13,10 +13,12 @@ struct Cli {
     swarm::supervisor::SupervisorOptions options;
     std::string vendor = "cyclonedds";
     std::string log_level = "info";
+    std::string time = "realtime";
 };
 
 const swarm::app::CommandRegistrar kRegisterSupervisor{
-    "supervisor", "Publish a scenario's start epoch and phase commands to the agents, then stop",
+    "supervisor", "Publish a scenario's start epoch (or, lockstep, its clock grants) and phase commands to the "
+    "agents, then stop",
     [](CLI::App& cmd) {
         auto cli = std::make_shared<Cli>();
         auto& o = cli->options;
@@ -37,11 +39,27 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->capture_default_str();
         cmd.add_option("--wait-timeout", o.wait_timeout, "Stop waiting for agents after [s]")
             ->capture_default_str();
+        cmd.add_option("--time", cli->time,
+                       "realtime (publish an epoch; agents step on the wall clock) | lockstep "
+                       "(be the time master: grant each step once every member answered)")
+            ->check(CLI::IsMember({"realtime", "lockstep"}))
+            ->capture_default_str();
+        cmd.add_option("--rtf", o.rtf, "Lockstep: pace to this real-time factor (0: max speed)")
+            ->capture_default_str();
+        cmd.add_option("--member-timeout", o.member_timeout,
+                       "Lockstep: remove a member that does not answer a grant within this [s]")
+            ->capture_default_str();
+        cmd.add_option("--progress-interval", o.progress_interval,
+                       "Lockstep: progress line every this many wall seconds (0: none)")
+            ->capture_default_str();
+        cmd.add_option("--result", o.result_file,
+                       "Lockstep: write the result (steps, members, removals, state hash) as JSON");
         cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
             ->capture_default_str();
         return [cli] {
             spdlog::set_level(spdlog::level::from_str(cli->log_level));
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
+            cli->options.lockstep = cli->time == "lockstep";
             return swarm::supervisor::run_supervisor(cli->options);
         };
     }};

@@ -182,13 +182,14 @@ TEST_P(Hostile, HugeSequenceLengthIsDroppedWithoutCrash) {
         std::this_thread::sleep_for(10ms);
     }
     ASSERT_GT(r->matched(), 0);
-    codec::Bytes huge = codec::encode(msg::ClockGrant{1, 0.5, {1, 2}});
-    huge[4 + 16] = 0xff;
-    huge[4 + 17] = 0xff;
-    huge[4 + 18] = 0xff;
-    huge[4 + 19] = 0x7f;
+    codec::Bytes huge = codec::encode(msg::ClockGrant{1, 0.5, 9, 0, {1, 2}});
+    // The member count follows step, t, run_id and command_seq (4 x 8 bytes).
+    huge[4 + 32] = 0xff;
+    huge[4 + 33] = 0xff;
+    huge[4 + 34] = 0xff;
+    huge[4 + 35] = 0x7f;
     raw.write(huge, 0);
-    raw.write(codec::encode(msg::ClockGrant{2, 1.0, {7, 8, 9}}), 0);
+    raw.write(codec::encode(msg::ClockGrant{2, 1.0, 9, 0, {7, 8, 9}}), 0);
     std::vector<Received<msg::ClockGrant>> got;
     for (int i = 0; i < 300 && got.empty(); ++i) {
         r->wait(10ms);

@@ -102,8 +102,8 @@ TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
                             2,
                             8};
     const msg::FormationCommand c{3, 1, 12.5, 0.5, 20.0, 1.0, 2.0, 3.0, 4.0, 5.0, {1, 2, 3}, 6.0};
-    const msg::RunControl run{99, 1'700'000'000'123'456'789, 300.0, 1};
-    const msg::ClockGrant g{17, 0.34, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}};
+    const msg::RunControl run{99, 1'700'000'000'123'456'789, 300.0, 1, 1};
+    const msg::ClockGrant g{17, 0.34, 99, 4, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}};
     const msg::LinkStats l{4, 5, 12.0, 100, 10, 3, 87, 2};
     const auto before = std::chrono::system_clock::now().time_since_epoch();
     ASSERT_TRUE(sw->write(s));
@@ -153,12 +153,15 @@ TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
     EXPECT_EQ(gr[0].data.epoch_ns, run.epoch_ns);
     EXPECT_EQ(gr[0].data.duration, run.duration);
     EXPECT_EQ(gr[0].data.state, run.state);
+    EXPECT_EQ(gr[0].data.time_mode, run.time_mode);
 
     const auto gg = take_until(*kr, 1);
     ASSERT_EQ(gg.size(), 1u);
     EXPECT_EQ(gg[0].data.step, g.step);
     EXPECT_EQ(gg[0].data.t, g.t);
     EXPECT_EQ(gg[0].data.members, g.members);
+    EXPECT_EQ(gg[0].data.run_id, g.run_id);
+    EXPECT_EQ(gg[0].data.command_seq, g.command_seq);
 
     const auto gl = take_until(*lr, 1);
     ASSERT_EQ(gl.size(), 1u);

@@ -21,10 +21,11 @@ struct Samples {
         return {u64(), u32(), d(), d(), d(), d(), d(), d(), d(), d(), v(), d()};
     }
     msg::RunControl run() {
-        return {u64(), static_cast<std::int64_t>(u64()), d(), static_cast<std::uint8_t>(u32())};
+        return {u64(), static_cast<std::int64_t>(u64()), d(), static_cast<std::uint8_t>(u32()),
+                static_cast<std::uint8_t>(u32())};
     }
     msg::ClockGrant clock(std::size_t members) {
-        msg::ClockGrant g{u64(), d(), {}};
+        msg::ClockGrant g{u64(), d(), u64(), u64(), {}};
         for (std::size_t i = 0; i < members; ++i) g.members.push_back(u32());
         return g;
     }
@@ -43,10 +44,11 @@ inline bool operator==(const msg::FormationCommand& a, const msg::FormationComma
 }
 inline bool operator==(const msg::RunControl& a, const msg::RunControl& b) {
     return a.run_id == b.run_id && a.epoch_ns == b.epoch_ns && a.duration == b.duration &&
-           a.state == b.state;
+           a.state == b.state && a.time_mode == b.time_mode;
 }
 inline bool operator==(const msg::ClockGrant& a, const msg::ClockGrant& b) {
-    return a.step == b.step && a.t == b.t && a.members == b.members;
+    return a.step == b.step && a.t == b.t && a.run_id == b.run_id &&
+           a.command_seq == b.command_seq && a.members == b.members;
 }
 inline bool operator==(const msg::LinkStats& a, const msg::LinkStats& b) {
     return a.receiver == b.receiver && a.sender == b.sender && a.t == b.t &&

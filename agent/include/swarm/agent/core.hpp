@@ -7,7 +7,8 @@
 // Step k (t_k = k dt, dt = 1 / network.state_rate_hz), the same order as the in-process engine:
 //   1. release the latency queue up to t_k and expire stale peers (LinkFilter::advance);
 //   2. neighbours: kd-tree over the peer table, closed ball of network.sensing_radius around the
-//      own position, ascending id (NeighbourSelector);
+//      own position, ascending id (NeighbourSelector; dead-reckoned to t_k if
+//      network.dead_reckoning);
 //   3. the phase in force at step k (the command with the latest start step <= k) and the
 //      formation origin at t_k (PhaseSchedule, the same closed form as sim::Schedule);
 //   4. sim::step_agent, with the seeded switch perturbation (sim::switch_perturbation) on the
@@ -110,6 +111,7 @@ class AgentCore {
     double sensing_radius_;
     std::uint64_t seed_;
     bool perturb_;
+    bool dead_reckoning_;
     double amplitude_;
     plant::VehicleConfig vehicle_config_;
     std::unique_ptr<plant::Vehicle> vehicle_;

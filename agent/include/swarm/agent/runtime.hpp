@@ -13,6 +13,10 @@
 
 namespace swarm::agent {
 
+/// When an agent computes a step: free-running on the epoch clock, or on the time master's
+/// ClockGrants (lockstep.hpp).
+enum class TimeMode { kRealtime, kLockstep };
+
 struct AgentOptions {
     std::uint32_t id = 0;                ///< agent id, [0, agents.count)
     std::string scenario;                ///< scenario YAML
@@ -26,10 +30,17 @@ struct AgentOptions {
     double stats_interval = 1.0;  ///< LinkStats / counters period [s]
     double start_timeout = 60.0;  ///< give up if no RunControl within this [s]
     double stop_grace = 10.0;     ///< wait this long past the duration for "stop" [s]
+    TimeMode time = TimeMode::kRealtime;
+    /// Lockstep: the run stops with an error if no new ClockGrant comes for this long [s].
+    double master_timeout = 10.0;
+    /// Lockstep: compute a granted step without a member's state missing for this long [s]
+    /// (only after a member died right after publishing; logged and counted).
+    double peer_wait = 2.0;
 };
 
 /// Runs the agent until RunControl stop or SIGINT/SIGTERM. Returns the exit code:
-/// 0 stopped by the supervisor, 130 by a signal, 1 no start or no stop (supervisor lost).
+/// 0 stopped by the supervisor, 130 by a signal, 1 no start or no stop (supervisor lost), or
+/// (lockstep) time master lost, removed from membership, or a supervisor in the other time mode.
 /// Throws ConfigError on a bad scenario or id, RuntimeError if the middleware fails to start.
 int run_agent(const AgentOptions& options);
 

@@ -34,6 +34,10 @@ struct LaunchOptions {
     std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
     bool progress = true;                 ///< progress line every 2 s
     bool record = true;                   ///< run `swarm record` into <out>/record.swrec
+    std::string time = "realtime";        ///< realtime | lockstep (supervisor = time master)
+    double rtf = 0.0;                     ///< lockstep pacing (0: as fast as possible)
+    double member_timeout = 5.0;          ///< lockstep: drop a silent member after this [s]
+    std::optional<double> wall_limit;     ///< stop everything after this wall time [s]
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.

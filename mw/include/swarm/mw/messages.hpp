@@ -50,12 +50,15 @@ struct RunControl {
     std::int64_t epoch_ns = 0;       ///< wall-clock time (CLOCK_REALTIME, ns) of sim time 0
     double duration = 0.0;           ///< scenario duration [s]
     std::uint8_t state = 0;          ///< 0 = running, 1 = stop (agents exit cleanly)
+    std::uint8_t time_mode = 0;      ///< 0 = realtime (epoch clock), 1 = lockstep (ClockGrant)
 };
 
 /// Topic "swarm_clock" (RELIABLE). Lockstep time grant: step k may be computed by the members.
 struct ClockGrant {
     std::uint64_t step = 0;                ///< step index being granted
     double t = 0.0;                        ///< simulation time of that step's start [s]
+    std::uint64_t run_id = 0;              ///< RunControl::run_id of the run
+    std::uint64_t command_seq = 0;         ///< FormationCommand seq to hold first (0: none)
     std::vector<std::uint32_t> members;    ///< agent ids expected to answer this step
 };
 

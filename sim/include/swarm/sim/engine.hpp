@@ -7,8 +7,9 @@
 //   2. neighbours: ONE NeighbourIndex over the snapshot; per agent a closed-ball query with the
 //      sensing radius (skipped for an infinite radius: everyone), the agent itself removed,
 //      ascending id (the contract of sim::step_agent);
-//      [issue 5: a link model filters here, per receiver, what each agent has received, in the
-//       same order as the distributed agent applies it]
+//      (with impaired links or dead reckoning, `swarm sim` uses agent::NetworkEngine instead:
+//       the distributed agents' receive path, link model included, in the lockstep order; for
+//       ideal links both give bit-identical trajectories, tests/unit/agent/network_engine_test)
 //   3. sim::step_agent with the phase in force at t_k, the formation origin at t_k
 //      (formation_origin), and the switch perturbation on the first step of a phase.
 // Phase i starts at step round(t_start / dt). The formation origin is a closed-form function of
@@ -62,12 +63,31 @@ class Schedule {
     std::vector<double> u_x_;          // per phase [m/s]
 };
 
+/// What sim::run needs of an in-process engine (this Engine, or agent::NetworkEngine).
+class Stepper {
+  public:
+    virtual ~Stepper() = default;
+    /// Advances every agent by one step. Never throws.
+    virtual void step() noexcept = 0;
+    [[nodiscard]] virtual std::int64_t step_index() const noexcept = 0;
+    [[nodiscard]] virtual std::int64_t total_steps() const noexcept = 0;
+    [[nodiscard]] virtual double dt() const noexcept = 0;
+    [[nodiscard]] double time() const noexcept {
+        return static_cast<double>(step_index()) * dt();
+    }
+    [[nodiscard]] bool done() const noexcept { return step_index() >= total_steps(); }
+    [[nodiscard]] virtual std::size_t size() const noexcept = 0;
+    [[nodiscard]] virtual const plant::Vehicle& vehicle(std::size_t i) const = 0;
+    /// The current state of all agents as a metrics frame (ids 0..N-1).
+    virtual void snapshot(guidance::Frame& frame) const = 0;
+};
+
 enum class NeighbourSearch {
     kKdTree,      ///< guidance::NeighbourIndex (nanoflann)
     kBruteForce,  ///< linear scan (reference and benchmark baseline)
 };
 
-class Engine {
+class Engine final : public Stepper {
   public:
     /// Builds the vehicles at the seeded initial states (scenario.seed is the run seed).
     explicit Engine(const Scenario& scenario, NeighbourSearch search = NeighbourSearch::kKdTree);
@@ -76,17 +96,20 @@ class Engine {
            NeighbourSearch search = NeighbourSearch::kKdTree);
 
     /// Advances every agent by one step. No allocation after the first step. Never throws.
-    void step() noexcept;
+    void step() noexcept override;
 
-    [[nodiscard]] std::int64_t step_index() const noexcept { return k_; }
-    [[nodiscard]] double time() const noexcept { return schedule_.time(k_); }
-    [[nodiscard]] bool done() const noexcept { return k_ >= schedule_.total_steps(); }
+    [[nodiscard]] std::int64_t step_index() const noexcept override { return k_; }
+    [[nodiscard]] std::int64_t total_steps() const noexcept override {
+        return schedule_.total_steps();
+    }
+    [[nodiscard]] double dt() const noexcept override { return schedule_.dt(); }
     [[nodiscard]] const Schedule& schedule() const noexcept { return schedule_; }
-    [[nodiscard]] std::size_t size() const noexcept { return vehicles_.size(); }
-    [[nodiscard]] const plant::Vehicle& vehicle(std::size_t i) const { return *vehicles_[i]; }
+    [[nodiscard]] std::size_t size() const noexcept override { return vehicles_.size(); }
+    [[nodiscard]] const plant::Vehicle& vehicle(std::size_t i) const override {
+        return *vehicles_[i];
+    }
 
-    /// The current state of all agents as a metrics frame (ids 0..N-1).
-    void snapshot(guidance::Frame& frame) const;
+    void snapshot(guidance::Frame& frame) const override;
 
     /// Sum over agents of the neighbour counts of the last step (benchmark statistics).
     [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
@@ -114,6 +137,10 @@ struct RunOutput {
     /// Vehicle::statistics() of every agent at the end.
     std::vector<std::vector<std::pair<std::string, double>>> vehicle_statistics;
     bool interrupted = false;  ///< stopped early by the stop predicate
+    /// StateHash over every agent's state at every step 0..end (state_hash.hpp).
+    std::uint64_t state_hash = 0;
+    std::uint64_t state_count = 0;
+    std::string state_hash_hex;
 };
 
 struct RunHooks {
@@ -125,6 +152,6 @@ struct RunHooks {
 };
 
 /// Runs the engine to the end of the schedule, recording frames every output_interval.
-[[nodiscard]] RunOutput run(Engine& engine, const Scenario& scenario, const RunHooks& hooks = {});
+[[nodiscard]] RunOutput run(Stepper& engine, const Scenario& scenario, const RunHooks& hooks = {});
 
 }  // namespace swarm::sim

@@ -74,7 +74,11 @@ struct NetworkConfig {
     double sensing_radius = kInf;  ///< neighbours used by the repulsion [m]
     double state_rate_hz = 50.0;   ///< state publication rate (distributed runs) [Hz]
     double stale_timeout = 0.5;    ///< peer state older than this is dropped (distributed) [s]
-    guidance::LinkConfig links;    ///< per-link impairments (distributed runs so far)
+    guidance::LinkConfig links;    ///< per-link impairments (agents, and `swarm sim` via
+                                   ///< agent::NetworkEngine)
+    /// Mitigation beyond the paper: a neighbour's position is extrapolated from its last
+    /// received state by its velocity times the state's age (dead reckoning).
+    bool dead_reckoning = false;
 };
 
 struct Scenario {

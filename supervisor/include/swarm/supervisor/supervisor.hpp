@@ -9,6 +9,8 @@
 //   phase i > 0: its command is published `lead` seconds before its t_start (effective at
 //   t_start, so every agent switches on the same step), and a log line at the switch;
 //   at t = duration: RunControl{stop}; linger briefly so reliable delivery completes; exit.
+// With `lockstep` the supervisor is the run's time master instead (time_master.hpp): no epoch
+// clock, step k+1 is granted once every member has published its state of step k.
 
 #include <cstdint>
 #include <optional>
@@ -34,6 +36,12 @@ struct SupervisorOptions {
     int wait_agents = 0;         ///< wait for this many announced agents before the epoch
     double wait_timeout = 30.0;  ///< give up waiting for agents after this, and start [s]
     double linger = 1.0;         ///< stay this long after "stop" [s]
+    // Lockstep time master -------------------------------------------------------------------
+    bool lockstep = false;         ///< be the time master (ClockGrant) instead of an epoch clock
+    double rtf = 0.0;              ///< pace grants to this real-time factor (0: as fast as possible)
+    double member_timeout = 5.0;   ///< remove a member silent for this long after a grant [s]
+    double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
+    std::string result_file;       ///< lockstep result JSON (steps, members, removals, hash)
 };
 
 /// The FormationCommand of phase i of the scenario.

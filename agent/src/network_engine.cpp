@@ -1,0 +1,110 @@
+#include "swarm/agent/network_engine.hpp"
+
+#include "swarm/guidance/link_model.hpp"
+
+namespace swarm::agent {
+
+LinkTotals link_totals(const LinkFilter& filter) noexcept {
+    LinkTotals t;
+    for (const LinkCounters& c : filter.counters()) {
+        t.offered += c.offered;
+        t.dropped += c.dropped;
+        t.delayed += c.delayed;
+        t.used += c.used;
+        t.rejected += c.rejected;
+        t.expired += c.expired;
+    }
+    t.rejected += filter.unknown_sender();
+    return t;
+}
+
+std::vector<PhaseCommand> scenario_commands(const sim::Scenario& scenario) {
+    std::vector<PhaseCommand> out;
+    for (std::size_t i = 0; i < scenario.phases.size(); ++i) {
+        PhaseCommand c;
+        c.seq = i + 1;
+        c.phase = static_cast<std::uint32_t>(i);
+        c.t_effective = scenario.phases[i].t_start;
+        c.params = scenario.phases[i].params;
+        out.push_back(c);
+    }
+    return out;
+}
+
+sim::Scenario on_control_grid(const sim::Scenario& scenario) {
+    sim::Scenario s = scenario;
+    s.time.dt = 1.0 / scenario.network.state_rate_hz;
+    return s;
+}
+
+bool NetworkEngine::required(const sim::Scenario& scenario) {
+    return scenario.network.dead_reckoning ||
+           !guidance::LinkModel(scenario.network.links, scenario.seed).ideal();
+}
+
+NetworkEngine::NetworkEngine(const sim::Scenario& scenario)
+    : dt_(1.0 / scenario.network.state_rate_hz),
+      total_(0),
+      schedule_(on_control_grid(scenario)) {
+    const auto n = static_cast<std::uint32_t>(std::max(0, scenario.agents.count));
+    const auto commands = scenario_commands(scenario);
+    cores_.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        cores_.push_back(std::make_unique<AgentCore>(scenario, i));
+        for (const auto& c : commands) (void)cores_.back()->command(c);
+    }
+    if (!cores_.empty()) {
+        dt_ = cores_.front()->dt();
+        total_ = cores_.front()->total_steps();
+    }
+    sent_.resize(n);
+}
+
+void NetworkEngine::step() noexcept {
+    if (done()) return;
+    const std::size_t n = cores_.size();
+    const double t = static_cast<double>(k_) * dt_;
+    for (std::size_t j = 0; j < n; ++j) {
+        sent_[j] = cores_[j]->state();
+        sent_[j].seq = static_cast<std::uint64_t>(k_) + 1;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j != i) (void)cores_[i]->offer(sent_[j], sent_[j].t, t);
+        }
+    }
+    neighbour_count_ = 0;
+    for (std::size_t i = 0; i < n; ++i) neighbour_count_ += cores_[i]->step(k_).neighbours;
+    ++k_;
+}
+
+void NetworkEngine::snapshot(guidance::Frame& frame) const {
+    const std::size_t n = cores_.size();
+    frame.t = time();
+    frame.origin = schedule_.formation_origin(k_);
+    frame.ids.resize(n);
+    frame.position.resize(n);
+    frame.velocity.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto s = cores_[i]->vehicle().state();
+        frame.ids[i] = static_cast<std::uint32_t>(i);
+        frame.position[i] = s.position;
+        frame.velocity[i] = s.velocity;
+    }
+}
+
+LinkTotals NetworkEngine::totals() const noexcept {
+    LinkTotals sum;
+    for (const auto& c : cores_) {
+        const LinkTotals t = link_totals(c->links());
+        sum.offered += t.offered;
+        sum.dropped += t.dropped;
+        sum.delayed += t.delayed;
+        sum.used += t.used;
+        sum.rejected += t.rejected;
+        sum.expired += t.expired;
+    }
+    return sum;
+}
+
+}  // namespace swarm::agent

@@ -1,0 +1,1 @@
+swarm_unit_test(supervisor_unit_test SOURCES membership_test.cpp LIBS swarm::supervisor)
