@@ -44,6 +44,9 @@ const swarm::app::CommandRegistrar kRegisterAgent{
                        "the time master's grants; deterministic)")
             ->check(CLI::IsMember({"realtime", "lockstep"}))
             ->capture_default_str();
+        cmd.add_flag("--join", o.join,
+                     "Realtime: join a running swarm (late start or restart): never announce the "
+                     "t = 0 initial state");
         cmd.add_option("--master-timeout", o.master_timeout,
                        "Lockstep: stop with an error after this long without a grant [s]")
             ->capture_default_str();

@@ -348,7 +348,7 @@ int realtime_loop(Session& s) {
             // Announce the initial state so the supervisor can count the agents; not when the
             // run is already under way: a late joiner's t = 0 state would be a lie (it starts
             // where the formation is now, start_at below).
-            if (!(clock && joining_late) && now_wall - last_initial >= 100ms) {
+            if (!o.join && !(clock && joining_late) && now_wall - last_initial >= 100ms) {
                 s.publish(core.state(), next_seq());
                 last_initial = now_wall;
             }

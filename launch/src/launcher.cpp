@@ -229,8 +229,9 @@ int run_launch(const LaunchOptions& o) {
         recorder[0].running = true;
     }
     std::vector<Child> agents(static_cast<std::size_t>(n));
-    const auto start_agent = [&](std::uint32_t id) {
+    const auto start_agent = [&](std::uint32_t id, bool join) {
         auto a = base_args("agent", vendor_of(id));
+        if (join) a.push_back("--join");
         a.insert(a.end(), {"--id", std::to_string(id), "--counters",
                            (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
         a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
@@ -242,7 +243,7 @@ int run_launch(const LaunchOptions& o) {
     std::map<std::uint32_t, double> late;
     for (const auto& e : o.start_late) late[e.id] = e.t;
     for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
-        if (!late.count(id)) start_agent(id);
+        if (!late.count(id)) start_agent(id, false);
     }
     std::vector<Child> supervisor(1);
     {
@@ -337,7 +338,7 @@ int run_launch(const LaunchOptions& o) {
             for (auto it = late.begin(); it != late.end();) {
                 if (t >= it->second) {
                     log->info("starting agent {} late at t = {:.2f} s", it->first, t);
-                    start_agent(it->first);
+                    start_agent(it->first, true);
                     it = late.erase(it);
                 } else {
                     ++it;

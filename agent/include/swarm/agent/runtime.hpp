@@ -31,6 +31,9 @@ struct AgentOptions {
     double start_timeout = 60.0;  ///< give up if no RunControl within this [s]
     double stop_grace = 10.0;     ///< wait this long past the duration for "stop" [s]
     TimeMode time = TimeMode::kRealtime;
+    /// Realtime: this agent joins a running swarm (late start or restart): it never announces
+    /// its t = 0 initial state, it starts where the formation is when the epoch shows.
+    bool join = false;
     /// Lockstep: the run stops with an error if no new ClockGrant comes for this long [s].
     double master_timeout = 10.0;
     /// Lockstep: compute a granted step without a member's state missing for this long [s]
