@@ -4,16 +4,29 @@
 
 namespace swarm::agent {
 
+LinkTotals& LinkTotals::operator+=(const LinkCounters& c) noexcept {
+    offered += c.offered;
+    dropped += c.dropped;
+    delayed += c.delayed;
+    used += c.used;
+    rejected += c.rejected;
+    expired += c.expired;
+    return *this;
+}
+
+LinkTotals& LinkTotals::operator+=(const LinkTotals& t) noexcept {
+    offered += t.offered;
+    dropped += t.dropped;
+    delayed += t.delayed;
+    used += t.used;
+    rejected += t.rejected;
+    expired += t.expired;
+    return *this;
+}
+
 LinkTotals link_totals(const LinkFilter& filter) noexcept {
     LinkTotals t;
-    for (const LinkCounters& c : filter.counters()) {
-        t.offered += c.offered;
-        t.dropped += c.dropped;
-        t.delayed += c.delayed;
-        t.used += c.used;
-        t.rejected += c.rejected;
-        t.expired += c.expired;
-    }
+    for (const LinkCounters& c : filter.counters()) t += c;
     t.rejected += filter.unknown_sender();
     return t;
 }
@@ -78,32 +91,9 @@ void NetworkEngine::step() noexcept {
     ++k_;
 }
 
-void NetworkEngine::snapshot(guidance::Frame& frame) const {
-    const std::size_t n = cores_.size();
-    frame.t = time();
-    frame.origin = schedule_.formation_origin(k_);
-    frame.ids.resize(n);
-    frame.position.resize(n);
-    frame.velocity.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto s = cores_[i]->vehicle().state();
-        frame.ids[i] = static_cast<std::uint32_t>(i);
-        frame.position[i] = s.position;
-        frame.velocity[i] = s.velocity;
-    }
-}
-
 LinkTotals NetworkEngine::totals() const noexcept {
     LinkTotals sum;
-    for (const auto& c : cores_) {
-        const LinkTotals t = link_totals(c->links());
-        sum.offered += t.offered;
-        sum.dropped += t.dropped;
-        sum.delayed += t.delayed;
-        sum.used += t.used;
-        sum.rejected += t.rejected;
-        sum.expired += t.expired;
-    }
+    for (const auto& c : cores_) sum += link_totals(c->links());
     return sum;
 }
 

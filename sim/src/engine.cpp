@@ -146,15 +146,15 @@ void Engine::step() noexcept {
     ++k_;
 }
 
-void Engine::snapshot(guidance::Frame& frame) const {
-    const std::size_t n = vehicles_.size();
+void Stepper::snapshot(guidance::Frame& frame) const {
+    const std::size_t n = size();
     frame.t = time();
-    frame.origin = schedule_.formation_origin(k_);
+    frame.origin = formation_origin();
     frame.ids.resize(n);
     frame.position.resize(n);
     frame.velocity.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const auto s = vehicles_[i]->state();
+        const auto s = vehicle(i).state();
         frame.ids[i] = static_cast<std::uint32_t>(i);
         frame.position[i] = s.position;
         frame.velocity[i] = s.velocity;

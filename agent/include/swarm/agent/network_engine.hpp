@@ -29,6 +29,8 @@ namespace swarm::agent {
 /// Totals of the link counters of every directed link.
 struct LinkTotals {
     std::uint64_t offered = 0, dropped = 0, delayed = 0, used = 0, rejected = 0, expired = 0;
+    LinkTotals& operator+=(const LinkCounters& c) noexcept;
+    LinkTotals& operator+=(const LinkTotals& t) noexcept;
 };
 [[nodiscard]] LinkTotals link_totals(const LinkFilter& filter) noexcept;
 
@@ -48,7 +50,9 @@ class NetworkEngine final : public sim::Stepper {
     [[nodiscard]] const plant::Vehicle& vehicle(std::size_t i) const override {
         return cores_[i]->vehicle();
     }
-    void snapshot(guidance::Frame& frame) const override;
+    [[nodiscard]] Eigen::Vector3d formation_origin() const noexcept override {
+        return schedule_.formation_origin(k_);
+    }
 
     [[nodiscard]] const AgentCore& core(std::size_t i) const { return *cores_[i]; }
     /// Sum over all receivers.

@@ -78,8 +78,10 @@ class Stepper {
     [[nodiscard]] bool done() const noexcept { return step_index() >= total_steps(); }
     [[nodiscard]] virtual std::size_t size() const noexcept = 0;
     [[nodiscard]] virtual const plant::Vehicle& vehicle(std::size_t i) const = 0;
+    /// Formation origin at the current step, world frame [m].
+    [[nodiscard]] virtual Eigen::Vector3d formation_origin() const noexcept = 0;
     /// The current state of all agents as a metrics frame (ids 0..N-1).
-    virtual void snapshot(guidance::Frame& frame) const = 0;
+    void snapshot(guidance::Frame& frame) const;
 };
 
 enum class NeighbourSearch {
@@ -109,7 +111,9 @@ class Engine final : public Stepper {
         return *vehicles_[i];
     }
 
-    void snapshot(guidance::Frame& frame) const override;
+    [[nodiscard]] Eigen::Vector3d formation_origin() const noexcept override {
+        return schedule_.formation_origin(k_);
+    }
 
     /// Sum over agents of the neighbour counts of the last step (benchmark statistics).
     [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
