@@ -19,7 +19,8 @@ agents:
 vehicle:
   model: pointmass
 time:
-  dt: 0.01
+  dt: 0.02          # the agents' control period (network.state_rate_hz = 50 Hz), so `swarm sim`,
+                    # realtime and lockstep runs of this scenario step alike
   duration: 300
   output_interval: 0.1
 phases:

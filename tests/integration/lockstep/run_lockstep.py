@@ -33,7 +33,7 @@ def check(cond, what):
         FAILURES.append(what)
 
 
-SHORT = ["--set", "time.dt=0.02", "--set", "phases[1].t_start=8", "--duration", "16"]
+SHORT = ["--set", "phases[1].t_start=8", "--duration", "16"]
 IMPAIRED = ["--set", "network.links.loss=0.3", "--set", "network.links.latency=0.2"]
 
 
