@@ -1,0 +1,13 @@
+# Parameter sweeps (issue 7): sweep files, expansion into runs, aggregation (pure library), and
+# the `swarm sweep` command that executes the runs as child processes.
+add_library(swarm_sweep STATIC
+  src/sweep.cpp
+  src/results.cpp
+)
+add_library(swarm::sweep ALIAS swarm_sweep)
+target_include_directories(swarm_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarm_sweep PUBLIC nlohmann_json::nlohmann_json
+                      PRIVATE swarm::common swarm::sim yaml-cpp swarm::warnings swarm::sanitizers)
+
+swarm_add_command(swarm_cmd_sweep SOURCES src/sweep_command.cpp
+                  LIBS swarm::sweep swarm::sim spdlog::spdlog)

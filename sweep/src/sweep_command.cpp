@@ -1,0 +1,444 @@
+// `swarm sweep`: expand a sweep file into runs, execute them as child processes of this very
+// executable (`swarm sim` or `swarm launch --time lockstep`), a few at a time, and aggregate
+// their summary.json files into DIR/results.csv.
+//
+// Layout of DIR: sweep.yaml (copy), scenario.yaml (copy of the base scenario), command.txt (every
+// invocation, appended), runs/<id>/ (one per run: the child's outputs, run.log, and `done`,
+// written last), results.csv, timing.csv.
+//
+// Resume: a run whose directory holds `done` with the same run key (the child's arguments
+// without executable and DDS domain) is not redone; any other existing directory is removed and
+// the run is redone.
+#include <fcntl.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "swarm/app/command.hpp"
+#include "swarm/common/error.hpp"
+#include "swarm/sim/scenario.hpp"
+#include "swarm/sweep/results.hpp"
+#include "swarm/sweep/sweep.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+    std::string sweep_file;
+    std::string out;
+    std::string engine = "sim";
+    int jobs = 0;
+    int domain_base = 120;
+    std::string vendor;
+    double timeout = 0;
+    double grace = 10;
+    bool progress = true;
+    bool dry_run = false;
+};
+
+std::shared_ptr<spdlog::logger> logger() {
+    static auto log = [] {
+        auto l = spdlog::get("sweep");
+        if (!l) l = spdlog::stderr_color_mt("sweep");
+        l->set_pattern("%n: %v");
+        return l;
+    }();
+    return log;
+}
+
+std::string read_text(const fs::path& file) {
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+    const fs::path tmp = file.string() + ".tmp";
+    {
+        std::ofstream out(tmp);
+        out << text;
+        if (!out) throw swarm::RuntimeError(tmp.string() + ": write failed");
+    }
+    fs::rename(tmp, file);
+}
+
+std::string format_duration(double s) {
+    if (!(s >= 0) || s > 1e7) return "--:--";
+    const auto t = static_cast<long>(s + 0.5);
+    char buf[32];
+    if (t >= 3600) {
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    } else {
+        std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    }
+    return buf;
+}
+
+struct Job {
+    std::size_t run = 0;  ///< index into runs
+    pid_t pid = -1;
+    int slot = 0;
+    Clock::time_point start;
+    bool signalled = false;
+    Clock::time_point signal_time;
+};
+
+// Spawns argv with stdout+stderr to log, in its own process group, killed if we die (so a
+// SIGKILLed sweep leaves no orphan runs writing into run directories).
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    const std::string log_path = log.string();
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) throw swarm::RuntimeError("fork failed");
+    if (pid == 0) {
+        // Child: async-signal-safe calls only.
+        setpgid(0, 0);
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(127);
+        const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+            dup2(fd, STDOUT_FILENO);
+            dup2(fd, STDERR_FILENO);
+            close(fd);
+        }
+        const int null_fd = open("/dev/null", O_RDONLY);
+        if (null_fd >= 0) {
+            dup2(null_fd, STDIN_FILENO);
+            close(null_fd);
+        }
+        signal(SIGINT, SIG_DFL);
+        signal(SIGTERM, SIG_DFL);
+        execv(args[0], args.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+class Progress {
+  public:
+    Progress(bool enabled, std::size_t total, std::size_t skipped)
+        : enabled_(enabled),
+          tty_(isatty(STDERR_FILENO) != 0),
+          total_(total),
+          skipped_(skipped),
+          start_(Clock::now()) {}
+
+    void update(std::size_t done, std::size_t failed, std::size_t running, bool force = false) {
+        if (!enabled_) return;
+        const auto now = Clock::now();
+        const double since = std::chrono::duration<double>(now - last_).count();
+        const bool changed = done != last_done_;
+        const bool due = tty_ ? since >= 0.25 : (changed && since >= 1.0) || since >= 10.0;
+        if (!force && !due) return;
+        last_ = now;
+        last_done_ = done;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const std::size_t fresh = done - skipped_;  // finished by this invocation
+        const double eta =
+            fresh > 0 ? elapsed / static_cast<double>(fresh) * static_cast<double>(total_ - done)
+                      : -1.0;
+        constexpr int kWidth = 30;
+        const int filled =
+            total_ ? static_cast<int>(kWidth * static_cast<double>(done) / total_) : kWidth;
+        std::string bar(static_cast<std::size_t>(filled), '#');
+        bar.resize(kWidth, '.');
+        std::fprintf(stderr,
+                     "%ssweep: [%s] %zu/%zu runs (%zu resumed), %zu failed, %zu running, "
+                     "elapsed %s, ETA %s%s",
+                     tty_ ? "\r" : "", bar.c_str(), done, total_, skipped_, failed, running,
+                     format_duration(elapsed).c_str(),
+                     done == total_ ? "0:00" : format_duration(eta).c_str(),
+                     tty_ ? "\x1b[K" : "\n");
+        std::fflush(stderr);
+    }
+    void finish() {
+        if (enabled_ && tty_) std::fputc('\n', stderr);
+    }
+
+  private:
+    bool enabled_, tty_;
+    std::size_t total_, skipped_;
+    Clock::time_point start_, last_{};
+    std::size_t last_done_ = static_cast<std::size_t>(-1);
+};
+
+int run_sweep(const Options& o) {
+    using namespace swarm;
+    auto log = logger();
+    const fs::path sweep_file = fs::absolute(o.sweep_file);
+    sweep::SweepSpec spec = sweep::load_sweep(sweep_file);
+    if (!o.vendor.empty()) spec.vendor = o.vendor;
+    spec.scenario = fs::absolute(spec.scenario);
+    const auto runs = sweep::expand(spec);
+
+    // Validate every run's scenario before starting anything (bad values exit 2 up front).
+    for (const auto& r : runs) {
+        try {
+            (void)sim::load_scenario(spec.scenario, sweep::run_overrides(spec, r));
+        } catch (const ConfigError& e) {
+            throw ConfigError(sweep_file.string() + ": run " + r.id + ": " + e.what());
+        }
+    }
+    if (o.dry_run) {
+        for (const auto& r : runs) {
+            std::printf("%s%s\n", r.id.c_str(), r.grid ? "" : "  (reference)");
+        }
+        return kExitOk;
+    }
+
+    const fs::path dir = fs::absolute(o.out);
+    fs::create_directories(dir / "runs");
+    fs::copy_file(sweep_file, dir / "sweep.yaml", fs::copy_options::overwrite_existing);
+    fs::copy_file(spec.scenario, dir / "scenario.yaml", fs::copy_options::overwrite_existing);
+    {
+        std::ofstream cmd(dir / "command.txt", std::ios::app);
+        cmd << app::command_line() << '\n';
+    }
+
+    const std::string exe = fs::read_symlink("/proc/self/exe").string();
+    const int jobs =
+        o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+
+    // The child's arguments; `key` leaves out what may differ between resumes (exe, domain).
+    auto child_args = [&](const sweep::RunSpec& r, int slot, std::string* key) {
+        const fs::path rundir = dir / "runs" / r.id;
+        std::vector<std::string> a{exe};
+        std::vector<std::string> k;
+        auto both = [&](const std::string& s) {
+            a.push_back(s);
+            k.push_back(s);
+        };
+        if (o.engine == "sim") {
+            both("sim");
+            both(spec.scenario.string());
+        } else {
+            both("launch");
+            both(spec.scenario.string());
+            both("--time");
+            both("lockstep");
+            both("--dds");
+            both(r.vendor);
+            a.push_back("--domain");
+            a.push_back(std::to_string(o.domain_base + slot));
+        }
+        both("--out");
+        both(rundir.string());
+        both("--seed");
+        both(std::to_string(r.seed));
+        for (const auto& s : sweep::run_overrides(spec, r)) {
+            both("--set");
+            both(s);
+        }
+        if (o.engine != "sim") both("--no-progress");
+        if (key) {
+            key->clear();
+            for (const auto& s : k) *key += s + '\n';
+        }
+        return a;
+    };
+
+    std::vector<sweep::RunResult> results(runs.size(), sweep::RunResult{"pending", std::nullopt});
+    std::vector<double> wall(runs.size(), -1.0);
+    auto load_result = [&](std::size_t i) {
+        const fs::path rundir = dir / "runs" / runs[i].id;
+        try {
+            std::ifstream in(rundir / "summary.json");
+            results[i] = {"ok", nlohmann::json::parse(in)};
+        } catch (const std::exception&) {
+            results[i] = {"failed", std::nullopt};
+        }
+    };
+
+    // Resume: what is done stays; anything else is redone from an empty directory.
+    std::deque<std::size_t> pending;
+    std::size_t skipped = 0;
+    // Reference runs first, so partial results already have their energy gaps.
+    std::vector<std::size_t> order(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) order[i] = i;
+    std::stable_partition(order.begin(), order.end(),
+                          [&](std::size_t i) { return runs[i].reference_id == runs[i].id; });
+    for (const std::size_t i : order) {
+        const fs::path rundir = dir / "runs" / runs[i].id;
+        std::string key;
+        child_args(runs[i], 0, &key);
+        if (fs::exists(rundir / "done")) {
+            std::istringstream done(read_text(rundir / "done"));
+            std::string stored_key, line;
+            while (std::getline(done, line) && line != "--") stored_key += line + '\n';
+            std::getline(done, line);
+            if (stored_key == key && fs::exists(rundir / "summary.json")) {
+                load_result(i);
+                if (results[i].status == "ok") {
+                    wall[i] = std::atof(line.c_str());
+                    ++skipped;
+                    continue;
+                }
+            }
+        }
+        if (fs::exists(rundir)) fs::remove_all(rundir);
+        pending.push_back(i);
+    }
+    log->info("{}: {} runs ({} resumed, {} to do), engine {}, {} at a time -> {}", spec.name,
+              runs.size(), skipped, pending.size(), o.engine, jobs, dir.string());
+
+    auto write_results = [&] {
+        write_text(dir / "results.csv", sweep::results_csv(spec, runs, results, o.engine));
+        std::string t = "run_id,status,wall_time_s\n";
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            t += runs[i].id + "," + results[i].status + "," +
+                 (wall[i] >= 0 ? sweep::format_number(wall[i]) : "") + "\n";
+        }
+        write_text(dir / "timing.csv", t);
+    };
+
+    Progress progress(o.progress, runs.size(), skipped);
+    std::vector<Job> running;
+    std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
+    std::size_t done = skipped, failed = 0;
+    bool stopping = false;
+    while (!pending.empty() || !running.empty()) {
+        if (app::stop_requested() && !stopping) {
+            stopping = true;
+            pending.clear();
+            for (auto& j : running) {
+                kill(j.pid, SIGINT);
+                j.signalled = true;
+                j.signal_time = Clock::now();
+            }
+        }
+        while (!stopping && !pending.empty() && running.size() < static_cast<std::size_t>(jobs)) {
+            Job j;
+            j.run = pending.front();
+            pending.pop_front();
+            j.slot = static_cast<int>(std::find(slot_busy.begin(), slot_busy.end(), false) -
+                                      slot_busy.begin());
+            slot_busy[static_cast<std::size_t>(j.slot)] = true;
+            const fs::path rundir = dir / "runs" / runs[j.run].id;
+            fs::create_directories(rundir);
+            std::string key;
+            const auto args = child_args(runs[j.run], j.slot, &key);
+            std::string cmd;
+            for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + a;
+            write_text(rundir / "command.txt", cmd + "\n");
+            j.start = Clock::now();
+            j.pid = spawn(args, rundir / "run.log");
+            running.push_back(j);
+        }
+        bool reaped = false;
+        for (auto it = running.begin(); it != running.end();) {
+            int status = 0;
+            const pid_t r = waitpid(it->pid, &status, WNOHANG);
+            const auto now = Clock::now();
+            const double age = std::chrono::duration<double>(now - it->start).count();
+            if (r == 0) {
+                if (!it->signalled && o.timeout > 0 && age > o.timeout) {
+                    log->warn("run {} exceeded --timeout {} s; stopping it", runs[it->run].id,
+                              o.timeout);
+                    kill(it->pid, SIGINT);
+                    it->signalled = true;
+                    it->signal_time = now;
+                } else if (it->signalled &&
+                           std::chrono::duration<double>(now - it->signal_time).count() > o.grace) {
+                    kill(-it->pid, SIGKILL);
+                    kill(it->pid, SIGKILL);
+                }
+                ++it;
+                continue;
+            }
+            reaped = true;
+            const std::size_t i = it->run;
+            const fs::path rundir = dir / "runs" / runs[i].id;
+            const int rc = r < 0               ? -1
+                           : WIFEXITED(status) ? WEXITSTATUS(status)
+                                               : 128 + WTERMSIG(status);
+            wall[i] = age;
+            slot_busy[static_cast<std::size_t>(it->slot)] = false;
+            if (rc == 0) {
+                load_result(i);
+            } else {
+                results[i] = {stopping ? "pending" : "failed", std::nullopt};
+            }
+            if (results[i].status == "ok") {
+                std::string key;
+                child_args(runs[i], 0, &key);
+                write_text(rundir / "done", key + "--\n" + sweep::format_number(age) + "\n");
+                ++done;
+            } else if (!stopping) {
+                ++failed;
+                ++done;
+                log->warn("run {} failed (exit code {}); see {}", runs[i].id, rc,
+                          (rundir / "run.log").string());
+            }
+            it = running.erase(it);
+        }
+        progress.update(done, failed, running.size());
+        if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    progress.update(done, failed, 0, true);
+    progress.finish();
+    write_results();
+    if (stopping) {
+        log->warn("interrupted: {} of {} runs done; rerun the same command to resume", done,
+                  runs.size());
+        return kExitInterrupted;
+    }
+    log->info("wrote {}/results.csv ({} runs, {} failed)", dir.string(), runs.size(), failed);
+    return failed > 0 ? kExitFailure : kExitOk;
+}
+
+const swarm::app::CommandRegistrar kRegisterSweep{
+    "sweep", "Run a parameter sweep (sweep file: base scenario + axes) and aggregate results.csv",
+    [](CLI::App& cmd) {
+        auto o = std::make_shared<Options>();
+        cmd.add_option("sweep", o->sweep_file, "Sweep YAML file (see docs/study.md)")
+            ->required()
+            ->check(CLI::ExistingFile);
+        cmd.add_option("--out", o->out, "Output directory (reused to resume)")->required();
+        cmd.add_option("--engine", o->engine,
+                       "sim: `swarm sim` in-process runs; lockstep: `swarm launch --time "
+                       "lockstep` over DDS")
+            ->check(CLI::IsMember({"sim", "lockstep"}))
+            ->capture_default_str();
+        cmd.add_option("--jobs,-j", o->jobs, "Runs at a time (default: number of cores)")
+            ->check(CLI::NonNegativeNumber);
+        cmd.add_option("--domain-base", o->domain_base,
+                       "DDS domain of lockstep slot 0; slot i uses base + i")
+            ->check(CLI::Range(0, 232))
+            ->capture_default_str();
+        cmd.add_option("--vendor", o->vendor,
+                       "Lockstep vendor when the sweep has no vendor axis (overrides `vendor`)")
+            ->check(CLI::IsMember({"fastdds", "cyclonedds", "mixed"}));
+        cmd.add_option("--timeout", o->timeout, "Stop a run after this many wall seconds (0: none)")
+            ->check(CLI::NonNegativeNumber);
+        cmd.add_option("--grace", o->grace, "SIGKILL a run this long after SIGINT [s]")
+            ->capture_default_str();
+        cmd.add_flag("!--no-progress", o->progress, "No progress line on stderr");
+        cmd.add_flag("--dry-run", o->dry_run, "Validate and list the run ids, run nothing");
+        cmd.footer(
+            "Exit codes: 0 all runs ok, 1 some run failed, 2 bad sweep file or command line, 130 "
+            "interrupted (rerun the same command to resume; finished runs are kept).");
+        return [o] { return run_sweep(*o); };
+    }};
+
+}  // namespace
