@@ -182,14 +182,23 @@ def main():
                    ("pattern_error", "pattern error at phase end [m]"),
                    ("mean_neighbours", "mean neighbours at phase end"),
                    ("lambda2", "lambda_2 at phase end")]
-        fig, axs = plt.subplots(1, len(metrics) + 1, figsize=(3.6 * (len(metrics) + 1), 3.6))
+        fig, grid = plt.subplots(2, 4, figsize=(15, 7))
+        axs = grid.flatten()
         for k, (m, label) in enumerate(metrics):
             for p in phases:
                 band(axs[k], *stats(sel, "radius", col(f"{p}_{m}")), f"phase {p}", xmap)
             axs[k].set_ylabel(label)
-        band(axs[-1], *stats(sel, "radius", col("min_separation")), "whole run", xmap)
-        axs[-1].set_ylabel("min separation [m]")
-        for ax in axs:
+        xs = sorted({num(r["radius"]) for r in sel})
+        for p in phases:
+            axs[5].plot(xmap(np.array(xs)), [np.mean([num(r[p + "_converged"]) for r in sel
+                                                      if num(r["radius"]) == x]) for x in xs],
+                        "o-", ms=3, label=f"phase {p}")
+        axs[5].set_ylabel("fraction of seeds converged")
+        axs[5].set_ylim(-0.05, 1.05)
+        band(axs[6], *stats(sel, "radius", col("min_separation")), "whole run", xmap)
+        axs[6].set_ylabel("min separation over the run [m]")
+        axs[7].axis("off")
+        for ax in axs[:7]:
             ax.set_xlabel("sensing radius [m] (rightmost: inf)")
             ax.grid(alpha=0.3)
         axs[1].set_yscale("symlog", linthresh=1e-3)
@@ -197,7 +206,7 @@ def main():
         fig.tight_layout()
         written.append(save(fig, out, "study_radius.png"))
         for p in phases:
-            for m, _ in metrics:
+            for m, _ in metrics + [("converged", "")]:
                 table(f"phase {p} {m} vs radius", sel, "radius", None, f"{p}_{m}")
         table("min separation vs radius", sel, "radius", None, "min_separation")
 

@@ -30,8 +30,9 @@
 // own settings, so it is stable when values or axes are added to the sweep.
 //
 // Reference run of a run: the same run with every axis field that has an ideal value (built-in:
-// network.links.{loss, latency, jitter, range_loss_end, ge_loss_good, ge_loss_bad} = 0,
-// network.links.gilbert_elliott = false, network.sensing_radius = inf,
+// network.links.{loss, latency, jitter, range_loss_start, range_loss_end, ge_p_good_to_bad,
+// ge_loss_good, ge_loss_bad} = 0, ge_p_bad_to_good = 1, network.links.gilbert_elliott = false,
+// network.sensing_radius = inf,
 // network.dead_reckoning = false; plus reference.set) set to it. Axis fields under `network.`
 // without an ideal value are a ConfigError. Errors are ConfigError `FILE:LINE: field '...': ...`.
 
