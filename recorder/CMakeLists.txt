@@ -22,6 +22,13 @@ add_library(swarm::recorder ALIAS swarm_recorder)
 target_link_libraries(swarm_recorder PUBLIC swarm::recorder_storage swarm::mw Threads::Threads
                       PRIVATE swarm::warnings swarm::sanitizers)
 
+# The analysis of a recording (`swarm analyze`, and the summary of `swarm launch`): states ->
+# frames -> sim::make_summary. No DDS: decodes with the middleware-neutral codec.
+add_library(swarm_recorder_analysis STATIC src/analysis.cpp)
+add_library(swarm::recorder_analysis ALIAS swarm_recorder_analysis)
+target_link_libraries(swarm_recorder_analysis PUBLIC swarm::recorder_storage swarm::sim
+                      PRIVATE swarm::mw swarm::warnings swarm::sanitizers)
+
 # Middleware versions recorded in every file's metadata (config packages only, no headers).
 set(mw_versions "")
 if(SWARM_WITH_FASTDDS)
@@ -39,14 +46,14 @@ endif()
 # Subcommands of `swarm` (self-registering OBJECT libraries).
 swarm_add_command(swarm_cmd_info SOURCES src/info_command.cpp LIBS swarm::recorder_storage)
 swarm_add_command(swarm_cmd_record SOURCES src/record_command.cpp
-                  LIBS swarm::recorder spdlog::spdlog)
+                  LIBS swarm::recorder swarm::sim spdlog::spdlog)
 target_compile_definitions(swarm_cmd_record PRIVATE SWARM_MW_VERSIONS="${mw_versions}")
 swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
 swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
 swarm_add_command(swarm_cmd_analyze SOURCES src/analyze_command.cpp
-                  LIBS swarm::recorder swarm::sim spdlog::spdlog)
+                  LIBS swarm::recorder_analysis spdlog::spdlog)
 
 # Storage throughput benchmark (bench/ does not exist on main, so it lives here).
 if(SWARM_BUILD_BENCHMARKS)

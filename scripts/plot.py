@@ -1,9 +1,14 @@
 #!/usr/bin/python3
-"""Draws the equivalents of the paper's Figs. 12-15 from a `swarm sim` run directory.
+"""Draws the equivalents of the paper's Figs. 12-15 from a run directory or a recording.
 
 Usage: scripts/plot.py RUN_DIR [--out DIR]
+       scripts/plot.py RECORDING.swrec [--out DIR] [--swarm BIN]
 
-Reads RUN_DIR/trajectory.csv and RUN_DIR/summary.json and writes PNGs (Agg backend):
+Reads RUN_DIR/trajectory.csv and RUN_DIR/summary.json (written by `swarm sim`, `swarm launch`
+or `swarm analyze`); given a recording file it first runs `swarm analyze FILE` into a temporary
+directory (BIN default: build/bin/swarm of this checkout, else `swarm` on PATH; default output
+directory FILE without its extension + "_plots"). Agents missing from some frames (late
+joiners, killed agents in a distributed run) are drawn with gaps. Writes PNGs (Agg backend):
   fig12_trajectories.png  3-D trajectories in the moving formation frame x_n = x - o(t), per phase
   fig13_patterns.png      the pattern at each phase end projected on its ring plane, with the
                           expected (force-balanced) radii as dashed circles and the stable
@@ -15,7 +20,10 @@ Run with Debian's python3 (numpy + matplotlib): /usr/bin/python3 scripts/plot.py
 import argparse
 import json
 import os
+import shutil
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 
@@ -28,14 +36,29 @@ def load(run_dir):
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
     data = np.loadtxt(os.path.join(run_dir, "trajectory.csv"), delimiter=",", skiprows=1, ndmin=2)
-    times = np.unique(data[:, 0])
-    n = int(summary["agents"])
-    if len(data) != len(times) * n:
-        sys.exit("trajectory.csv: expected %d agents per frame" % n)
-    # Rows are grouped by time, then id: reshape to [frame, agent, column].
-    order = np.lexsort((data[:, 1], data[:, 0]))
-    data = data[order].reshape(len(times), n, 8)
-    return summary, times, data[:, :, 2:5], data[:, :, 5:8]
+    times, f = np.unique(data[:, 0], return_inverse=True)
+    ids, a = np.unique(data[:, 1].astype(int), return_inverse=True)
+    # [frame, agent, column]; NaN where an agent is not in a frame.
+    grid = np.full((len(times), len(ids), 6), np.nan)
+    grid[f, a] = data[:, 2:8]
+    return summary, times, grid[:, :, 0:3], grid[:, :, 3:6]
+
+
+def analyze_recording(path, swarm):
+    """`swarm analyze` of a recording into a temporary directory (the caller removes it)."""
+    if not swarm:
+        here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "bin",
+                            "swarm")
+        swarm = here if os.access(here, os.X_OK) else shutil.which("swarm")
+    if not swarm:
+        sys.exit("%s is a recording: need the swarm binary (--swarm BIN)" % path)
+    tmp = tempfile.mkdtemp(prefix="plot-analyze-")
+    r = subprocess.run([swarm, "analyze", path, "--out", tmp], stdout=subprocess.DEVNULL,
+                       stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        shutil.rmtree(tmp, ignore_errors=True)
+        sys.exit("swarm analyze %s failed (exit %d): %s" % (path, r.returncode, r.stderr.strip()))
+    return tmp
 
 
 def phase_table(summary):
@@ -77,13 +100,23 @@ def switch_lines(ax, starts):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("run_dir")
-    ap.add_argument("--out", default=None, help="output directory (default: RUN_DIR/plots)")
+    ap.add_argument("run_dir", help="run directory, or a recording file (.swrec)")
+    ap.add_argument("--out", default=None,
+                    help="output directory (default: RUN_DIR/plots, RECORDING without .swrec "
+                         "+ _plots)")
+    ap.add_argument("--swarm", default=None, help="swarm binary for a recording")
     a = ap.parse_args()
-    out = a.out or os.path.join(a.run_dir, "plots")
+    if os.path.isfile(a.run_dir):
+        out = a.out or os.path.splitext(a.run_dir)[0] + "_plots"
+        tmp = analyze_recording(a.run_dir, a.swarm)
+        try:
+            summary, times, pos, vel = load(tmp)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+    else:
+        out = a.out or os.path.join(a.run_dir, "plots")
+        summary, times, pos, vel = load(a.run_dir)
     os.makedirs(out, exist_ok=True)
-
-    summary, times, pos, vel = load(a.run_dir)
     phases, starts, u_x = phase_table(summary)
     ox = origin_x(times, starts, u_x)
     xn = pos.copy()
@@ -137,7 +170,8 @@ def main():
         ax.set_xlabel(l1)
         ax.set_ylabel(l2)
         ax.set_aspect("equal")
-        lim = 1.15 * max([np.max(np.linalg.norm(pts, axis=1))] + list(w.get("expected_radii", [])))
+        lim = 1.15 * max([np.nanmax(np.linalg.norm(pts, axis=1), initial=1.0)] +
+                         list(w.get("expected_radii", [])))
         ax.set_xlim(-lim, lim)
         ax.set_ylim(-lim, lim)
         ax.grid(alpha=0.3)
@@ -179,7 +213,8 @@ def main():
     iu = np.triu_indices(n_agents, 1)
     for f, fi in enumerate(range(0, len(times), stride)):
         d = np.linalg.norm(pos[fi][:, None, :] - pos[fi][None, :, :], axis=2)
-        min_sep[f] = d[iu].min() if n_agents > 1 else np.nan
+        d = d[iu][np.isfinite(d[iu])]  # agents present in the frame
+        min_sep[f] = d.min() if len(d) else np.nan
     fig, ax = plt.subplots(figsize=(9, 4))
     ax.plot(ts, min_sep, color="tab:blue", lw=1.2, label="min_ij |x_i - x_j|")
     sep = summary["constraints"].get("min_separation")

@@ -19,8 +19,8 @@
 #include "swarm/app/command.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
-#include "swarm/launch/state_log.hpp"
 #include "swarm/mw/participant.hpp"
+#include "swarm/recorder/analysis.hpp"
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/output.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -174,14 +174,14 @@ int run_launch(const LaunchOptions& o) {
     const std::string logger_vendor = o.dds == "mixed" ? "cyclonedds" : o.dds;
     const std::string supervisor_vendor = o.dds == "mixed" ? "fastdds" : o.dds;
 
-    // The state logger joins first so that it sees every sample.
+    // The launcher's own participant: the epoch (for --start-late / --kill) and the progress
+    // line's state count. The run's data comes from the recorder.
     mw::ParticipantConfig pc;
     pc.vendor = mw::parse_vendor(logger_vendor);
     pc.domain = o.domain;
     pc.name = "launch_logger";
     auto participant = mw::make_participant(pc);
     auto states_in = participant->state_reader(std::string(mw::kStateTopic), "state_record");
-    auto stats_in = participant->stats_reader(std::string(mw::kLinkStatsTopic), "stats");
     auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
 
     const std::string exe = self_exe();
@@ -198,13 +198,19 @@ int run_launch(const LaunchOptions& o) {
     };
     // The recorder (a separate `swarm record` process, the same one a user would run) joins
     // before the agents so the record holds the whole run; it stops on the run's stop command.
+    // It stores the scenario with every override, and the agents' step (the control period) as
+    // time.dt, so `swarm analyze` of the record reproduces this summary.
     std::vector<Child> recorder;
+    const std::filesystem::path record_file = dir / "record.swrec";
     if (o.record) {
         std::vector<std::string> a{exe,          "record",   "--out",
-                                   (dir / "record.swrec").string(), "--overwrite",
+                                   record_file.string(), "--overwrite",
                                    "--dds",      logger_vendor, "--domain",
-                                   std::to_string(o.domain), "--scenario", o.scenario};
+                                   std::to_string(o.domain), "--scenario", o.scenario,
+                                   "--ignore-run-stop"};
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
+        for (const auto& s : common) a.insert(a.end(), {"--set", s});
+        a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
         recorder.resize(1);
         recorder[0].name = "recorder";
         recorder[0].pid = spawn(a, dir / "recorder.log");
@@ -238,10 +244,8 @@ int run_launch(const LaunchOptions& o) {
     log->info("{}: {} agents over {} on domain {}, {} s -> {}", scenario.name, n, o.dds, o.domain,
               scenario.time.duration, dir.string());
 
-    StateLog states;
-    std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStats> link_stats;
+    std::size_t state_samples = 0;  // received by the launcher (progress line only)
     std::vector<mw::Received<msg::AgentState>> sbuf;
-    std::vector<mw::Received<msg::LinkStats>> lbuf;
     std::vector<mw::Received<msg::RunControl>> rbuf;
     std::optional<std::int64_t> epoch;
     std::map<std::uint32_t, double> kills;
@@ -252,27 +256,11 @@ int run_launch(const LaunchOptions& o) {
     bool interrupted = false;
     bool timed_out = false;
     std::size_t last_samples = 0;
-    std::uint64_t skipped = 0;  // malformed or foreign samples not logged
 
     const auto drain = [&] {
         sbuf.clear();
         states_in->take(sbuf);
-        for (const auto& r : sbuf) {
-            // The logger records the swarm, not what hostile writers inject (the agents count
-            // those): ids outside the scenario and non-finite states are skipped.
-            const auto& p = r.data.position;
-            const auto& v = r.data.velocity;
-            if (r.data.id >= static_cast<std::uint32_t>(n) || !std::isfinite(r.data.t) ||
-                !std::isfinite(p[0] + p[1] + p[2]) || !std::isfinite(v[0] + v[1] + v[2]) ||
-                std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) > 1e6) {
-                ++skipped;
-                continue;
-            }
-            states.add(r.data, r.info.reception_timestamp_ns);
-        }
-        lbuf.clear();
-        stats_in->take(lbuf);
-        for (const auto& r : lbuf) link_stats[{r.data.receiver, r.data.sender}] = r.data;
+        state_samples += sbuf.size();
         rbuf.clear();
         run_in->take(rbuf);
         for (const auto& r : rbuf) {
@@ -334,8 +322,8 @@ int run_launch(const LaunchOptions& o) {
                 "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
                 "expected)",
                 std::max(t, 0.0), scenario.time.duration, alive, n,
-                static_cast<double>(states.samples() - last_samples) / span, alive / dt);
-            last_samples = states.samples();
+                static_cast<double>(state_samples - last_samples) / span, alive / dt);
+            last_samples = state_samples;
             last_progress = now;
         }
         std::this_thread::sleep_for(20ms);
@@ -344,33 +332,14 @@ int run_launch(const LaunchOptions& o) {
         stop_all(supervisor, o.grace);
         stop_all(agents, o.grace);
     }
-    // The recorder ends by itself shortly after the supervisor's stop; give it the grace period.
-    for (int i = 0; any_running(recorder) && i < static_cast<int>(o.grace * 50); ++i) {
-        reap(recorder);
-        std::this_thread::sleep_for(20ms);
-    }
+    // The recorder keeps going past the run's stop command until every agent has exited (each
+    // publishes its final LinkStats and waits for delivery before it exits), so the record holds
+    // them all; then SIGTERM (it flushes and exits 130).
+    std::this_thread::sleep_for(200ms);
     stop_all(recorder, o.grace);
     drain();
     const double wall_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-    // Results: states.csv, link_stats.csv, trajectory.csv, summary.json.
-    states.write_csv(dir / "states.csv");
-    {
-        std::ofstream ls(dir / "link_stats.csv");
-        ls << "receiver,sender,t,offered,dropped,delayed,used,rejected\n";
-        for (const auto& [key, m] : link_stats) {
-            ls << m.receiver << ',' << m.sender << ',' << m.t << ',' << m.offered << ','
-               << m.dropped << ',' << m.delayed << ',' << m.used << ',' << m.rejected << '\n';
-        }
-    }
-    sim::Scenario on_grid = scenario;  // the agents' step is the control period
-    on_grid.time.dt = dt;
-    const sim::Schedule schedule(on_grid);
-    const auto frames =
-        states.frames(dt, std::max(dt, scenario.time.output_interval), scenario.time.duration, 0.5,
-                      [&](double t) { return schedule.formation_origin(std::llround(t / dt)); });
-    sim::write_trajectory_csv(dir / "trajectory.csv", frames);
 
     bool failed = timed_out;
     nlohmann::json exits = nlohmann::json::object();
@@ -404,48 +373,76 @@ int run_launch(const LaunchOptions& o) {
                    (dir / "recorder.log").string());
     }
 
+    // Results from the record, through the same analysis as `swarm analyze OUT/record.swrec`:
+    // summary.json, trajectory.csv, states.csv, link_stats.csv (recorder/analysis.hpp).
+    sim::Scenario on_grid = scenario;  // the agents' step is the control period
+    on_grid.time.dt = dt;
     sim::RunInfo info;
     info.engine = "dds-" + o.dds;
     info.command_line = app::command_line();
     info.interrupted = interrupted;
     info.wall_time_s = wall_time;
-    std::uint64_t offered = 0, dropped = 0, used = 0, rejected = 0, delayed = 0;
-    for (const auto& [key, m] : link_stats) {
-        offered += m.offered;
-        dropped += m.dropped;
-        delayed += m.delayed;
-        used += m.used;
-        rejected += m.rejected;
-    }
     info.extra["dds"] = {{"vendor", o.dds},
                          {"domain", o.domain},
                          {"control_dt", dt},
                          {"exit_codes", exits},
                          {"killed", killed},
-                         {"states_logged", states.samples()},
-                         {"record", o.record ? (dir / "record.swrec").string() : ""},
-                         {"states_skipped", skipped},
-                         {"links",
-                          {{"offered", offered},
-                           {"dropped", dropped},
-                           {"delayed", delayed},
-                           {"used", used},
-                           {"rejected", rejected}}}};
-    const nlohmann::json summary = sim::make_summary(on_grid, frames, info);
-    sim::write_json(dir / "summary.json", summary);
-    for (const auto& p : summary["phases"]) {
-        std::string rings;
-        for (const auto& r : p["rings"]) {
-            rings += fmt::format(" {}@{:.2f}m", r["count"].get<int>(), r["radius"].get<double>());
+                         {"states_logged", 0},
+                         {"record", o.record ? record_file.string() : ""},
+                         {"states_skipped", 0}};
+    std::error_code exists_ec;
+    if (o.record && std::filesystem::exists(record_file, exists_ec)) {
+        recorder::AnalysisOptions ao;
+        ao.scenario = on_grid;
+        ao.frame_dt = std::max(dt, scenario.time.output_interval);
+        ao.write_states_csv = true;
+        ao.info = info;
+        try {
+            auto r = recorder::analyze_recording(record_file.string(), dir, ao);
+            for (const auto& w : r.warnings) log->warn("record: {}", w);
+            r.summary["dds"]["states_logged"] = r.states_used;
+            r.summary["dds"]["states_skipped"] = r.states_skipped;
+            sim::write_json(dir / "summary.json", r.summary);
+            for (const auto& p : r.summary["phases"]) {
+                std::string rings;
+                for (const auto& x : p["rings"]) {
+                    rings += fmt::format(" {}@{:.2f}m", x["count"].get<int>(),
+                                         x["radius"].get<double>());
+                }
+                log->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
+                          p["name"].get<std::string>(), p["t_start"].get<double>(),
+                          p["t_end"].get<double>(), rings,
+                          p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
+                          p["converged"].get<bool>() ? "yes" : "no");
+            }
+            log->info("{} states recorded in {:.1f} s; wrote {}/summary.json{}", r.states_used,
+                      wall_time, dir.string(), failed ? " (run FAILED)" : "");
+        } catch (const std::exception& e) {
+            failed = true;
+            log->error("cannot analyse the record {}: {}", record_file.string(), e.what());
         }
-        log->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
-                  p["name"].get<std::string>(), p["t_start"].get<double>(),
-                  p["t_end"].get<double>(), rings,
-                  p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
-                  p["converged"].get<bool>() ? "yes" : "no");
+    } else {
+        // Without a record there are no states: summary.json holds the run's facts (exit codes,
+        // killed agents) but no pattern metrics.
+        if (o.record) {
+            failed = true;
+            log->error("the recorder left no {}", record_file.string());
+        } else {
+            log->warn("--no-record: summary.json has no pattern metrics (no states recorded)");
+        }
+        nlohmann::json summary = {{"scenario", scenario.name},
+                                  {"seed", scenario.seed},
+                                  {"engine", info.engine},
+                                  {"command_line", info.command_line},
+                                  {"interrupted", interrupted},
+                                  {"wall_time_s", wall_time},
+                                  {"links", nullptr},
+                                  {"metrics", nullptr}};
+        for (const auto& [key, value] : info.extra.items()) summary[key] = value;
+        sim::write_json(dir / "summary.json", summary);
+        log->info("wrote {}/summary.json without metrics{}", dir.string(),
+                  failed ? " (run FAILED)" : "");
     }
-    log->info("{} states logged in {:.1f} s; wrote {}/summary.json{}", states.samples(), wall_time,
-              dir.string(), failed ? " (run FAILED)" : "");
     if (interrupted) return kExitInterrupted;
     return failed ? kExitFailure : kExitOk;
 }

@@ -1,11 +1,12 @@
 // `swarm record --out FILE [--topics ...] --dds VENDOR [--domain D] [--duration T]
-//               [--scenario FILE] [--seed S]`
+//               [--scenario FILE] [--set FIELD=VALUE ...] [--seed S]`
 // Records the swarm topics until SIGINT/SIGTERM, the run's RunControl stop, or the duration.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/recorder.hpp"
 #include "swarm/recorder/storage.hpp"
+#include "swarm/sim/scenario.hpp"
 
 #ifndef SWARM_MW_VERSIONS
 #define SWARM_MW_VERSIONS "unknown"
@@ -33,6 +35,7 @@ struct RecordOptions {
     std::uint32_t domain = 0;
     double duration = 0.0;
     std::string scenario;
+    std::vector<std::string> overrides;
     std::string seed;
     std::string network_config;
     bool overwrite = false;
@@ -65,6 +68,12 @@ int run_record(const RecordOptions& o) {
     pc.network_config = o.network_config;
     (void)recorder::select_topics(o.topics);  // bad names are a usage error before any I/O
     const std::string scenario = o.scenario.empty() ? std::string() : read_file(o.scenario);
+    if (!o.overrides.empty() && o.scenario.empty()) throw ConfigError("--set needs --scenario");
+    // A scenario the analysis could not load is a usage error now, not after the run.
+    if (!o.scenario.empty()) {
+        (void)sim::parse_scenario(scenario, o.scenario, o.overrides,
+                                  std::filesystem::path(o.scenario).parent_path());
+    }
 
     auto participant = mw::make_participant(pc);
     recorder::StorageWriterOptions so;
@@ -82,6 +91,9 @@ int run_record(const RecordOptions& o) {
     if (!o.scenario.empty()) {
         storage->set_metadata(recorder::meta::kScenarioPath, o.scenario);
         storage->set_metadata(recorder::meta::kScenario, scenario);
+        std::string lines;
+        for (const auto& s : o.overrides) lines += s + '\n';
+        storage->set_metadata(recorder::meta::kScenarioOverrides, lines);
     }
     storage->flush();
 
@@ -136,6 +148,9 @@ const swarm::app::CommandRegistrar kRecord{
         cmd.add_option("--duration", o->duration, "Stop after this long [s] (0 = until stopped)")
             ->capture_default_str();
         cmd.add_option("--scenario", o->scenario, "Scenario file of the run (stored in the record)");
+        cmd.add_option("--set", o->overrides,
+                       "Scenario override FIELD=VALUE of the run (repeatable, stored with the "
+                       "scenario; swarm analyze applies them)");
         cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
         cmd.add_option("--network-config", o->network_config,
                        "Vendor network XML (default: loopback only)");

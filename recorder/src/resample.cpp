@@ -9,6 +9,13 @@
 namespace swarm::recorder {
 
 ResampleResult resample(std::vector<StateSample> samples, double dt, bool align) {
+    ResampleOptions o;
+    o.dt = dt;
+    o.align = align;
+    return resample(std::move(samples), o);
+}
+
+ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions& o) {
     if (samples.empty()) throw ConfigError("no agent states to analyse (topic swarm_state empty)");
     std::map<std::uint32_t, std::vector<StateSample>> per_agent;
     for (auto& s : samples) per_agent[s.id].push_back(s);
@@ -16,8 +23,9 @@ ResampleResult resample(std::vector<StateSample> samples, double dt, bool align)
     ResampleResult out;
     out.agents = per_agent.size();
     std::vector<double> spacings;
-    double t_begin = -INFINITY;
-    double t_end = INFINITY;
+    // Common span (every agent present) and union span (any agent present).
+    double t_begin = -INFINITY, t_end = INFINITY;
+    double u_begin = INFINITY, u_end = -INFINITY;
     for (auto& [id, v] : per_agent) {
         std::stable_sort(v.begin(), v.end(),
                          [](const StateSample& a, const StateSample& b) { return a.t < b.t; });
@@ -26,16 +34,23 @@ ResampleResult resample(std::vector<StateSample> samples, double dt, bool align)
                                 return std::abs(a.t - b.t) < 1e-9;
                             }),
                 v.end());
+        out.samples += v.size();
         for (std::size_t i = 1; i < v.size(); ++i) {
             spacings.push_back(v[i].t - v[i - 1].t);
             out.max_gap_s = std::max(out.max_gap_s, v[i].t - v[i - 1].t);
         }
         t_begin = std::max(t_begin, v.front().t);
         t_end = std::min(t_end, v.back().t);
+        u_begin = std::min(u_begin, v.front().t);
+        u_end = std::max(u_end, v.back().t);
     }
-    if (t_end < t_begin - 1e-9) {
+    if (o.partial) {
+        t_begin = u_begin;
+        t_end = u_end;
+    } else if (t_end < t_begin - 1e-9) {
         throw ConfigError("the agents' recorded time spans do not overlap (no common frame)");
     }
+    double dt = o.dt;
     if (!(dt > 0.0)) {
         if (spacings.empty()) {
             dt = 1.0;  // one sample per agent: a single frame
@@ -49,7 +64,7 @@ ResampleResult resample(std::vector<StateSample> samples, double dt, bool align)
 
     std::int64_t k_first = 0;
     std::int64_t k_last = static_cast<std::int64_t>(std::floor((t_end - t_begin) / dt + 1e-6));
-    if (align) {
+    if (o.align) {
         k_first = static_cast<std::int64_t>(std::ceil(t_begin / dt - 1e-6));
         k_last = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-6));
         if (k_last < k_first) {
@@ -58,24 +73,34 @@ ResampleResult resample(std::vector<StateSample> samples, double dt, bool align)
     }
     const auto n_frames = static_cast<std::size_t>(k_last - k_first + 1);
     out.frames.resize(n_frames);
+    std::vector<bool> t_fixed(n_frames, false);
     for (std::size_t i = 0; i < n_frames; ++i) {
         auto& f = out.frames[i];
         const double k = static_cast<double>(k_first + static_cast<std::int64_t>(i));
-        f.t = align ? k * dt : t_begin + k * dt;
+        f.t = o.align ? k * dt : t_begin + k * dt;
         f.ids.reserve(out.agents);
         f.position.reserve(out.agents);
         f.velocity.reserve(out.agents);
     }
-    bool first_agent = true;
     for (const auto& [id, v] : per_agent) {
         std::size_t j = 0;  // v[j].t <= t < v[j+1].t, advanced monotonically
-        for (auto& f : out.frames) {
+        for (std::size_t i = 0; i < n_frames; ++i) {
+            auto& f = out.frames[i];
             while (j + 1 < v.size() && v[j + 1].t <= f.t + 1e-9) ++j;
+            const bool on_sample = std::abs(v[j].t - f.t) < 1e-9;
+            if (o.partial && !on_sample &&
+                (f.t < v.front().t || j + 1 >= v.size() || v[j + 1].t - v[j].t > o.max_gap_s)) {
+                continue;  // not present around t
+            }
             f.ids.push_back(id);
-            if (std::abs(v[j].t - f.t) < 1e-9 || j + 1 >= v.size()) {
+            if (on_sample || j + 1 >= v.size()) {
                 // A grid point on a sample takes the sample's own time (bit for bit what the
-                // engine wrote, e.g. 30 * 0.01 rather than 3 * 0.1).
-                if (first_agent && std::abs(v[j].t - f.t) < 1e-9) f.t = v[j].t;
+                // engine wrote, e.g. 30 * 0.01 rather than 3 * 0.1), from the first agent that
+                // has one.
+                if (on_sample && !t_fixed[i]) {
+                    f.t = v[j].t;
+                    t_fixed[i] = true;
+                }
                 f.position.push_back(v[j].position);
                 f.velocity.push_back(v[j].velocity);
                 continue;
@@ -85,7 +110,9 @@ ResampleResult resample(std::vector<StateSample> samples, double dt, bool align)
             f.velocity.push_back((1.0 - a) * v[j].velocity + a * v[j + 1].velocity);
             ++out.interpolated;
         }
-        first_agent = false;
+    }
+    if (o.partial) {
+        std::erase_if(out.frames, [](const guidance::Frame& f) { return f.ids.empty(); });
     }
     return out;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Integration tests of the distributed swarm: real `swarm launch` runs (supervisor, agent
-processes, DDS on loopback), assertions on the recorded data (states.csv, summary.json,
-link_stats.csv, the agents' counters files), never on log lines.
+processes, DDS on loopback), assertions on the recorded data (the record and what `swarm launch`
+derives from it: states.csv, summary.json, link_stats.csv; the agents' counters files), never on
+log lines.
 
     run_case.py --swarm BIN --scenario YAML --case NAME --domain D --out DIR [--inject BIN]
 
@@ -95,6 +96,19 @@ def case_converge(a, dds):
     check(d["engine"] == "dds-" + dds, f"engine recorded as dds-{dds}")
     check(d["dds"]["states_logged"] >= 0.95 * 9 * 50 * dur,
           f"states logged: {d['dds']['states_logged']} of {9 * 50 * dur} published")
+    # The record of the 9-agent run against the writers' own counters: every agent's state
+    # writer, its sequence numbers (its own count of samples sent) without a gap, and at least
+    # one sample per step it reported (plus the initial announcements before the start).
+    info = json.loads(subprocess.check_output([a.swarm, "info", os.path.join(out, "record.swrec"),
+                                               "--json"], timeout=60))
+    writers = [w for w in info["writers"] if w["topic"] == "swarm_state"]
+    check(len(writers) == 9, f"the record holds 9 state writers ({len(writers)})")
+    steps = sum(counters(out, i)["steps"] for i in range(9))
+    recorded = sum(w["count"] for w in writers)
+    check(all(w["missing"] == 0 and w["count"] == w["last_seq"] - w["first_seq"] + 1
+              for w in writers), "per writer: count == sequence range, no gaps "
+          f"({[(w['count'], w['first_seq'], w['last_seq']) for w in writers]})")
+    check(recorded >= steps, f"recorded {recorded} state samples >= {steps} steps the agents ran")
     for pd, pr in zip(d["phases"], r["phases"]):
         name = pd["name"]
         check(pr["converged"], f"phase {name}: swarm sim converges (reference)")
@@ -107,15 +121,33 @@ def case_converge(a, dds):
         print(f"info phase {name}: converged flag {pd['converged']} (sim {pr['converged']})")
         rings_d = [(x["count"], x["radius"]) for x in pd["rings"]]
         rings_r = [(x["count"], x["radius"]) for x in pr["rings"]]
-        check([c for c, _ in rings_d] == [c for c, _ in rings_r],
-              f"phase {name}: ring counts {rings_d} == sim {rings_r}")
-        if len(rings_d) == len(rings_r):
+        # The pattern (single or double ring) must be sim's; how a double ring splits the agents
+        # between its rings is decided in the transient of the bifurcation, where realtime
+        # asynchrony (a peer state one period old) can tip an agent to the other ring: a split
+        # different from sim's is reported, not a failure. Each ring's radius depends on its
+        # count, so radii are compared with sim's only for the same split; otherwise the
+        # max radius error above already holds them to the force-balanced radii of this split.
+        check(len(rings_d) == len(rings_r),
+              f"phase {name}: {len(rings_d)} ring(s) as sim ({len(rings_r)})")
+        check(sum(c for c, _ in rings_d) == 9, f"phase {name}: all 9 agents on the rings")
+        same_split = [c for c, _ in rings_d] == [c for c, _ in rings_r]
+        print(f"info phase {name}: rings {rings_d}, sim {rings_r}"
+              + ("" if same_split else " (different split)"), flush=True)
+        if same_split:
             err = max(abs(x[1] - y[1]) for x, y in zip(rings_d, rings_r))
             check(err <= 0.25, f"phase {name}: ring radii within 0.25 m of sim (max diff {err:.3f})")
+            check(pd["min_separation"] >= 0.8 * pr["min_separation"],
+                  f"phase {name}: min separation {pd['min_separation']:.2f} m vs sim "
+                  f"{pr['min_separation']:.2f} m (>= 80 %)")
+        else:
+            # Another split spaces the rings differently: hold it to the scenario's separation
+            # constraint (wherever sim meets it).
+            sep = d["constraints"]["min_separation"]
+            if pr["min_separation"] >= sep:
+                check(pd["min_separation"] >= sep,
+                      f"phase {name}: min separation {pd['min_separation']:.2f} m >= the "
+                      f"scenario's {sep} m (sim {pr['min_separation']:.2f} m)")
         check(pd["max_abs_sigma"] <= 0.25, f"phase {name}: |sigma| {pd['max_abs_sigma']:.3g} <= 0.25 m")
-        check(pd["min_separation"] >= 0.8 * pr["min_separation"],
-              f"phase {name}: min separation {pd['min_separation']:.2f} m vs sim "
-              f"{pr['min_separation']:.2f} m (>= 80 %)")
         # Reported, not asserted: in realtime mode an agent sometimes steps with a peer state
         # one period old (0.23 m behind at 11.3 m/s), velocity noise that can hold
         # |v - u_c| above speed_tol until late in a phase (docs/agent.md).
@@ -266,9 +298,10 @@ def case_nan(a):
           f"agent 1 rejects samples claiming its own id ({c1['links'][1]['rejected_by']['own_id']})")
     rows = read_states(out)
     check(all(math.isfinite(x) for r in rows for x in r["p"]) and all(r["id"] < 3 for r in rows),
-          "the logger recorded only the real agents' finite states")
+          "states.csv (from the record) holds only the real agents' finite states")
     with open(os.path.join(out, "summary.json")) as f:
-        check(json.load(f)["dds"]["states_skipped"] > 0, "the logger counted the skipped samples")
+        check(json.load(f)["dds"]["states_skipped"] > 0,
+              "the analysis of the record counted the skipped samples")
 
 
 def main():

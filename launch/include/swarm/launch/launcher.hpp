@@ -1,8 +1,9 @@
 #pragma once
 // `swarm launch`: a whole distributed run on this machine (loopback only): the supervisor and N
-// agent processes, each with its log file in the output directory, a built-in state logger,
-// Ctrl-C forwarding, and summary.json computed from the logged states by the same summary
-// writer as `swarm sim`.
+// agent processes, each with its log file in the output directory, a `swarm record` process
+// (OUT/record.swrec), Ctrl-C forwarding, and summary.json, trajectory.csv, states.csv and
+// link_stats.csv computed from the record by recorder::analyze_recording (what `swarm analyze`
+// does; its metrics come from the same sim::make_summary as `swarm sim`).
 
 #include <cstdint>
 #include <optional>
@@ -33,7 +34,9 @@ struct LaunchOptions {
     std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
     std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
     bool progress = true;                 ///< progress line every 2 s
-    bool record = true;                   ///< run `swarm record` into <out>/record.swrec
+    /// Run `swarm record` into <out>/record.swrec. false: no states, so summary.json holds the
+    /// run's facts (exit codes, killed agents) without pattern metrics.
+    bool record = true;
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.

@@ -8,6 +8,10 @@
 // spacing of consecutive samples unless given. Positions and velocities are interpolated
 // linearly between an agent's two samples around t_k; a sample within 1e-9 s of t_k is used as
 // is, so a lossless lockstep recording yields its samples exactly.
+//
+// Partial mode (a distributed run with late joiners or killed agents): the grid spans the union
+// of the agents' spans instead, and an agent is in frame t_k only where it has a sample at t_k or
+// samples on both sides of t_k at most max_gap_s apart; frames that hold no agent are dropped.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -29,9 +33,20 @@ struct ResampleResult {
     std::vector<guidance::Frame> frames;  ///< origin left at zero (the caller knows the scenario)
     double dt = 0.0;                      ///< grid spacing [s]
     std::size_t agents = 0;
+    std::size_t samples = 0;        ///< samples used (after removing repeated steps)
     std::size_t interpolated = 0;   ///< agent-frame values that were interpolated, not sampled
     double max_gap_s = 0.0;         ///< largest spacing between an agent's consecutive samples [s]
 };
+
+struct ResampleOptions {
+    double dt = 0.0;      ///< grid spacing [s]; <= 0 picks the median sample spacing
+    bool align = false;   ///< grid on the multiples of dt (t_k = k dt, as `swarm sim` writes)
+    bool partial = false; ///< frames hold the agents present around t_k (see the header)
+    double max_gap_s = 0.5;  ///< partial mode: longest span interpolated across [s]
+};
+
+/// @throws ConfigError if there are no samples, or (not partial) the agents' spans do not overlap.
+ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions& options);
 
 /// @param dt grid spacing [s]; <= 0 picks the median sample spacing.
 /// @param align put the grid on the multiples of dt (t_k = k dt, as `swarm sim` writes its
