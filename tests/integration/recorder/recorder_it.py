@@ -152,16 +152,20 @@ def case_replay(a):
     dst = os.path.join(a.work, f"dst_{dst_vendor}.swrec")
     record_run(a, src_vendor, a.domain, src)
     # Second recorder on another domain and vendor, then the replay into it.
+    # It ignores the replayed RunControl stop (under load the replay can lag the original
+    # timing by more than the recorder's stop grace) and is stopped once the replay is done.
     rec = spawn([a.swarm, "record", "--out", dst, "--dds", dst_vendor, "--domain",
-                 str(a.domain + 1)])
+                 str(a.domain + 1), "--ignore-run-stop"])
     wait_for_file(dst, 20)
     time.sleep(0.5)
     rep = run([a.swarm, "replay", src, "--dds", dst_vendor, "--domain", str(a.domain + 1),
                "--rate", str(rate), "--match-timeout", "10"], timeout=60)
     print(rep.stderr.rstrip())
     check(rep.returncode == 0, f"replay failed ({rep.returncode})")
+    time.sleep(0.5)  # the last samples in flight
+    rec.send_signal(signal.SIGINT)
     rc = finish(rec, 30, "second recorder")
-    check(rc == 0, "second recorder failed")
+    check(rc in (0, 130), f"second recorder failed ({rc})")
 
     m1, m2 = messages(src), messages(dst)
     check(len(m1) == len(m2), f"replayed {len(m2)} messages, recorded {len(m1)}")

@@ -96,6 +96,53 @@ TEST(Resample, AlignedGridIsOnMultiplesOfDt) {
     EXPECT_EQ(r.interpolated, 0U) << "grid points coincide with samples";
 }
 
+TEST(Resample, PartialFramesHoldTheAgentsPresentAroundEachTime) {
+    // Agent 0 flies 0..4 s, agent 1 joins at 1 s, agent 2 is killed at 2 s and agent 0 has a
+    // 0.6 s hole (2.5..3.1 s), longer than max_gap: a direct rule decides who is in each frame.
+    std::vector<StateSample> v;
+    const auto add = [&](std::uint32_t id, int k0, int k1) {
+        for (int k = k0; k <= k1; ++k) {
+            v.push_back({id, 0.02 * k, line(id, 0.02 * k), line_v(id, 0.0)});
+        }
+    };
+    add(0, 0, 125);
+    add(0, 155, 200);
+    add(1, 50, 99);  // agent 1's sample at t = 2 s is lost: interpolated
+    add(1, 101, 200);
+    add(2, 0, 100);
+    std::shuffle(v.begin(), v.end(), std::mt19937(3));
+    ResampleOptions o;
+    o.dt = 0.1;
+    o.align = true;
+    o.partial = true;
+    o.max_gap_s = 0.5;
+    const auto r = resample(v, o);
+    ASSERT_EQ(r.frames.size(), 41U);  // 0 .. 4 s: some agent everywhere
+    EXPECT_EQ(r.samples, v.size());
+    const auto present = [](std::uint32_t id, double t) {
+        const double k = t / 0.02;
+        if (id == 0) return k <= 125 + 1e-6 || k >= 155 - 1e-6;
+        if (id == 1) return k >= 50 - 1e-6;
+        return k <= 100 + 1e-6;
+    };
+    for (const auto& f : r.frames) {
+        std::vector<std::uint32_t> want;
+        for (std::uint32_t id = 0; id < 3; ++id) {
+            if (present(id, f.t)) want.push_back(id);
+        }
+        EXPECT_EQ(f.ids, want) << "t = " << f.t;
+        for (std::size_t i = 0; i < f.ids.size(); ++i) {
+            EXPECT_NEAR((f.position[i] - line(f.ids[i], f.t)).norm(), 0.0, 1e-9);
+        }
+    }
+    EXPECT_EQ(r.interpolated, 1U) << "every other grid point coincides with a sample";
+    // The same data without partial frames: only the common span 1..2 s.
+    o.partial = false;
+    const auto common = resample(v, o);
+    ASSERT_EQ(common.frames.size(), 11U);
+    for (const auto& f : common.frames) EXPECT_EQ(f.ids.size(), 3U);
+}
+
 TEST(Resample, RejectsEmptyAndDisjointInput) {
     EXPECT_THROW(resample({}), ConfigError);
     std::vector<StateSample> v{{0, 0.0, {}, {}}, {0, 1.0, {}, {}}, {1, 2.0, {}, {}}, {1, 3.0, {}, {}}};
