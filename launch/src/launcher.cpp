@@ -229,6 +229,7 @@ int run_launch(const LaunchOptions& o) {
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
         for (const auto& s : common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
+        if (lockstep) a.insert(a.end(), {"--state-qos", "state_lockstep"});
         recorder.resize(1);
         recorder[0].name = "recorder";
         recorder[0].pid = spawn(a, dir / "recorder.log");

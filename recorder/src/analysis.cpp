@@ -9,6 +9,7 @@
 #include "swarm/common/error.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/resample.hpp"
+#include "swarm/sim/state_hash.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "swarm/sim/engine.hpp"
 #include "typed.hpp"
@@ -60,6 +61,18 @@ sim::Scenario recorded_scenario(const std::string& file,
 }
 
 /// The logger records the swarm, not what hostile writers inject (the agents count those).
+/// Count and hash of every recorded (step, id) state in canonical order: equal to the engines'
+/// "states" for a complete (lockstep) record.
+nlohmann::json state_hash_json(
+    const std::map<std::pair<std::uint64_t, std::uint32_t>, msg::AgentState>& by_step) {
+    sim::StateHash h;
+    const auto v = [](const msg::Vec3& a) { return Eigen::Vector3d(a[0], a[1], a[2]); };
+    for (const auto& [key, s] : by_step) {
+        h.add(s.id, s.step, v(s.position), v(s.velocity), v(s.euler), v(s.body_rates));
+    }
+    return {{"count", h.count()}, {"hash", h.hex()}};
+}
+
 bool plausible(const msg::AgentState& s, std::uint32_t agents) {
     const auto& p = s.position;
     const auto& v = s.velocity;
@@ -126,6 +139,8 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
     std::vector<StateSample> samples;
     std::vector<Used> used;
     std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStats> latest;
+    // Every (step, id) once (the first received), for the trajectory hash of sim/state_hash.hpp.
+    std::map<std::pair<std::uint64_t, std::uint32_t>, msg::AgentState> by_step;
     MessageFilter filter;
     filter.topics = {o.state_topic, o.stats_topic};
     auto cursor = reader->read(filter);
@@ -151,6 +166,7 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
                                Eigen::Vector3d(s.position[0], s.position[1], s.position[2]),
                                Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2])});
             if (o.write_states_csv) used.push_back({s, m.reception_timestamp_ns});
+            by_step.try_emplace({s.step, s.id}, s);
         } else {
             const auto type = detail::type_name_of<msg::LinkStats>();
             if (m.type != type || !detail::decode(m.payload, ls)) throw undecodable(type);
@@ -231,6 +247,7 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
         {"interpolated_values", rs.interpolated},
         {"max_state_gap_s", rs.max_gap_s},
         {"directed_links", latest.size()},
+        {"states", state_hash_json(by_step)},
     };
     result.summary = sim::make_summary(scenario, rs.frames, info);
     sim::write_json(out_dir / "summary.json", result.summary);

@@ -31,6 +31,7 @@ namespace {
 struct RecordOptions {
     std::string out;
     std::vector<std::string> topics;
+    std::string state_qos;
     std::string dds = "cyclonedds";
     std::uint32_t domain = 0;
     double duration = 0.0;
@@ -99,6 +100,7 @@ int run_record(const RecordOptions& o) {
 
     recorder::RecorderOptions ro;
     ro.topics = o.topics;
+    ro.state_qos = o.state_qos;
     ro.on_error = [log](const std::string& e) { log->error("storage failed: {}", e); };
     recorder::Recorder rec(*participant, *storage, ro);
     rec.start();
@@ -139,6 +141,17 @@ const swarm::app::CommandRegistrar kRecord{
     [](CLI::App& cmd) {
         auto o = std::make_shared<RecordOptions>();
         cmd.add_option("--out", o->out, "Recording file to create")->required();
+        cmd.add_option("--state-qos", o->state_qos,
+                       "QoS profile of the state reader (default state_record: BEST_EFFORT; "
+                       "state_lockstep for a lockstep run: RELIABLE, nothing lost)")
+            ->check([](const std::string& name) {
+                try {
+                    (void)swarm::qos::profile(name);
+                    return std::string();
+                } catch (const std::exception& e) {
+                    return std::string(e.what());
+                }
+            });
         cmd.add_option("--topics", o->topics,
                        "Topics to record (default: swarm_state swarm_command swarm_run "
                        "swarm_clock swarm_link_stats)");

@@ -118,7 +118,9 @@ void Recorder::start() {
         std::unique_ptr<TopicReader> r = detail::visit_kind(kind, [&](auto tag) {
             using T = typename decltype(tag)::type;
             auto typed = std::make_unique<TypedReader<T>>();
-            typed->reader = detail::make_reader<T>(participant_, spec.name, spec.qos);
+            const std::string& qos =
+                kind == Kind::kState && !options_.state_qos.empty() ? options_.state_qos : spec.qos;
+            typed->reader = detail::make_reader<T>(participant_, spec.name, qos);
             if (!typed->reader) {
                 throw RuntimeError("cannot create a reader for topic '" + spec.name + "'");
             }

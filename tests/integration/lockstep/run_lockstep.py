@@ -42,11 +42,13 @@ def summary(out):
         return json.load(f)
 
 
-def lockstep(a, out, vendor, seed, extra=(), expect_ok=True, timeout=200):
+def lockstep(a, out, vendor, seed, extra=(), expect_ok=True, timeout=200, record=False):
     if os.path.isdir(out):
         shutil.rmtree(out)
     cmd = [a.swarm, "launch", a.scenario, "--time", "lockstep", "--dds", vendor, "--domain",
-           str(a.domain), "--seed", str(seed), "--out", out, "--no-progress", "--no-record"]
+           str(a.domain), "--seed", str(seed), "--out", out, "--no-progress"]
+    if not record:
+        cmd.append("--no-record")
     cmd += SHORT + list(extra)
     print("$ " + " ".join(cmd), flush=True)
     t0 = time.monotonic()
@@ -74,7 +76,7 @@ def case_determinism(a, vendor):
         runs = []
         for i in range(2):
             out = os.path.join(a.out, f"{label}_{i}")
-            lockstep(a, out, vendor, 7, extra)
+            lockstep(a, out, vendor, 7, extra, record=(i == 0))
             runs.append(summary(out))
         ref = sim(a, os.path.join(a.out, f"{label}_sim"), 7, extra)
         n_expected = 9 * (800 + 1)
@@ -85,6 +87,9 @@ def case_determinism(a, vendor):
               f"{label}: every state of every step hashed ({c0}, {c1} of {n_expected})")
         check(h0 is not None and h0 == h1, f"{label}: lockstep runs bit-identical ({h0} == {h1})")
         check(h0 == hs and c0 == cs, f"{label}: lockstep equals swarm sim ({h0} == {hs})")
+        recorded = runs[0].get("recording", {}).get("states", {})
+        check(recorded.get("hash") == h0 and recorded.get("count") == n_expected,
+              f"{label}: the record holds every state, same hash ({recorded})")
         lock = runs[0].get("lockstep", {})
         check(lock.get("complete") is True and lock.get("removed") == [],
               f"{label}: complete, nobody removed")

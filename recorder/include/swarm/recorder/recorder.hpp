@@ -36,6 +36,9 @@ std::vector<TopicSpec> select_topics(const std::vector<std::string>& names);
 
 struct RecorderOptions {
     std::vector<std::string> topics;       ///< empty = default_topics()
+    /// QoS profile of the state reader; empty = "state_record" (BEST_EFFORT, matches every
+    /// state writer). A lockstep run's record uses "state_lockstep" (RELIABLE): nothing lost.
+    std::string state_qos;
     std::int64_t flush_interval_ms = 250;  ///< storage write + commit period [ms]
     /// Called from the storage thread when writing fails (the recorder then stops storing).
     std::function<void(const std::string&)> on_error;
