@@ -75,10 +75,11 @@ TEST(Codec, RejectsMalformedPayloads) {
     EXPECT_FALSE(codec::decode_as<msg::AgentState>(too_long).has_value());
     // A sequence length far beyond the payload is rejected without allocating it.
     codec::Bytes g = codec::encode(s.clock(2));
-    g[4 + 16] = 0xff;
-    g[4 + 17] = 0xff;
-    g[4 + 18] = 0xff;
-    g[4 + 19] = 0x7f;
+    // The member count follows step, t, run_id and command_seq (4 x 8 bytes).
+    g[4 + 32] = 0xff;
+    g[4 + 33] = 0xff;
+    g[4 + 34] = 0xff;
+    g[4 + 35] = 0x7f;
     EXPECT_FALSE(codec::decode_as<msg::ClockGrant>(g).has_value());
     EXPECT_FALSE(codec::decode_as<msg::RunControl>(codec::Bytes{}).has_value());
 }
