@@ -4,7 +4,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND OR NOT TARGET swarm_cmd_agent)
   return()
 endif()
-set(_ls_cases determinism_cyclonedds determinism_fastdds determinism_mixed kill master_lost)
+set(_ls_cases determinism_cyclonedds determinism_fastdds determinism_mixed kill master_lost mode_mismatch)
 set(_ls_domain 170)
 foreach(case IN LISTS _ls_cases)
   add_test(NAME lockstep.${case}

@@ -11,6 +11,7 @@ Cases:
                          `swarm sim`; with 30 % loss and 200 ms latency too; another seed differs
   kill                   an agent SIGKILLed mid-run is removed from membership, the rest finish
   master_lost            agents whose time master dies stop with an error, not a hang
+  mode_mismatch          a lockstep agent under a realtime supervisor stops with a clear error
 The scenario is Table 2's point-mass schedule shortened to 16 s with the B switch at 8 s, on the
 50 Hz control grid (time.dt = 0.02 s, the agents' period), so a phase command and the switch
 perturbation are part of every comparison.
@@ -164,6 +165,32 @@ def case_master_lost(a):
             f.close()
 
 
+def case_mode_mismatch(a):
+    os.makedirs(a.out, exist_ok=True)
+    common = ["--scenario", a.scenario, "--dds", "cyclonedds", "--domain", str(a.domain),
+              "--set", "agents.count=2", "--duration", "30"]
+    with open(os.path.join(a.out, "agent.log"), "w") as log, \
+            open(os.path.join(a.out, "supervisor.log"), "w") as slog:
+        agent = subprocess.Popen([a.swarm, "agent", "--id", "0", "--time", "lockstep"] + common,
+                                 stdout=log, stderr=subprocess.STDOUT)
+        sup = subprocess.Popen([a.swarm, "supervisor", "--time", "realtime"] + common,
+                               stdout=slog, stderr=subprocess.STDOUT)
+        try:
+            rc = agent.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            rc = None
+        finally:
+            for p in (agent, sup):
+                if p.poll() is None:
+                    p.kill()
+                    p.wait(5)
+    check(rc == 1, f"lockstep agent under a realtime supervisor exits 1 (got {rc})")
+    with open(os.path.join(a.out, "agent.log")) as f:
+        text = f.read()
+    check("realtime mode but this agent was started with --time lockstep" in text,
+          "the agent names the mismatch")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--swarm", required=True)
@@ -181,6 +208,8 @@ def main():
         case_kill(a)
     elif a.case == "master_lost":
         case_master_lost(a)
+    elif a.case == "mode_mismatch":
+        case_mode_mismatch(a)
     else:
         sys.exit(f"unknown case {a.case}")
     if FAILURES:
