@@ -195,7 +195,11 @@ int run_launch(const LaunchOptions& o) {
     pc.domain = o.domain;
     pc.name = "launch_logger";
     auto participant = mw::make_participant(pc);
-    auto states_in = participant->state_reader(std::string(mw::kStateTopic), "state_record");
+    // Realtime: states counted for the progress line. Lockstep: the grants say how far the run
+    // is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
+    auto states_in = lockstep ? nullptr
+                              : participant->state_reader(std::string(mw::kStateTopic),
+                                                          "state_record");
     auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
     // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
     auto clock_in =
@@ -289,9 +293,11 @@ int run_launch(const LaunchOptions& o) {
     std::size_t last_samples = 0;
 
     const auto drain = [&] {
-        sbuf.clear();
-        states_in->take(sbuf);
-        state_samples += sbuf.size();
+        if (states_in) {
+            sbuf.clear();
+            states_in->take(sbuf);
+            state_samples += sbuf.size();
+        }
         rbuf.clear();
         run_in->take(rbuf);
         for (const auto& r : rbuf) {
