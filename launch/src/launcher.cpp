@@ -288,6 +288,7 @@ int run_launch(const LaunchOptions& o) {
                      : 4.0 * scenario.time.duration + 300.0;
     std::vector<mw::Received<msg::ClockGrant>> gbuf;
     double granted_t = -1.0;  // lockstep: t of the latest grant
+    std::optional<std::chrono::steady_clock::time_point> first_grant;  // lockstep: stepping began
     bool interrupted = false;
     bool timed_out = false;
     std::size_t last_samples = 0;
@@ -307,6 +308,7 @@ int run_launch(const LaunchOptions& o) {
             gbuf.clear();
             clock_in->take(gbuf);
             for (const auto& g : gbuf) granted_t = std::max(granted_t, g.data.t);
+            if (!gbuf.empty() && !first_grant) first_grant = std::chrono::steady_clock::now();
         }
     };
 
@@ -363,9 +365,11 @@ int run_launch(const LaunchOptions& o) {
             for (const auto& c : agents) alive += c.running;
             const double span = std::chrono::duration<double>(now - last_progress).count();
             if (lockstep) {
+                const double stepping =
+                    first_grant ? std::chrono::duration<double>(now - *first_grant).count() : 0.0;
                 log->info("t = {:7.2f} / {:.1f} s | agents running {}/{} | {:.1f}x real time",
                           std::max(t, 0.0), scenario.time.duration, alive, n,
-                          std::max(t, 0.0) / std::max(1e-9, wall));
+                          stepping > 0.0 ? std::max(t, 0.0) / stepping : 0.0);
             } else {
                 log->info(
                     "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
