@@ -7,6 +7,7 @@ add_library(swarm_agent_core STATIC
   src/link_filter.cpp
   src/neighbours.cpp
   src/core.cpp
+  src/age_stats.cpp
 )
 add_library(swarm::agent_core ALIAS swarm_agent_core)
 target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

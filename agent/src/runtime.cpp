@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "swarm/agent/age_stats.hpp"
 #include "swarm/agent/core.hpp"
 #include "swarm/agent/time_source.hpp"
 #include "swarm/app/command.hpp"
@@ -67,7 +68,8 @@ class OwnEcho {
 };
 
 nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps,
-                             std::uint64_t late_steps, double max_neighbour_distance) {
+                             std::uint64_t late_steps, double max_neighbour_distance,
+                             const AgeStats& timing) {
     nlohmann::json links = nlohmann::json::array();
     const auto& counters = core.links().counters();
     for (std::uint32_t j = 0; j < counters.size(); ++j) {
@@ -93,7 +95,8 @@ nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps
             {"rejected_total", core.links().rejected_total()},
             {"peers_in_table", core.links().table().size()},
             {"max_neighbour_distance", max_neighbour_distance},
-            {"links", links}};
+            {"links", links},
+            {"timing", timing.to_json()}};  // benchmark instrumentation (age_stats.hpp)
 }
 
 void write_counters(const std::string& file, const nlohmann::json& j) {
@@ -169,6 +172,7 @@ int run_agent(const AgentOptions& o) {
     std::optional<RealtimeClock> clock;
     std::optional<std::uint64_t> run_id;
     OwnEcho echo;
+    AgeStats timing;  // latency / age / CPU instrumentation for the benchmark
     std::uint64_t seq = 0;
     std::int64_t k = 0;
     bool started = false;
@@ -195,6 +199,7 @@ int run_agent(const AgentOptions& o) {
         state_in->take(states);
         for (const auto& r : states) {
             if (r.data.id == o.id && echo.is_echo(r.data)) continue;
+            timing.on_sample(r.data.t, r.info.source_timestamp_ns, r.info.reception_timestamp_ns);
             const double base =
                 clock ? clock->latency_base(r.data.t, r.info.reception_timestamp_ns) : now;
             (void)core.offer(from_message(r.data), base, now);
@@ -217,7 +222,7 @@ int run_agent(const AgentOptions& o) {
             (void)stats_out->write(m);
         }
         write_counters(o.counters_file,
-                       counters_json(core, t, k, late_steps, max_neighbour_distance));
+                       counters_json(core, t, k, late_steps, max_neighbour_distance, timing));
     };
 
     std::uint64_t loop_errors = 0;
@@ -306,6 +311,7 @@ int run_agent(const AgentOptions& o) {
             if (!core.ready(k) && k % 50 == 0)
                 log->warn("no formation command for t = {:.2f} s", t);
             const AgentStepResult res = core.step(k);
+            timing.on_step(t, clock->now(), core.links().table());
             ++k;
             publish(res.state);
             if (clock->now() - static_cast<double>(k) * dt > dt) ++late_steps;

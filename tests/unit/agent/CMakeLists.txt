@@ -1,2 +1,2 @@
 swarm_unit_test(agent_unit_test SOURCES peer_table_test.cpp link_filter_test.cpp neighbours_test.cpp
-                LIBS swarm::agent_core)
+                age_stats_test.cpp LIBS swarm::agent_core)
