@@ -22,7 +22,8 @@ PASSES when every agent
   - has p99 state age at use (t_k - state time of each table entry, every step) < 50 ms,
   - computed < 1 % of its steps late (more than one period behind the clock),
   - and every process exited 0.
-N stops increasing for a vendor after --max-fail failed sizes. Then ddsperf (Cyclone's tool)
+N stops increasing for a vendor after --max-fail consecutive failed sizes (consecutive, so
+that one size failing in a load spike of the shared machine does not end the sweep). Then ddsperf (Cyclone's tool)
 measures ping-pong round trips on loopback at 50 Hz and free-running with a ~140-byte payload.
 
 Options:
@@ -35,10 +36,10 @@ Options:
   --out DIR            output directory [default: build/bench-dds]
   --domain-base D      DDS domains D (cyclonedds), D+1 (fastdds), D+2 (fastdds-shm),
                        D+3 (ddsperf) [default: 100]
-  --max-fail K         failed sizes per vendor before stopping [default: 2]
+  --max-fail K         consecutive failed sizes per vendor before stopping [default: 2]
   --ddsperf-duration S seconds per ddsperf measurement, 0 = skip [default: 15]
   --swarm PATH         the swarm executable [default: build/bin/swarm]
-  --report-only        do not run anything: re-read OUT and print the tables
+  --report-only        do not run anything: re-analyse the runs in OUT, print the tables
   -h, --help           this text
 
 Results: OUT/results.md (tables), OUT/results.json, one directory per run with the launch log,
@@ -135,6 +136,7 @@ if rc != 0: fails.append(f"launch exit {rc}")
 if len(agents) != n: fails.append(f"{len(agents)}/{n} counters files")
 if agents and all("timing" in a for a in agents):
     deliv, lat99, age99, agew99, late, cpu, rss, cpu_total = [], [], [], [], [], [], [], []
+    vcs, ivcs = [], []
     dropped = rejected = 0
     for a in agents:
         t = a["timing"]
@@ -146,6 +148,8 @@ if agents and all("timing" in a for a in agents):
         p = t["process"]
         cpu.append(p["cpu_run_s"] / p["wall_run_s"] if p["wall_run_s"] > 0 else float("nan"))
         cpu_total.append(p["cpu_s"])
+        w = max(1e-9, p["wall_s"])
+        vcs.append(p["voluntary_ctx_switches"] / w); ivcs.append(p["involuntary_ctx_switches"] / w)
         rss.append(p["max_rss_kb"] / 1024.0)
         dropped += sum(l["dropped"] for l in a["links"])
         rejected += a["rejected_total"]
@@ -175,6 +179,8 @@ if agents and all("timing" in a for a in agents):
         "cpu_agent_mean": sum(cpu) / len(cpu), "cpu_agent_max": max(cpu),
         "rss_agent_mean_mb": sum(rss) / len(rss), "rss_agent_max_mb": max(rss),
         "cpu_agents_total_s": sum(cpu_total),
+        "vcsw_per_s": sum(vcs) / len(vcs), "ivcsw_per_s": sum(ivcs) / len(ivcs),
+        "swarm_cpu": cpu_tree / wall,
         "cpu_launcher_supervisor_s": cpu_tree - sum(cpu_total),
         "dropped": dropped, "rejected": rejected})
     if r["delivery_min"] < 0.99: fails.append(f"delivery {100 * r['delivery_min']:.1f} %")
@@ -218,9 +224,10 @@ if meta:
     lines.append("")
 lines.append("| vendor | N | delivered min / mean | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
              "p99 age at use pooled (worst) | p99 wall age pooled (worst) | late steps max | "
-             "CPU per agent mean (max) | RSS per agent | launcher+supervisor CPU | machine busy | "
+             "CPU per agent mean (max) | RSS per agent | launcher+supervisor CPU | whole run CPU | "
+             "wakeups / preemptions per agent-s | machine busy | "
              "load before -> after | result |")
-lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
 best = {}
 for r in runs:
     la = lambda u: u.split("load average:")[-1].split(",")[0].strip() if "load average" in u else "?"
@@ -228,7 +235,7 @@ for r in runs:
     res = "PASS" if r["pass"] else "FAIL: " + r["why"]
     if r["pass"]: best[r["vendor"]] = max(best.get(r["vendor"], 0), r["n"])
     if "delivery_min" not in r:
-        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | "
+        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | "
                      f"{100 * r['machine_busy']:.0f} % | {load} | {res} |")
         continue
     wall_run = r["wall_s"]
@@ -240,7 +247,8 @@ for r in runs:
         f"{ms(r['age_wall']['p99'])} ({ms(r['age_wall_p99_max_s'])}) ms | "
         f"{100*r['late_max']:.2f} % | {100*r['cpu_agent_mean']:.1f} ({100*r['cpu_agent_max']:.1f}) % | "
         f"{r['rss_agent_mean_mb']:.1f} MB | "
-        f"{100*r['cpu_launcher_supervisor_s']/wall_run:.0f} % | {100*r['machine_busy']:.0f} % | "
+        f"{100*r['cpu_launcher_supervisor_s']/wall_run:.0f} % | {100*r['swarm_cpu']:.0f} % | "
+        f"{r['vcsw_per_s']:.0f} / {r['ivcsw_per_s']:.0f} | {100*r['machine_busy']:.0f} % | "
         f"{load} | {res} |")
 lines.append("")
 for v in sorted({r["vendor"] for r in runs}, key=lambda v: order.get(v, 9)):
@@ -269,7 +277,14 @@ print(text)
 PY
 }
 
-if [ "$report_only" = 1 ]; then report; exit 0; fi
+if [ "$report_only" = 1 ]; then  # re-analyse every run directory, then the tables
+  for f in "$out"/*/n*/run_info.txt; do
+    [ -f "$f" ] || continue
+    read -r n v rc wall cpu busy < "$f"
+    analyse_run "$(dirname "$f")" "$n" "$v" "$rc" "$wall" "$cpu" "$busy" > /dev/null
+  done
+  report; exit 0
+fi
 [ -x "$swarm" ] || { echo "bench-dds: $swarm not found: build first (cmake --build --preset default --target swarm)" >&2; exit 2; }
 [ -f "$scenario" ] || { echo "bench-dds: scenario $scenario not found" >&2; exit 2; }
 
@@ -292,7 +307,7 @@ for v in $vendors; do
   case "$v" in cyclonedds) dom=$domain_base ;; fastdds) dom=$((domain_base + 1)) ;; *) dom=$((domain_base + 2)) ;; esac
   fails=0
   for n in $agents; do
-    [ "$fails" -ge "$max_fail" ] && { log "$v: stopping after $fails failed sizes"; break; }
+    [ "$fails" -ge "$max_fail" ] && { log "$v: stopping after $fails consecutive failed sizes"; break; }
     d="$out/$v/n$n"
     rm -rf "$d"; mkdir -p "$d"
     extra=()
@@ -321,10 +336,11 @@ for v in $vendors; do
     busy=$(awk -v a="$tot0" -v b="$tot1" -v i="$idle0" -v j="$idle1" 'BEGIN { t = b - a; printf "%.4f", (t > 0 ? 1 - (j - i) / t : 0) }')
     wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
     cpu=$(awk -v a="$c0" -v b="$c1" 'BEGIN { printf "%.3f", b - a }')
+    echo "$n $v $rc $wall $cpu $busy" > "$d/run_info.txt"  # for --report-only
     line=$(analyse_run "$d" "$n" "$v" "$rc" "$wall" "$cpu" "$busy")
     log "$line (wall $wall s)"
     total_runs=$((total_runs + 1))
-    case "$line" in *": PASS"*) ;; *) fails=$((fails + 1)) ;; esac
+    case "$line" in *": PASS"*) fails=0 ;; *) fails=$((fails + 1)) ;; esac
   done
 done
 
