@@ -16,9 +16,11 @@ For each vendor and each swarm size N (increasing), runs one
 and reads the agents' counters files (OUT/<vendor>/n<N>/agent_<id>.counters.json). A size
 PASSES when every agent
   - delivered >= 99 % of its states (one per step, state time > 0) to a subscriber that keeps
-    them all (the launcher's state logger, KEEP_LAST 64 per agent; the agents' own readers are
-    KEEP_LAST 1, so a sample replaced by the next one before the 50 Hz take is superseded, not
-    lost: that fraction is shown as "taken by peers"),
+    them all (the launcher's state logger, KEEP_LAST 64 per agent, counted from the first
+    state it got of that agent; the agents' own readers are KEEP_LAST 1, so a sample replaced
+    by the next one before the 50 Hz take is superseded, not lost: that fraction is shown as
+    "taken by peers"),
+  - had an entry for >= 99 % of (peer, step) pairs in its peer table (table coverage),
   - has p99 state age at use (t_k - state time of each table entry, every step) < 50 ms,
   - computed < 1 % of its steps late (more than one period behind the clock),
   - and every process exited 0.
@@ -155,21 +157,35 @@ if agents and all("timing" in a for a in agents):
         rejected += a["rejected_total"]
     # DDS delivery, measured at the launcher's state logger (KEEP_LAST 64 per agent, so no sample
     # is replaced before it is read): states with t > 0 per sender vs the sender's steps.
-    logged = {}
+    # Counted from the first step the logger saw of each sender: the logger is a participant
+    # of its own whose discovery of a writer can lag (Fast DDS: up to ~2 s seen), which says
+    # nothing about the agents; their discovery of each other shows in the table coverage.
+    logged, first = {}, {}
     p = os.path.join(d, "states.csv")
     if os.path.exists(p):
         with open(p) as fh:
             cols = fh.readline().strip().split(",")
-            it, iid = cols.index("t"), cols.index("id")
+            it, iid, ist = cols.index("t"), cols.index("id"), cols.index("step")
             for line in fh:
                 f = line.split(",")
-                if float(f[it]) > 0: logged[f[iid]] = logged.get(f[iid], 0) + 1
-    logger_deliv = [logged.get(str(a["id"]), 0) / max(1, int(a["steps"])) for a in agents]
+                if float(f[it]) > 0:
+                    logged[f[iid]] = logged.get(f[iid], 0) + 1
+                    first[f[iid]] = min(first.get(f[iid], 1 << 60), int(f[ist]))
+    logger_deliv, logger_late = [], []
+    for a in agents:
+        k = str(a["id"]); f0 = first.get(k, 1)
+        logger_deliv.append(logged.get(k, 0) / max(1, int(a["steps"]) - f0 + 1))
+        logger_late.append((f0 - 1) / max(1, int(a["steps"])))
+    # Table coverage: (peer, step) pairs with an entry in the table (agents that know each
+    # other); the age histogram has one value per entry per step.
+    coverage = [a["timing"]["state_age_s"]["count"] / max(1, (n - 1) * a["timing"]["steps"])
+                for a in agents]
     samples = sum(a["timing"]["samples"] for a in agents)
     expected = sum((n - 1) * max(1, int(a["steps"])) for a in agents)
     r.update({
         "delivery_min": min(logger_deliv), "delivery_pooled": sum(logger_deliv) / len(agents),
         "taken_min": min(deliv), "taken_pooled": samples / expected,
+        "coverage_min": min(coverage), "logger_first_step_late_max": max(logger_late),
         "latency_p99_max_s": max(lat99), "age_p99_max_s": max(age99),
         "age_wall_p99_max_s": max(agew99),
         "latency": pooled([a["timing"]["publish_to_take_s"] for a in agents]),
@@ -184,6 +200,7 @@ if agents and all("timing" in a for a in agents):
         "cpu_launcher_supervisor_s": cpu_tree - sum(cpu_total),
         "dropped": dropped, "rejected": rejected})
     if r["delivery_min"] < 0.99: fails.append(f"delivery {100 * r['delivery_min']:.1f} %")
+    if r["coverage_min"] < 0.99: fails.append(f"table coverage {100 * r['coverage_min']:.1f} %")
     if r["age_p99_max_s"] >= 0.050: fails.append(f"p99 age {1e3 * r['age_p99_max_s']:.0f} ms")
     if r["late_max"] >= 0.01: fails.append(f"late {100 * r['late_max']:.1f} %")
 else:
@@ -193,7 +210,7 @@ r["why"] = "; ".join(fails)
 json.dump(r, open(os.path.join(d, "result.json"), "w"), indent=1)
 if "delivery_min" in r:
     print(f"{vendor} N={n}: {'PASS' if r['pass'] else 'FAIL'} delivered min "
-          f"{100*r['delivery_min']:.2f} % | taken by peers min {100*r['taken_min']:.1f} % | p99 take latency {1e3*r['latency']['p99']:.1f} ms | "
+          f"{100*r['delivery_min']:.2f} % | coverage min {100*r['coverage_min']:.2f} % | taken by peers min {100*r['taken_min']:.1f} % | p99 take latency {1e3*r['latency']['p99']:.1f} ms | "
           f"p99 age worst {1e3*r['age_p99_max_s']:.0f} ms (wall {1e3*r['age_wall_p99_max_s']:.0f}) "
           f"| late max {100*r['late_max']:.2f} % | CPU/agent {100*r['cpu_agent_mean']:.1f} % | "
           f"RSS/agent {r['rss_agent_mean_mb']:.1f} MB | machine busy {100*busy:.0f} %"
@@ -222,12 +239,12 @@ if meta:
                  f"{meta.get('duration')} s per size, {meta.get('cpus')} CPUs, "
                  f"commit {meta.get('commit', '?')}")
     lines.append("")
-lines.append("| vendor | N | delivered min / mean | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
+lines.append("| vendor | N | delivered min / mean | table coverage min | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
              "p99 age at use pooled (worst) | p99 wall age pooled (worst) | late steps max | "
              "CPU per agent mean (max) | RSS per agent | launcher+supervisor CPU | whole run CPU | "
              "wakeups / preemptions per agent-s | machine busy | "
              "load before -> after | result |")
-lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
 best = {}
 for r in runs:
     la = lambda u: u.split("load average:")[-1].split(",")[0].strip() if "load average" in u else "?"
@@ -235,12 +252,13 @@ for r in runs:
     res = "PASS" if r["pass"] else "FAIL: " + r["why"]
     if r["pass"]: best[r["vendor"]] = max(best.get(r["vendor"], 0), r["n"])
     if "delivery_min" not in r:
-        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | "
+        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | – | "
                      f"{100 * r['machine_busy']:.0f} % | {load} | {res} |")
         continue
     wall_run = r["wall_s"]
     lines.append(
         f"| {r['vendor']} | {r['n']} | {100*r['delivery_min']:.2f} / {100*r['delivery_pooled']:.2f} % | "
+        f"{100*r['coverage_min']:.2f} % | "
         f"{100*r['taken_min']:.1f} / {100*r['taken_pooled']:.1f} % | "
         f"{ms(r['latency']['p99'])} ({ms(r['latency_p99_max_s'])}) ms | "
         f"{ms(r['age']['p99'])} ({ms(r['age_p99_max_s'])}) ms | "
