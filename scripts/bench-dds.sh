@@ -197,6 +197,8 @@ if agents and all("timing" in a for a in agents):
         "cpu_agents_total_s": sum(cpu_total),
         "vcsw_per_s": sum(vcs) / len(vcs), "ivcsw_per_s": sum(ivcs) / len(ivcs),
         "swarm_cpu": cpu_tree / wall,
+        # CPU of everything else on the machine during the run, in cores (other users' load)
+        "others_cpu": busy * os.cpu_count() - cpu_tree / wall,
         "cpu_launcher_supervisor_s": cpu_tree - sum(cpu_total),
         "dropped": dropped, "rejected": rejected})
     if r["delivery_min"] < 0.99: fails.append(f"delivery {100 * r['delivery_min']:.1f} %")
@@ -242,9 +244,9 @@ if meta:
 lines.append("| vendor | N | delivered min / mean | table coverage min | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
              "p99 age at use pooled (worst) | p99 wall age pooled (worst) | late steps max | "
              "CPU per agent mean (max) | RSS per agent | launcher+supervisor CPU | whole run CPU | "
-             "wakeups / preemptions per agent-s | machine busy | "
+             "wakeups / preemptions per agent-s | machine busy | other processes' CPU | "
              "load before -> after | result |")
-lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
 best = {}
 for r in runs:
     la = lambda u: u.split("load average:")[-1].split(",")[0].strip() if "load average" in u else "?"
@@ -252,7 +254,7 @@ for r in runs:
     res = "PASS" if r["pass"] else "FAIL: " + r["why"]
     if r["pass"]: best[r["vendor"]] = max(best.get(r["vendor"], 0), r["n"])
     if "delivery_min" not in r:
-        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | – | "
+        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | – | – | "
                      f"{100 * r['machine_busy']:.0f} % | {load} | {res} |")
         continue
     wall_run = r["wall_s"]
@@ -267,6 +269,7 @@ for r in runs:
         f"{r['rss_agent_mean_mb']:.1f} MB | "
         f"{100*r['cpu_launcher_supervisor_s']/wall_run:.0f} % | {100*r['swarm_cpu']:.0f} % | "
         f"{r['vcsw_per_s']:.0f} / {r['ivcsw_per_s']:.0f} | {100*r['machine_busy']:.0f} % | "
+        f"{100*r['others_cpu']:.0f} % | "
         f"{load} | {res} |")
 lines.append("")
 for v in sorted({r["vendor"] for r in runs}, key=lambda v: order.get(v, 9)):
