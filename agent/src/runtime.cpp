@@ -14,6 +14,7 @@
 #include <optional>
 #include <thread>
 
+#include "swarm/agent/age_stats.hpp"
 #include "swarm/agent/core.hpp"
 #include "swarm/agent/lockstep.hpp"
 #include "swarm/agent/time_source.hpp"
@@ -69,7 +70,8 @@ class OwnEcho {
 };
 
 nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps,
-                             std::uint64_t late_steps, double max_neighbour_distance) {
+                             std::uint64_t late_steps, double max_neighbour_distance,
+                             const AgeStats& timing) {
     nlohmann::json links = nlohmann::json::array();
     const auto& counters = core.links().counters();
     for (std::uint32_t j = 0; j < counters.size(); ++j) {
@@ -95,7 +97,8 @@ nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps
             {"rejected_total", core.links().rejected_total()},
             {"peers_in_table", core.links().table().size()},
             {"max_neighbour_distance", max_neighbour_distance},
-            {"links", links}};
+            {"links", links},
+            {"timing", timing.to_json()}};  // benchmark instrumentation (age_stats.hpp)
 }
 
 void write_counters(const std::string& file, const nlohmann::json& j) {
@@ -158,6 +161,7 @@ struct Session {
     std::unique_ptr<mw::Writer<msg::LinkStats>> stats_out;
     std::unique_ptr<mw::Reader<msg::ClockGrant>> grants;  // lockstep only
     OwnEcho echo;
+    AgeStats timing;            ///< latency / age / CPU instrumentation (realtime benchmark)
     std::uint64_t seq = 0;      ///< realtime: +1 per publication; lockstep: step + 1
     std::int64_t k = 0;         ///< next step to compute
     std::uint64_t late_steps = 0;
@@ -229,7 +233,7 @@ struct Session {
             (void)stats_out->write(m);
         }
         write_counters(o.counters_file,
-                       counters_json(core, t, k, late_steps, max_neighbour_distance));
+                       counters_json(core, t, k, late_steps, max_neighbour_distance, timing));
     }
 
     /// Logging and reports after step k (t = t_k) was computed.
@@ -307,6 +311,8 @@ int realtime_loop(Session& s) {
         s.state_in->take(s.states);
         for (const auto& r : s.states) {
             if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
+            s.timing.on_sample(r.data.t, r.info.source_timestamp_ns,
+                               r.info.reception_timestamp_ns);
             const double base =
                 clock ? clock->latency_base(r.data.t, r.info.reception_timestamp_ns) : now;
             (void)core.offer(from_message(r.data), base, now);
@@ -383,6 +389,7 @@ int realtime_loop(Session& s) {
         if (!core.ready(s.k) && s.k % 50 == 0)
             s.log->warn("no formation command for t = {:.2f} s", t);
         const AgentStepResult res = core.step(s.k);
+        s.timing.on_step(t, clock->now(), core.links().table());
         ++s.k;
         s.publish(res.state, next_seq());
         if (clock->now() - static_cast<double>(s.k) * dt > dt) ++s.late_steps;
