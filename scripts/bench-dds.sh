@@ -12,11 +12,11 @@ usage() {
 Usage: scripts/bench-dds.sh [OPTIONS]
 
 For each vendor and each swarm size N (increasing), runs one
-  swarm launch SCENARIO --agents N --dds VENDOR --duration S --no-record (loopback only)
+  swarm launch SCENARIO --agents N --dds VENDOR --duration S (loopback only, recorded)
 and reads the agents' counters files (OUT/<vendor>/n<N>/agent_<id>.counters.json). A size
 PASSES when every agent
   - delivered >= 99 % of its states (one per step, state time > 0) to a subscriber that keeps
-    them all (the launcher's state logger, KEEP_LAST 64 per agent, counted from the first
+    them all (the run's recorder (`swarm record`), KEEP_LAST 64 per agent, counted from the first
     state it got of that agent; the agents' own readers are KEEP_LAST 1, so a sample replaced
     by the next one before the 50 Hz take is superseded, not lost: that fraction is shown as
     "taken by peers"),
@@ -155,8 +155,9 @@ if agents and all("timing" in a for a in agents):
         rss.append(p["max_rss_kb"] / 1024.0)
         dropped += sum(l["dropped"] for l in a["links"])
         rejected += a["rejected_total"]
-    # DDS delivery, measured at the launcher's state logger (KEEP_LAST 64 per agent, so no sample
-    # is replaced before it is read): states with t > 0 per sender vs the sender's steps.
+    # DDS delivery, measured at the run's recorder (`swarm record`, KEEP_LAST 64 per agent, so
+    # no sample is replaced before it is read; launch writes its states.csv from the record):
+    # states with t > 0 per sender vs the sender's steps.
     # Counted from the first step the logger saw of each sender: the logger is a participant
     # of its own whose discovery of a writer can lag (Fast DDS: up to ~2 s seen), which says
     # nothing about the agents; their discovery of each other shows in the table coverage.
@@ -344,7 +345,7 @@ for v in $vendors; do
     log "$v N=$n: running (domain $dom, $duration s) ..."
     set +e
     "$swarm" launch "$scenario" --agents "$n" --dds "$dds" --out "$d" --domain "$dom" \
-        --duration "$duration" --seed 1 --no-record --no-progress --log-level warn "${extra[@]}" \
+        --duration "$duration" --seed 1 --no-progress --log-level warn "${extra[@]}" \
         > "$d/launch.log" 2>&1 &
     child=$!
     wait "$child"; rc=$?
