@@ -50,7 +50,7 @@ for n in $agents; do
     d="$out/sim-$engine-$n"
     "$swarm" sim "$scenario" --engine "$engine" --out "$d" "${common[@]}" 2>/dev/null
     wall=$(field "$d/summary.json" 'd["wall_time_s"]')
-    rows+=("| $n | sim ($engine) | $dur | $(printf %.2f "$wall") | $("$py" -c "print(f'{$dur/$wall:.0f}')") |")
+    rows+=("| $n | sim ($engine) | $dur | $(printf %.3f "$wall") | $("$py" -c "print(round($dur / max($wall, 1e-9)))") |")
     echo "${rows[-1]}" >&2
   done
   for v in $vendors; do
@@ -59,8 +59,8 @@ for n in $agents; do
     if "$swarm" launch "$scenario" --time lockstep --dds "$v" --domain "$domain" --out "$d" \
          --no-record --no-progress "${common[@]}" >"$d.log" 2>&1; then
       wall=$(field "$d/lockstep.json" 'd["wall_time_s"]')
-      rtf=$(field "$d/lockstep.json" 'f"{d[\"rtf_achieved\"]:.1f}"')
-      rows+=("| $n | lockstep $v | $dur | $(printf %.2f "$wall") | $rtf |")
+      rtf=$(field "$d/lockstep.json" 'round(d["rtf_achieved"], 1)')
+      rows+=("| $n | lockstep $v | $dur | $(printf %.3f "$wall") | $rtf |")
     else
       rows+=("| $n | lockstep $v | $dur | failed (see $d.log) | - |")
     fi

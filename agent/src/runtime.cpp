@@ -413,7 +413,7 @@ int lockstep_loop(Session& s) {
     const auto wall0 = Clock::now();
     auto last_progress = wall0;  // last grant or state that moved the run on
     auto last_initial = wall0 - 1s;
-    std::uint64_t refused = 0, missing_states = 0;
+    std::uint64_t refused = 0;
 
     const auto take_states = [&] {
         s.states.clear();
@@ -493,21 +493,25 @@ int lockstep_loop(Session& s) {
         const bool commands_held = s.max_command_seq >= grant->command_seq;
         const bool states_held = inbox.complete(grant->step, grant->members);
         if (!commands_held || !states_held) {
-            if (idle <= o.peer_wait) {
+            // The time master granted k holding every member's x_k and relays them if a step
+            // stalls (a member may die right after its write reached only some readers), so
+            // waiting is always right; only a time master that stopped answering ends it.
+            if (idle <= o.master_timeout) {
                 (void)s.state_in->wait(2ms);
                 return std::nullopt;
             }
-            if (!commands_held) {
-                s.log->error("step {}: FormationCommand {} not received within {} s", grant->step,
-                             grant->command_seq, o.peer_wait);
-                s.stop_reason = "command missing";
-                return kExitFailure;
-            }
             const auto missing = inbox.missing(grant->step, grant->members);
-            missing_states += missing.size();
-            s.log->warn("step {}: no state from {} member(s) (first: agent {}) within {} s; "
-                        "computing without them",
-                        grant->step, missing.size(), missing.front(), o.peer_wait);
+            if (!commands_held) {
+                s.log->error("time master lost: FormationCommand {} of step {} not received for "
+                             "{:.1f} s",
+                             grant->command_seq, grant->step, idle);
+            } else {
+                s.log->error("time master lost: step {} waits {:.1f} s for the state of {} "
+                             "member(s) (first: agent {})",
+                             grant->step, idle, missing.size(), missing.front());
+            }
+            s.stop_reason = "time master lost";
+            return kExitFailure;
         }
         const double t = static_cast<double>(s.k) * dt;
         clock.grant(s.k);
@@ -521,9 +525,8 @@ int lockstep_loop(Session& s) {
         last_progress = Clock::now();
         s.after_step(res, t);
         if (s.k == total) {
-            s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused, {} missing",
-                        total, std::chrono::duration<double>(Clock::now() - wall0).count(),
-                        refused, missing_states);
+            s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total,
+                        std::chrono::duration<double>(Clock::now() - wall0).count(), refused);
         }
         return std::nullopt;
     });

@@ -233,7 +233,13 @@ int run_launch(const LaunchOptions& o) {
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
         for (const auto& s : common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
-        if (lockstep) a.insert(a.end(), {"--state-qos", "state_lockstep"});
+        if (lockstep) {
+            // Lockstep states are VOLATILE: the time master starts only once the recorder has
+            // matched every agent's writer, or the record would miss the first steps.
+            a.insert(a.end(), {"--state-qos", "state_lockstep", "--ready-file",
+                               (dir / "recorder.ready").string(), "--ready-writers",
+                               std::to_string(n)});
+        }
         recorder.resize(1);
         recorder[0].name = "recorder";
         recorder[0].pid = spawn(a, dir / "recorder.log");
@@ -255,6 +261,22 @@ int run_launch(const LaunchOptions& o) {
     for (const auto& e : o.start_late) late[e.id] = e.t;
     for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
         if (!late.count(id)) start_agent(id, false);
+    }
+    if (lockstep && !recorder.empty()) {
+        const auto ready = dir / "recorder.ready";
+        const auto t0 = std::chrono::steady_clock::now();
+        std::error_code rec_ec;
+        while (!std::filesystem::exists(ready, rec_ec) && !app::stop_requested()) {
+            reap(recorder);
+            if (!recorder[0].running ||
+                std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60)) {
+                log->warn("the recorder did not match the {} agents' state writers; the record "
+                          "may miss the first steps",
+                          n);
+                break;
+            }
+            std::this_thread::sleep_for(20ms);
+        }
     }
     std::vector<Child> supervisor(1);
     {

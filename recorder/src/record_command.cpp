@@ -32,6 +32,8 @@ struct RecordOptions {
     std::string out;
     std::vector<std::string> topics;
     std::string state_qos;
+    std::string ready_file;
+    int ready_writers = 0;
     std::string dds = "cyclonedds";
     std::uint32_t domain = 0;
     double duration = 0.0;
@@ -109,9 +111,16 @@ int run_record(const RecordOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point stop_seen_at{};
     const char* reason = "signal";
+    bool ready = o.ready_file.empty();
     while (!app::stop_requested()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         const auto now = std::chrono::steady_clock::now();
+        if (!ready && rec.matched(mw::kStateTopic) >= o.ready_writers) {
+            // Tells a launcher that the first states of a run will not be missed.
+            std::ofstream(o.ready_file) << rec.matched(mw::kStateTopic) << '\n';
+            log->info("ready: {} state writers matched", rec.matched(mw::kStateTopic));
+            ready = true;
+        }
         if (o.duration > 0.0 && now - t0 >= std::chrono::duration<double>(o.duration)) {
             reason = "duration";
             break;
@@ -152,6 +161,11 @@ const swarm::app::CommandRegistrar kRecord{
                     return std::string(e.what());
                 }
             });
+        cmd.add_option("--ready-file", o->ready_file,
+                       "Create this file once --ready-writers state writers are matched");
+        cmd.add_option("--ready-writers", o->ready_writers,
+                       "State writers to match before creating --ready-file")
+            ->check(CLI::NonNegativeNumber);
         cmd.add_option("--topics", o->topics,
                        "Topics to record (default: swarm_state swarm_command swarm_run "
                        "swarm_clock swarm_link_stats)");

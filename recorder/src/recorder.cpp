@@ -206,6 +206,14 @@ std::map<std::string, TopicCounters> Recorder::counters() const {
     return counters_;
 }
 
+int Recorder::matched(std::string_view topic) const {
+    int n = 0;
+    for (const auto& r : readers_) {
+        if (r->topic == topic) n += r->matched();
+    }
+    return n;
+}
+
 int Recorder::matched() const {
     int n = 0;
     for (const auto& r : readers_) n += r->matched();

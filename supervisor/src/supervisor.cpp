@@ -63,6 +63,8 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     const auto lead_steps = static_cast<std::int64_t>(std::llround(o.lead / dt));
     auto states = participant.state_reader(std::string(mw::kStateTopic), "state_lockstep");
     auto grants = participant.clock_writer(std::string(mw::kClockTopic), "clock");
+    // Relays x_k of every member when a step stalls (see below).
+    auto relay = participant.state_writer(std::string(mw::kStateTopic), "state_lockstep");
     std::vector<mw::Received<msg::AgentState>> buf;
 
     // Membership: every agent that announced its x_0. Start once each member holds every
@@ -137,6 +139,10 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     for (const auto& [id, s] : x0) hash_state(hash, s);
     nlohmann::json removed = nlohmann::json::array();
     std::map<std::uint32_t, msg::AgentState> got;
+    std::map<std::uint32_t, msg::AgentState> prev = x0;  // x_k of the members, for relaying
+    std::uint64_t relays = 0;
+    const auto relay_after = std::chrono::duration<double>(std::min(0.5, o.member_timeout / 4));
+    const auto stall_limit = std::chrono::duration<double>(std::max(60.0, 10 * o.member_timeout));
     const auto wall0 = Clock::now();
     auto last_progress = wall0;
     std::size_t next_switch = 1;
@@ -168,13 +174,32 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
         members.expect(static_cast<std::uint64_t>(k) + 1);
         got.clear();
         const auto granted = Clock::now();
+        auto last_arrival = granted;
+        bool relayed = false;
         while (!members.complete()) {
             if (app::stop_requested()) break;
-            if (Clock::now() - granted > std::chrono::duration<double>(o.member_timeout)) {
+            const auto now = Clock::now();
+            // A member may die right after its x_k reached us but not every peer, which would
+            // leave the others waiting for it forever: after a short stall, republish x_k of
+            // every member (the same samples; receivers keep the first copy of a (step, id)).
+            if (!relayed && now - granted > relay_after) {
+                for (std::uint32_t id : members.members()) {
+                    if (auto it = prev.find(id); it != prev.end()) (void)relay->write(it->second);
+                }
+                relayed = true;
+                ++relays;
+            }
+            // Remove a member only when it is silent long after the others answered (a slow
+            // machine slows every member; a dead one stays silent alone). If nobody answers
+            // at all, give up only after the stall limit.
+            const bool others_done = !got.empty();
+            if ((others_done &&
+                 now - last_arrival > std::chrono::duration<double>(o.member_timeout)) ||
+                now - granted > stall_limit) {
                 for (std::uint32_t id : members.remove_missing()) {
                     log->warn("agent {} removed from membership at step {} (t = {:.2f} s): no "
-                              "state for {} s",
-                              id, k, g.t, o.member_timeout);
+                              "state for {:.1f} s",
+                              id, k, g.t, std::chrono::duration<double>(now - granted).count());
                     removed.push_back({{"id", id}, {"step", k}, {"t", g.t}});
                 }
                 break;
@@ -183,7 +208,10 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
             buf.clear();
             states->take(buf);
             for (const auto& r : buf) {
-                if (members.arrive(r.data.id, r.data.step)) got.emplace(r.data.id, r.data);
+                if (members.arrive(r.data.id, r.data.step)) {
+                    got.emplace(r.data.id, r.data);
+                    last_arrival = Clock::now();
+                }
             }
         }
         if (app::stop_requested()) {
@@ -192,6 +220,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
             break;
         }
         for (std::uint32_t id : members.members()) hash_state(hash, got.at(id));
+        prev = got;
         if (members.members().empty()) {
             log->error("every agent left the run at step {} (t = {:.2f} s)", k, g.t);
             exit_code = kExitFailure;
@@ -224,6 +253,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
                              {"initial_members", ids},
                              {"final_members", members.members()},
                              {"removed", removed},
+                             {"stalled_steps_relayed", relays},
                              {"states", {{"count", hash.count()}, {"hash", hash.hex()}}},
                              {"wall_time_s", wall},
                              {"rtf_target", o.rtf},

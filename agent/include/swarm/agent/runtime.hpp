@@ -34,11 +34,9 @@ struct AgentOptions {
     /// Realtime: this agent joins a running swarm (late start or restart): it never announces
     /// its t = 0 initial state, it starts where the formation is when the epoch shows.
     bool join = false;
-    /// Lockstep: the run stops with an error if no new ClockGrant comes for this long [s].
-    double master_timeout = 10.0;
-    /// Lockstep: compute a granted step without a member's state missing for this long [s]
-    /// (only after a member died right after publishing; logged and counted).
-    double peer_wait = 2.0;
+    /// Lockstep: the run stops with an error ("time master lost") if it makes no progress
+    /// (no new grant, or a granted step's states or command missing) for this long [s].
+    double master_timeout = 30.0;
 };
 
 /// Runs the agent until RunControl stop or SIGINT/SIGTERM. Returns the exit code:

@@ -70,6 +70,8 @@ public:
     [[nodiscard]] std::map<std::string, TopicCounters> counters() const;
     /// Sum of matched writers over the topics' readers.
     [[nodiscard]] int matched() const;
+    /// Matched writers of one recorded topic (0 if it is not recorded).
+    [[nodiscard]] int matched(std::string_view topic) const;
 
     struct TopicReader;  ///< implementation detail (one per recorded topic)
 

@@ -3,8 +3,11 @@
 // simulation time. Protocol in agent/include/swarm/agent/lockstep.hpp; in short:
 //   announce (x_0 of each agent) -> members fixed -> RunControl{running, lockstep}
 //   for k = 0 .. K-1: phase commands due by step k (lead steps early), ClockGrant{k, members,
-//     command_seq}; collect x_{k+1} of every member; a member silent for member_timeout is
-//     removed (log line, counted in the result) and the run goes on
+//     command_seq}; collect x_{k+1} of every member. If that stalls (min(0.5 s, timeout / 4)),
+//     x_k of every member is republished (a member that died right after publishing may have
+//     reached only some peers). A member still silent member_timeout after the last other
+//     member answered is removed (log line, listed in the result) and the run goes on; if
+//     nobody answers for max(60 s, 10 x timeout), all are.
 //   RunControl{stop}; the result (steps, members, removals, state hash, wall time) as JSON.
 // Membership is the pure bookkeeping of one step, unit-tested without DDS.
 
