@@ -25,8 +25,9 @@ PASSES when every agent
   - computed < 1 % of its steps late (more than one period behind the clock),
   - and every process exited 0.
 N stops increasing for a vendor after --max-fail consecutive failed sizes (consecutive, so
-that one size failing in a load spike of the shared machine does not end the sweep). Then ddsperf (Cyclone's tool)
-measures ping-pong round trips on loopback at 50 Hz and free-running with a ~140-byte payload.
+that one size failing in a load spike of the shared machine does not end the sweep). Then
+ddsperf (Cyclone's tool) measures ping-pong round trips on loopback at 50 Hz and free-running
+with a ~140-byte payload.
 
 Options:
   --vendors LIST       vendors, space or comma separated: cyclonedds fastdds fastdds-shm
