@@ -12,6 +12,8 @@
 name: paper_comm_study
 scenario: ../scenarios/paper_table2_pointmass.yaml
 seeds: {first: 1, count: 5}
+set:
+  time.dt: 0.02   # = 1 / network.state_rate_hz: the step at which --engine lockstep equals sim
 grids:
   - name: loss_latency
     axes:

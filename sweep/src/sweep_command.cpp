@@ -43,7 +43,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
     std::string sweep_file;
     std::string out;
-    std::string engine = "sim";
+    std::string engine = "lockstep";
     int jobs = 0;
     int domain_base = 120;
     std::string vendor;
@@ -416,8 +416,8 @@ const swarm::app::CommandRegistrar kRegisterSweep{
             ->check(CLI::ExistingFile);
         cmd.add_option("--out", o->out, "Output directory (reused to resume)")->required();
         cmd.add_option("--engine", o->engine,
-                       "sim: `swarm sim` in-process runs; lockstep: `swarm launch --time "
-                       "lockstep` over DDS")
+                       "lockstep: `swarm launch --time lockstep` over DDS (default); sim: "
+                       "`swarm sim` in-process runs (same numbers, much faster)")
             ->check(CLI::IsMember({"sim", "lockstep"}))
             ->capture_default_str();
         cmd.add_option("--jobs,-j", o->jobs, "Runs at a time (default: number of cores)")

@@ -1,6 +1,6 @@
 # Integration tests of `swarm sweep` (issue 7) with --engine sim (no DDS): a 2 x 2 x 2-seed sweep
 # end to end, SIGKILL + resume, SIGINT + resume, results equal a rerun; zero impairment equals
-# none; bad sweep files exit 2 with FILE:LINE.
+# none; bad sweep files exit 2 with FILE:LINE; --engine lockstep equals --engine sim.
 set(SWEEP_IT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
 set(SWEEP_OUT ${CMAKE_CURRENT_BINARY_DIR}/sweep)
 find_program(SWARM_PYTHON3 python3 REQUIRED)
@@ -21,3 +21,12 @@ add_test(NAME sweep.bad.value
     --stderr "bad_value\\.yaml: run loss=1\\.5\\+seed=1: --set network\\.links\\.loss=1\\.5: field 'network\\.links\\.loss': value 1\\.5 out of range" --
     $<TARGET_FILE:swarm> sweep ${SWEEP_IT_DIR}/bad_value.yaml --out ${SWEEP_OUT}/bad_value)
 set_tests_properties(sweep.bad.axis sweep.bad.value PROPERTIES LABELS integration TIMEOUT 30)
+
+# --engine lockstep (real DDS on loopback, Cyclone, domains 150-151) equals --engine sim.
+if(TARGET swarm_cmd_agent)
+  add_test(NAME sweep.lockstep_equals_sim
+    COMMAND ${SWARM_PYTHON3} ${SWEEP_IT_DIR}/sweep_check.py $<TARGET_FILE:swarm> ${SWEEP_IT_DIR}
+            ${SWEEP_OUT} lockstep)
+  set_tests_properties(sweep.lockstep_equals_sim PROPERTIES LABELS integration TIMEOUT 300
+                       PROCESSORS 2)
+endif()

@@ -7,6 +7,8 @@
                                               results.csv equal to the uninterrupted one;
                                               SIGINT exits 130 and a resume completes.
   sweep_check.py SWARM SWEEP_DIR OUT_DIR zero  zero impairment equals no impairment.
+  sweep_check.py SWARM SWEEP_DIR OUT_DIR lockstep  --engine lockstep (Cyclone DDS, domains
+                                              150-151) gives the results.csv of --engine sim.
 """
 import csv
 import io
@@ -163,7 +165,7 @@ def zero(swarm, sweep_dir, out):
     if not plain or not impaired:
         return
     skip = {"run_id", "range_loss_end", "reference_id", "links_offered", "links_used",
-            "links_dropped", "links_delayed", "links_rejected"}
+            "links_dropped", "links_delayed", "links_rejected", "links_expired"}
     metric_cols = [c for c in plain if c not in skip]
     for c in metric_cols:
         check(plain[c] == impaired[c], f"column {c}: {plain[c]} (unimpaired) vs {impaired[c]}")
@@ -178,6 +180,7 @@ def zero(swarm, sweep_dir, out):
     p = subprocess.run([swarm, "sim", os.path.join(sweep_dir, "../../../scenarios/"
                                                    "paper_table2_pointmass.yaml"),
                         "--seed", "3", "--out", plain_dir, "--set", "time.duration=20",
+                        "--set", "time.dt=0.02",
                         "--set", "phases[1].t_start=10", "--set", "phases[2].t_start=16"],
                        capture_output=True, text=True, timeout=60)
     check(p.returncode == 0, "plain swarm sim ran")
@@ -185,10 +188,33 @@ def zero(swarm, sweep_dir, out):
         check(f.read() == t0, "sweep's run equals a plain swarm sim of the base scenario")
 
 
+def lockstep(swarm, sweep_dir, out):
+    f = os.path.join(sweep_dir, "lockstep.yaml")
+    sim_dir, ls_dir = os.path.join(out, "ls_sim"), os.path.join(out, "ls_lockstep")
+    for d in (sim_dir, ls_dir):
+        shutil.rmtree(d, ignore_errors=True)
+    rc, err = sweep(swarm, f, sim_dir)
+    check(rc == 0, f"sim sweep exit code {rc}: {err[-1000:]}")
+    p = subprocess.run([swarm, "sweep", f, "--out", ls_dir, "--engine", "lockstep", "--jobs", "2",
+                        "--domain-base", "150"], capture_output=True, text=True, timeout=240)
+    check(p.returncode == 0, f"lockstep sweep exit code {p.returncode}: {p.stderr[-2000:]}")
+    a, b = rows(sim_dir), rows(ls_dir)
+    check(len(a) == len(b) == 3, f"3 runs each ({len(a)}, {len(b)})")
+    skip = {"engine", "vendor"}
+    for ra, rb in zip(a, b):
+        check(rb["engine"] == "lockstep" and rb["vendor"] == "cyclonedds", "engine/vendor columns")
+        check(ra["states_hash"] != "", "states hash reported")
+        for c in ra:
+            if c not in skip and not c.startswith("links_"):
+                check(ra[c] == rb[c], f"{ra['run_id']} {c}: sim {ra[c]} vs lockstep {rb[c]}")
+    for ra, rb in zip(a, b):
+        print(ra["run_id"], "states_hash", ra["states_hash"], rb["states_hash"])
+
+
 def main():
     swarm, sweep_dir, out, what = sys.argv[1:5]
     os.makedirs(out, exist_ok=True)
-    {"e2e": e2e, "zero": zero}[what](swarm, sweep_dir, out)
+    {"e2e": e2e, "zero": zero, "lockstep": lockstep}[what](swarm, sweep_dir, out)
     if FAILURES:
         print(f"{len(FAILURES)} check(s) failed")
         return 1

@@ -5,6 +5,7 @@ name: zero
 scenario: ../../../scenarios/paper_table2_pointmass.yaml
 seeds: [3]
 set:
+  time.dt: 0.02   # the agents' control period: the network engine equals the snapshot one
   time.duration: 20
   phases[1].t_start: 10
   phases[2].t_start: 16

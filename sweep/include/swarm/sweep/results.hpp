@@ -9,7 +9,8 @@
 //     P_pattern_error [m], P_min_separation [m], P_separation_violations [-],
 //     P_max_speed_dev [m/s], P_mean_neighbours [-], P_lambda2 [-]
 //   min_separation [m] (whole run), t_end [s],
-//   links_offered, links_dropped, links_delayed, links_used, links_rejected [samples],
+//   links_offered, links_dropped, links_delayed, links_used, links_rejected, links_expired
+//   [samples],
 //   states_hash
 // P_energy_gap = E_end(run, P) - E_end(reference run of the same seed, P): the potential
 // minimum of a phase is the energy the ideal-communication run reaches at its end
