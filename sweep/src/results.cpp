@@ -35,8 +35,8 @@ const std::vector<std::pair<std::string, std::string>>& phase_columns() {
     return c;
 }
 
-const std::vector<std::string> kLinkKeys{"offered", "dropped", "delayed", "used", "rejected",
-                                         "expired"};
+const std::vector<std::string> kLinkKeys{"offered", "dropped",  "delayed",
+                                         "used",    "rejected", "expired"};
 
 std::string quote(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
