@@ -1,11 +1,12 @@
 // `swarm record --out FILE [--topics ...] --dds VENDOR [--domain D] [--duration T]
-//               [--scenario FILE] [--seed S]`
+//               [--scenario FILE] [--set FIELD=VALUE ...] [--seed S]`
 // Records the swarm topics until SIGINT/SIGTERM, the run's RunControl stop, or the duration.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/recorder.hpp"
 #include "swarm/recorder/storage.hpp"
+#include "swarm/sim/scenario.hpp"
 
 #ifndef SWARM_MW_VERSIONS
 #define SWARM_MW_VERSIONS "unknown"
@@ -29,10 +31,12 @@ namespace {
 struct RecordOptions {
     std::string out;
     std::vector<std::string> topics;
+    std::string state_qos;
     std::string dds = "cyclonedds";
     std::uint32_t domain = 0;
     double duration = 0.0;
     std::string scenario;
+    std::vector<std::string> overrides;
     std::string seed;
     std::string network_config;
     bool overwrite = false;
@@ -65,6 +69,12 @@ int run_record(const RecordOptions& o) {
     pc.network_config = o.network_config;
     (void)recorder::select_topics(o.topics);  // bad names are a usage error before any I/O
     const std::string scenario = o.scenario.empty() ? std::string() : read_file(o.scenario);
+    if (!o.overrides.empty() && o.scenario.empty()) throw ConfigError("--set needs --scenario");
+    // A scenario the analysis could not load is a usage error now, not after the run.
+    if (!o.scenario.empty()) {
+        (void)sim::parse_scenario(scenario, o.scenario, o.overrides,
+                                  std::filesystem::path(o.scenario).parent_path());
+    }
 
     auto participant = mw::make_participant(pc);
     recorder::StorageWriterOptions so;
@@ -82,11 +92,15 @@ int run_record(const RecordOptions& o) {
     if (!o.scenario.empty()) {
         storage->set_metadata(recorder::meta::kScenarioPath, o.scenario);
         storage->set_metadata(recorder::meta::kScenario, scenario);
+        std::string lines;
+        for (const auto& s : o.overrides) lines += s + '\n';
+        storage->set_metadata(recorder::meta::kScenarioOverrides, lines);
     }
     storage->flush();
 
     recorder::RecorderOptions ro;
     ro.topics = o.topics;
+    ro.state_qos = o.state_qos;
     ro.on_error = [log](const std::string& e) { log->error("storage failed: {}", e); };
     recorder::Recorder rec(*participant, *storage, ro);
     rec.start();
@@ -127,6 +141,17 @@ const swarm::app::CommandRegistrar kRecord{
     [](CLI::App& cmd) {
         auto o = std::make_shared<RecordOptions>();
         cmd.add_option("--out", o->out, "Recording file to create")->required();
+        cmd.add_option("--state-qos", o->state_qos,
+                       "QoS profile of the state reader (default state_record: BEST_EFFORT; "
+                       "state_lockstep for a lockstep run: RELIABLE, nothing lost)")
+            ->check([](const std::string& name) {
+                try {
+                    (void)swarm::qos::profile(name);
+                    return std::string();
+                } catch (const std::exception& e) {
+                    return std::string(e.what());
+                }
+            });
         cmd.add_option("--topics", o->topics,
                        "Topics to record (default: swarm_state swarm_command swarm_run "
                        "swarm_clock swarm_link_stats)");
@@ -136,6 +161,9 @@ const swarm::app::CommandRegistrar kRecord{
         cmd.add_option("--duration", o->duration, "Stop after this long [s] (0 = until stopped)")
             ->capture_default_str();
         cmd.add_option("--scenario", o->scenario, "Scenario file of the run (stored in the record)");
+        cmd.add_option("--set", o->overrides,
+                       "Scenario override FIELD=VALUE of the run (repeatable, stored with the "
+                       "scenario; swarm analyze applies them)");
         cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
         cmd.add_option("--network-config", o->network_config,
                        "Vendor network XML (default: loopback only)");

@@ -11,6 +11,7 @@ Cases:
                          `swarm sim`; with 30 % loss and 200 ms latency too; another seed differs
   kill                   an agent SIGKILLed mid-run is removed from membership, the rest finish
   master_lost            agents whose time master dies stop with an error, not a hang
+  mode_mismatch          a lockstep agent under a realtime supervisor stops with a clear error
 The scenario is Table 2's point-mass schedule shortened to 16 s with the B switch at 8 s, on the
 50 Hz control grid (time.dt = 0.02 s, the agents' period), so a phase command and the switch
 perturbation are part of every comparison.
@@ -33,7 +34,7 @@ def check(cond, what):
         FAILURES.append(what)
 
 
-SHORT = ["--set", "time.dt=0.02", "--set", "phases[1].t_start=8", "--duration", "16"]
+SHORT = ["--set", "phases[1].t_start=8", "--duration", "16"]
 IMPAIRED = ["--set", "network.links.loss=0.3", "--set", "network.links.latency=0.2"]
 
 
@@ -42,11 +43,13 @@ def summary(out):
         return json.load(f)
 
 
-def lockstep(a, out, vendor, seed, extra=(), expect_ok=True, timeout=200):
+def lockstep(a, out, vendor, seed, extra=(), expect_ok=True, timeout=200, record=False):
     if os.path.isdir(out):
         shutil.rmtree(out)
     cmd = [a.swarm, "launch", a.scenario, "--time", "lockstep", "--dds", vendor, "--domain",
-           str(a.domain), "--seed", str(seed), "--out", out, "--no-progress", "--no-record"]
+           str(a.domain), "--seed", str(seed), "--out", out, "--no-progress"]
+    if not record:
+        cmd.append("--no-record")
     cmd += SHORT + list(extra)
     print("$ " + " ".join(cmd), flush=True)
     t0 = time.monotonic()
@@ -74,7 +77,7 @@ def case_determinism(a, vendor):
         runs = []
         for i in range(2):
             out = os.path.join(a.out, f"{label}_{i}")
-            lockstep(a, out, vendor, 7, extra)
+            lockstep(a, out, vendor, 7, extra, record=(i == 0))
             runs.append(summary(out))
         ref = sim(a, os.path.join(a.out, f"{label}_sim"), 7, extra)
         n_expected = 9 * (800 + 1)
@@ -85,6 +88,9 @@ def case_determinism(a, vendor):
               f"{label}: every state of every step hashed ({c0}, {c1} of {n_expected})")
         check(h0 is not None and h0 == h1, f"{label}: lockstep runs bit-identical ({h0} == {h1})")
         check(h0 == hs and c0 == cs, f"{label}: lockstep equals swarm sim ({h0} == {hs})")
+        recorded = runs[0].get("recording", {}).get("states", {})
+        check(recorded.get("hash") == h0 and recorded.get("count") == n_expected,
+              f"{label}: the record holds every state, same hash ({recorded})")
         lock = runs[0].get("lockstep", {})
         check(lock.get("complete") is True and lock.get("removed") == [],
               f"{label}: complete, nobody removed")
@@ -159,6 +165,32 @@ def case_master_lost(a):
             f.close()
 
 
+def case_mode_mismatch(a):
+    os.makedirs(a.out, exist_ok=True)
+    common = ["--scenario", a.scenario, "--dds", "cyclonedds", "--domain", str(a.domain),
+              "--set", "agents.count=2", "--duration", "30"]
+    with open(os.path.join(a.out, "agent.log"), "w") as log, \
+            open(os.path.join(a.out, "supervisor.log"), "w") as slog:
+        agent = subprocess.Popen([a.swarm, "agent", "--id", "0", "--time", "lockstep"] + common,
+                                 stdout=log, stderr=subprocess.STDOUT)
+        sup = subprocess.Popen([a.swarm, "supervisor", "--time", "realtime"] + common,
+                               stdout=slog, stderr=subprocess.STDOUT)
+        try:
+            rc = agent.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            rc = None
+        finally:
+            for p in (agent, sup):
+                if p.poll() is None:
+                    p.kill()
+                    p.wait(5)
+    check(rc == 1, f"lockstep agent under a realtime supervisor exits 1 (got {rc})")
+    with open(os.path.join(a.out, "agent.log")) as f:
+        text = f.read()
+    check("realtime mode but this agent was started with --time lockstep" in text,
+          "the agent names the mismatch")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--swarm", required=True)
@@ -176,6 +208,8 @@ def main():
         case_kill(a)
     elif a.case == "master_lost":
         case_master_lost(a)
+    elif a.case == "mode_mismatch":
+        case_mode_mismatch(a)
     else:
         sys.exit(f"unknown case {a.case}")
     if FAILURES:
