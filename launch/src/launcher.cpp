@@ -197,9 +197,10 @@ int run_launch(const LaunchOptions& o) {
         return a;
     };
     // The recorder (a separate `swarm record` process, the same one a user would run) joins
-    // before the agents so the record holds the whole run; it stops on the run's stop command.
-    // It stores the scenario with every override, and the agents' step (the control period) as
-    // time.dt, so `swarm analyze` of the record reproduces this summary.
+    // before the agents so the record holds the whole run; it is stopped after the agents (see
+    // below), not by the run's stop command. It stores the scenario with every override, and
+    // the agents' step (the control period) as time.dt, so `swarm analyze` of the record
+    // reproduces this summary.
     std::vector<Child> recorder;
     const std::filesystem::path record_file = dir / "record.swrec";
     if (o.record) {

@@ -96,19 +96,26 @@ def case_converge(a, dds):
     check(d["engine"] == "dds-" + dds, f"engine recorded as dds-{dds}")
     check(d["dds"]["states_logged"] >= 0.95 * 9 * 50 * dur,
           f"states logged: {d['dds']['states_logged']} of {9 * 50 * dur} published")
-    # The record of the 9-agent run against the writers' own counters: every agent's state
-    # writer, its sequence numbers (its own count of samples sent) without a gap, and at least
-    # one sample per step it reported (plus the initial announcements before the start).
+    # The record of the 9-agent run against the writers' own counters (their sequence numbers
+    # count what they sent; the counters files count the steps): every agent's state writer;
+    # per writer, stored + missing (the gaps `swarm info` reports) == the sequence range; the
+    # writers sent at least one state per step; the state topic is BEST_EFFORT, so under load a
+    # few samples can be lost on the wire: at most 2 % (the `states logged` tolerance above is
+    # 5 %), and the gaps say exactly which.
     info = json.loads(subprocess.check_output([a.swarm, "info", os.path.join(out, "record.swrec"),
                                                "--json"], timeout=60))
     writers = [w for w in info["writers"] if w["topic"] == "swarm_state"]
     check(len(writers) == 9, f"the record holds 9 state writers ({len(writers)})")
     steps = sum(counters(out, i)["steps"] for i in range(9))
-    recorded = sum(w["count"] for w in writers)
-    check(all(w["missing"] == 0 and w["count"] == w["last_seq"] - w["first_seq"] + 1
-              for w in writers), "per writer: count == sequence range, no gaps "
-          f"({[(w['count'], w['first_seq'], w['last_seq']) for w in writers]})")
-    check(recorded >= steps, f"recorded {recorded} state samples >= {steps} steps the agents ran")
+    recorded = sum(w["count"] - w["duplicates"] for w in writers)
+    missing = sum(w["missing"] for w in writers)
+    check(all(w["count"] - w["duplicates"] + w["missing"] == w["last_seq"] - w["first_seq"] + 1
+              for w in writers), "per writer: stored + missing == sequence range "
+          f"({[(w['count'], w['missing'], w['first_seq'], w['last_seq']) for w in writers]})")
+    check(sum(w["last_seq"] for w in writers) >= steps,
+          f"the writers sent >= {steps} states (one per step)")
+    check(missing <= 0.02 * (recorded + missing),
+          f"the recorder missed {missing} of {recorded + missing} state samples (<= 2 %)")
     for pd, pr in zip(d["phases"], r["phases"]):
         name = pd["name"]
         check(pr["converged"], f"phase {name}: swarm sim converges (reference)")
@@ -245,7 +252,10 @@ def case_radius(a):
     margin, slack, checked, partial, bad = 0.5, 0.1, 0, 0, []
     for r in states:
         own = own_at.get((r["id"], r["step"] - 1))
-        if own is None or r["step"] < 2:
+        # The first second is skipped: a peer that started stepping later is still represented
+        # by its repeated t = 0 announcements, of which states.csv keeps only the first (older
+        # than the window below).
+        if own is None or r["t"] < 1.0:
             continue
         w = r["rx"]
         near = 0

@@ -2,8 +2,10 @@
 """`swarm launch` records every run and its summary comes from the record (issue 6).
 
 Runs a short mixed-vendor swarm, then checks
-- with `swarm info`: the record holds every agent's state writer without sequence gaps and at
-  least as many state samples as the agents say they published (their counters files);
+- with `swarm info`: the record holds every agent's state writer; per writer stored + missing
+  (the sequence gaps info reports) == its sequence range; the writers sent at least one state
+  per step the agents counted (their counters files); BEST_EFFORT states may be lost under
+  load: at most 2 %;
 - summary.json: the "dds" block (exit codes, killed, record path), and a top-level "links"
   object equal to the sums of the agents' own final link counters (counters files; each agent
   publishes its final LinkStats with the same values when it writes that file);
@@ -34,14 +36,18 @@ if rc != 0:
 info = json.loads(subprocess.check_output([swarm, "info", os.path.join(out, "record.swrec"),
                                            "--json"], timeout=60))
 states = [w for w in info["writers"] if w["topic"] == "swarm_state"]
-recorded = sum(w["count"] for w in states)
+recorded = sum(w["count"] - w["duplicates"] for w in states)
+missing = sum(w["missing"] for w in states)
 counters = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(out, "*.counters.json")))]
 steps = sum(c["steps"] for c in counters)
 print(f"state writers {len(states)}, recorded {recorded}, agents' steps {steps}, "
       f"missing {[w['missing'] for w in states]}, seed {info['metadata'].get('run.seed')}")
 if len(states) != agents: fail.append(f"{len(states)} state writers, expected {agents}")
-if any(w["missing"] for w in states): fail.append("sequence gaps in the record")
-if recorded < steps: fail.append(f"recorded {recorded} < published {steps}")
+if any(w["count"] - w["duplicates"] + w["missing"] != w["last_seq"] - w["first_seq"] + 1
+       for w in states):
+    fail.append("stored + missing != the writers' sequence ranges")
+if sum(w["last_seq"] for w in states) < steps: fail.append(f"the writers sent fewer than {steps}")
+if missing > 0.02 * (recorded + missing): fail.append(f"{missing} state samples missed (> 2 %)")
 if str(info["metadata"].get("run.seed")) != "5": fail.append("seed not recorded")
 if not info["closed_cleanly"]: fail.append("record not closed cleanly")
 
