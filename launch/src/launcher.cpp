@@ -161,6 +161,20 @@ int run_launch(const LaunchOptions& o) {
             throw ConfigError("--kill: no agent " + std::to_string(e.id));
     }
     const double dt = 1.0 / scenario.network.state_rate_hz;
+    const bool lockstep = o.time == "lockstep";
+    if (o.time != "realtime" && !lockstep) {
+        throw ConfigError("--time " + o.time + ": expected realtime or lockstep");
+    }
+    if (lockstep && !o.start_late.empty()) {
+        throw ConfigError("--start-late is not available with --time lockstep: the members of a "
+                          "lockstep run are fixed when it starts");
+    }
+    if (lockstep && std::abs(scenario.time.dt - dt) > 1e-12 * dt) {
+        log->warn("time.dt = {} s differs from the control period 1 / network.state_rate_hz = {} "
+                  "s: lockstep agents step at the control period, so `swarm sim` of this "
+                  "scenario differs unless it uses the network engine",
+                  scenario.time.dt, dt);
+    }
 
     const std::filesystem::path dir(o.out);
     std::error_code ec;
@@ -183,6 +197,9 @@ int run_launch(const LaunchOptions& o) {
     auto participant = mw::make_participant(pc);
     auto states_in = participant->state_reader(std::string(mw::kStateTopic), "state_record");
     auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
+    // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
+    auto clock_in =
+        lockstep ? participant->clock_reader(std::string(mw::kClockTopic), "clock") : nullptr;
 
     const std::string exe = self_exe();
     const auto base_args = [&](const std::string& cmd, const std::string& vendor) {
@@ -194,6 +211,7 @@ int run_launch(const LaunchOptions& o) {
             a.push_back("--set");
             a.push_back(s);
         }
+        if (cmd != "record") a.insert(a.end(), {"--time", o.time});
         return a;
     };
     // The recorder (a separate `swarm record` process, the same one a user would run) joins
@@ -212,14 +230,16 @@ int run_launch(const LaunchOptions& o) {
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
         for (const auto& s : common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
+        if (lockstep) a.insert(a.end(), {"--state-qos", "state_lockstep"});
         recorder.resize(1);
         recorder[0].name = "recorder";
         recorder[0].pid = spawn(a, dir / "recorder.log");
         recorder[0].running = true;
     }
     std::vector<Child> agents(static_cast<std::size_t>(n));
-    const auto start_agent = [&](std::uint32_t id) {
+    const auto start_agent = [&](std::uint32_t id, bool join) {
         auto a = base_args("agent", vendor_of(id));
+        if (join) a.push_back("--join");
         a.insert(a.end(), {"--id", std::to_string(id), "--counters",
                            (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
         a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
@@ -231,13 +251,18 @@ int run_launch(const LaunchOptions& o) {
     std::map<std::uint32_t, double> late;
     for (const auto& e : o.start_late) late[e.id] = e.t;
     for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
-        if (!late.count(id)) start_agent(id);
+        if (!late.count(id)) start_agent(id, false);
     }
     std::vector<Child> supervisor(1);
     {
         auto a = base_args("supervisor", supervisor_vendor);
         a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
                            "--start-delay", std::to_string(o.start_delay)});
+        if (lockstep) {
+            a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",
+                               std::to_string(o.member_timeout), "--result",
+                               (dir / "lockstep.json").string()});
+        }
         supervisor[0].name = "supervisor";
         supervisor[0].pid = spawn(a, dir / "supervisor.log");
         supervisor[0].running = true;
@@ -253,7 +278,13 @@ int run_launch(const LaunchOptions& o) {
     for (const auto& e : o.kill) kills[e.id] = e.t;
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_progress = wall0;
-    const double wall_limit = scenario.time.duration + 120.0;
+    const double wall_limit =
+        o.wall_limit ? *o.wall_limit
+        : !lockstep  ? scenario.time.duration + 120.0
+        : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
+                     : 4.0 * scenario.time.duration + 300.0;
+    std::vector<mw::Received<msg::ClockGrant>> gbuf;
+    double granted_t = -1.0;  // lockstep: t of the latest grant
     bool interrupted = false;
     bool timed_out = false;
     std::size_t last_samples = 0;
@@ -266,6 +297,11 @@ int run_launch(const LaunchOptions& o) {
         run_in->take(rbuf);
         for (const auto& r : rbuf) {
             if (r.data.state == 0 && !epoch) epoch = r.data.epoch_ns;
+        }
+        if (clock_in) {
+            gbuf.clear();
+            clock_in->take(gbuf);
+            for (const auto& g : gbuf) granted_t = std::max(granted_t, g.data.t);
         }
     };
 
@@ -285,12 +321,14 @@ int run_launch(const LaunchOptions& o) {
             timed_out = true;
             break;
         }
-        const double t = epoch ? static_cast<double>(realtime_ns() - *epoch) * 1e-9 : -1.0;
+        const double t = lockstep ? (epoch ? granted_t : -1.0)
+                         : epoch  ? static_cast<double>(realtime_ns() - *epoch) * 1e-9
+                                  : -1.0;
         if (epoch) {
             for (auto it = late.begin(); it != late.end();) {
                 if (t >= it->second) {
                     log->info("starting agent {} late at t = {:.2f} s", it->first, t);
-                    start_agent(it->first);
+                    start_agent(it->first, true);
                     it = late.erase(it);
                 } else {
                     ++it;
@@ -319,11 +357,17 @@ int run_launch(const LaunchOptions& o) {
             int alive = 0;
             for (const auto& c : agents) alive += c.running;
             const double span = std::chrono::duration<double>(now - last_progress).count();
-            log->info(
-                "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
-                "expected)",
-                std::max(t, 0.0), scenario.time.duration, alive, n,
-                static_cast<double>(state_samples - last_samples) / span, alive / dt);
+            if (lockstep) {
+                log->info("t = {:7.2f} / {:.1f} s | agents running {}/{} | {:.1f}x real time",
+                          std::max(t, 0.0), scenario.time.duration, alive, n,
+                          std::max(t, 0.0) / std::max(1e-9, wall));
+            } else {
+                log->info(
+                    "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
+                    "expected)",
+                    std::max(t, 0.0), scenario.time.duration, alive, n,
+                    static_cast<double>(state_samples - last_samples) / span, alive / dt);
+            }
             last_samples = state_samples;
             last_progress = now;
         }
@@ -391,6 +435,24 @@ int run_launch(const LaunchOptions& o) {
                          {"states_logged", 0},
                          {"record", o.record ? record_file.string() : ""},
                          {"states_skipped", 0}};
+    if (lockstep) {
+        // The time master's result: steps, membership changes and the hash of every state.
+        info.engine = "lockstep-" + o.dds;
+        std::ifstream in(dir / "lockstep.json");
+        nlohmann::json result = nlohmann::json::parse(in, nullptr, false);
+        if (result.is_discarded() || !result.is_object()) {
+            failed = true;
+            log->error("{}: no lockstep result from the supervisor", (dir / "lockstep.json").string());
+        } else {
+            info.extra["lockstep"] = result;
+            info.extra["states"] = result["states"];
+            if (!result.value("complete", false) && !interrupted) {
+                failed = true;
+                log->error("the lockstep run did not complete ({} of {} steps)",
+                           result.value("steps", 0), result.value("total_steps", 0));
+            }
+        }
+    }
     std::error_code exists_ec;
     if (o.record && std::filesystem::exists(record_file, exists_ec)) {
         recorder::AnalysisOptions ao;

@@ -37,6 +37,10 @@ struct LaunchOptions {
     /// Run `swarm record` into <out>/record.swrec. false: no states, so summary.json holds the
     /// run's facts (exit codes, killed agents) without pattern metrics.
     bool record = true;
+    std::string time = "realtime";        ///< realtime | lockstep (supervisor = time master)
+    double rtf = 0.0;                     ///< lockstep pacing (0: as fast as possible)
+    double member_timeout = 5.0;          ///< lockstep: drop a silent member after this [s]
+    std::optional<double> wall_limit;     ///< stop everything after this wall time [s]
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.
