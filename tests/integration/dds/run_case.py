@@ -136,7 +136,9 @@ def case_converge(a, dds):
         # max radius error above already holds them to the force-balanced radii of this split.
         check(len(rings_d) == len(rings_r),
               f"phase {name}: {len(rings_d)} ring(s) as sim ({len(rings_r)})")
-        check(sum(c for c, _ in rings_d) == 9, f"phase {name}: all 9 agents on the rings")
+        on_rings = sum(c for c, _ in rings_d)
+        check(on_rings == 9, f"phase {name}: all 9 agents on the rings ({on_rings}; fewer: the "
+              "record lacks states of some agents around the phase end, see swarm info gaps)")
         same_split = [c for c, _ in rings_d] == [c for c, _ in rings_r]
         print(f"info phase {name}: rings {rings_d}, sim {rings_r}"
               + ("" if same_split else " (different split)"), flush=True)
@@ -249,7 +251,7 @@ def case_radius(a):
         by_peer[r["id"]].append((r["rx"], r["p"]))
     for samples in by_peer.values():
         samples.sort()
-    margin, slack, checked, partial, bad = 0.5, 0.1, 0, 0, []
+    margin, slack, checked, partial, bad, unverifiable = 0.5, 0.1, 0, 0, [], 0
     for r in states:
         own = own_at.get((r["id"], r["step"] - 1))
         # The first second is skipped: a peer that started stepping later is still represented
@@ -259,17 +261,26 @@ def case_radius(a):
             continue
         w = r["rx"]
         near = 0
+        complete = True
         for j, samples in by_peer.items():
             if j == r["id"]:
                 continue
             lo = bisect.bisect_left(samples, (w - 0.5 - slack,))
             hi = bisect.bisect_right(samples, (w + slack, (math.inf,) * 3))
+            # No recorded state of a flying peer in a 0.7 s window (35 steps): the record has
+            # a gap there (BEST_EFFORT loss in the recorder under load), so this state cannot
+            # be checked against it.
+            complete = complete and hi > lo
             near += any(dist(p, own) <= R + margin for _, p in samples[lo:hi])
+        if not complete:
+            unverifiable += 1
+            continue
         checked += 1
         partial += 0 < r["n"] < n - 1
         if r["n"] > near:
             bad.append((r["id"], r["step"], r["n"], near))
-    check(checked > n * 200, f"{checked} states checked against recorded positions")
+    check(checked > n * 200, f"{checked} states checked against recorded positions "
+          f"({unverifiable} skipped: a peer has no recorded state around them)")
     check(not bad, f"no state uses more neighbours than peers within R + {margin} m ({bad[:5]})")
     check(partial > checked // 10, f"the radius excludes peers in {partial} states")
 
