@@ -109,6 +109,9 @@ void AgentCore::start_at(std::int64_t k0) {
     v.position += schedule_.origin(k0);
     vehicle_ = plant::make_vehicle(vehicle_config_, v);
     k_ = k0;
+    // The joiner flies the phase in force from its first step (its state says so; no switch
+    // perturbation: it switched no phase).
+    if (const PhaseCommand* c = schedule_.in_force(k0)) last_phase_ = c->phase;
 }
 
 PeerState AgentCore::state() const noexcept {
