@@ -39,7 +39,7 @@ struct LaunchOptions {
     bool record = true;
     std::string time = "realtime";        ///< realtime | lockstep (supervisor = time master)
     double rtf = 0.0;                     ///< lockstep pacing (0: as fast as possible)
-    double member_timeout = 5.0;          ///< lockstep: drop a silent member after this [s]
+    double member_timeout = 10.0;         ///< lockstep: drop a silent member after this [s]
     std::optional<double> wall_limit;     ///< stop everything after this wall time [s]
 };
 

@@ -39,7 +39,7 @@ struct SupervisorOptions {
     // Lockstep time master -------------------------------------------------------------------
     bool lockstep = false;         ///< be the time master (ClockGrant) instead of an epoch clock
     double rtf = 0.0;              ///< pace grants to this real-time factor (0: as fast as possible)
-    double member_timeout = 5.0;   ///< remove a member silent for this long after a grant [s]
+    double member_timeout = 10.0;  ///< remove a member silent this long after the others answered [s]
     double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
     std::string result_file;       ///< lockstep result JSON (steps, members, removals, hash)
 };
