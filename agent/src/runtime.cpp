@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -170,6 +172,7 @@ struct Session {
     std::uint64_t rejected_reported = 0;
     double next_reject_warning = 0.0;
     double next_stats;
+    std::chrono::steady_clock::time_point last_report_wall = std::chrono::steady_clock::now();
     std::string stop_reason;
     std::vector<mw::Received<msg::AgentState>> states;
     std::vector<mw::Received<msg::FormationCommand>> cmds;
@@ -246,7 +249,17 @@ struct Session {
             log->info("phase {} ({}) from t = {:.2f} s, {} neighbours", res.phase, name, t,
                       res.neighbours);
         }
-        if (t >= next_stats) {
+        // Realtime: every stats_interval of simulation (= wall) time. Lockstep runs many times
+        // faster than real time: every stats_interval of wall time (the counters are a
+        // monitor; the final report at the end is what analyses use), so that reporting does
+        // not cost a tenth of the stepping.
+        if (o.time == TimeMode::kLockstep) {
+            const auto now = std::chrono::steady_clock::now();
+            if (now - last_report_wall >= std::chrono::duration<double>(o.stats_interval)) {
+                report(t);
+                last_report_wall = now;
+            }
+        } else if (t >= next_stats) {
             report(t);
             next_stats += o.stats_interval;
         }
@@ -398,6 +411,56 @@ int realtime_loop(Session& s) {
     });
 }
 
+/// Serialises the lockstep step logic between the main loop and the state reader's middleware
+/// thread without ever blocking that thread (Reader::on_data(): the vendor may hold its locks
+/// while it calls us): a notification that finds the gate taken leaves a flag, and the holder
+/// runs the logic again before it leaves. So the state that completes a step is stepped on, and
+/// the next state written from, the thread that received it: no wake-up of the main loop per
+/// step. (The state_lockstep profile has ignore_local: our write does not come back to this
+/// reader, which Cyclone would do inside the write, waiting for the running listener first.)
+class StepGate {
+  public:
+    /// Runs `work` under the gate now, or leaves it to the current holder.
+    template <class Work>
+    void notify(Work&& work) {
+        pending_.store(true);
+        if (held_here_) return;  // nested in our own write: the holder loops
+        while (pending_.load()) {
+            if (!mu_.try_lock()) return;  // the holder sees pending_ after it unlocks
+            held_here_ = true;
+            pending_.store(false);
+            if (active_) work();
+            held_here_ = false;
+            mu_.unlock();
+        }
+    }
+    /// The main loop's hold of the gate (blocking; it holds no middleware lock).
+    void lock() {
+        mu_.lock();
+        held_here_ = true;
+        pending_.store(false);
+    }
+    /// Releases the gate, then runs `work` for what arrived meanwhile.
+    template <class Work>
+    void unlock(Work&& work) {
+        held_here_ = false;
+        mu_.unlock();
+        if (pending_.load()) notify(work);
+    }
+    /// No more work after this returns (the reader may still call notify()).
+    void close() {
+        std::lock_guard<std::mutex> lock(mu_);
+        active_ = false;
+    }
+
+  private:
+    std::mutex mu_;
+    std::atomic<bool> pending_{false};
+    bool active_ = true;
+    static thread_local bool held_here_;
+};
+thread_local bool StepGate::held_here_ = false;
+
 int lockstep_loop(Session& s) {
     using namespace std::chrono_literals;
     using Clock = std::chrono::steady_clock;
@@ -408,12 +471,18 @@ int lockstep_loop(Session& s) {
     LockstepInbox inbox(o.id, static_cast<std::uint32_t>(s.scenario.agents.count));
     LockstepClock clock(dt);
     std::optional<std::uint64_t> run_id;
-    std::optional<msg::ClockGrant> grant;  // the grant of step s.k, once received
+    std::optional<msg::ClockGrant> grant;  // the latest grant: horizon, members, command_seq
     std::vector<mw::Received<msg::ClockGrant>> gbuf;
     const auto wall0 = Clock::now();
-    auto last_progress = wall0;  // last grant or state that moved the run on
+    auto last_progress = wall0;  // last grant or step that moved the run on
     auto last_initial = wall0 - 1s;
+    std::int64_t relayed_at = -1;  // the step whose held states were last relayed
     std::uint64_t refused = 0;
+    std::uint64_t relays = 0;
+    std::uint64_t callback_errors = 0;
+    constexpr auto kRelayAfter = 500ms;
+    // The reader keeps the callback (and so the gate) after we return; closed, it does nothing.
+    auto gate_ptr = std::make_shared<StepGate>();
 
     const auto take_states = [&] {
         s.states.clear();
@@ -427,8 +496,49 @@ int lockstep_loop(Session& s) {
             }
         }
     };
+    // Computes every step that can be computed now: granted, its command held, x_k of every
+    // other member held. Under the gate, on the main loop or on the state reader's thread (the
+    // last state of a step arrives there: the step runs without waking the main loop).
+    const auto pump = [&] {
+        take_states();
+        while (grant && s.k < total && s.k <= static_cast<std::int64_t>(grant->step) &&
+               s.max_command_seq >= grant->command_seq &&
+               inbox.complete(static_cast<std::uint64_t>(s.k), grant->members)) {
+            const double t = static_cast<double>(s.k) * dt;
+            clock.grant(s.k);
+            for (const PeerState& p :
+                 inbox.take(static_cast<std::uint64_t>(s.k), grant->members)) {
+                (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
+            }
+            const AgentStepResult res = core.step(s.k);
+            ++s.k;
+            s.publish(res.state, static_cast<std::uint64_t>(s.k) + 1);
+            last_progress = Clock::now();
+            s.after_step(res, t);
+            if (s.k == total) {
+                s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused, {} "
+                            "relays",
+                            total, std::chrono::duration<double>(Clock::now() - wall0).count(),
+                            refused, relays);
+            }
+        }
+    };
+    const auto pump_guarded = [&] {
+        try {
+            pump();
+        } catch (const std::exception& e) {  // anything a peer could cause: log, go on
+            if (++callback_errors <= 3) s.log->error("step (state arrival): {}", e.what());
+        }
+    };
+    StepGate& gate = *gate_ptr;
+    s.state_in->on_data([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
+    struct Closer {
+        StepGate& g;
+        ~Closer() { g.close(); }
+    } closer{gate};
 
-    return guarded_loop(s, [&]() -> std::optional<int> {
+    // The main loop: control topics, the start, the horizon, stalls; under the gate.
+    const auto control = [&]() -> std::optional<int> {
         s.runs.clear();
         s.run->take(s.runs);
         for (const auto& r : s.runs) {
@@ -444,20 +554,22 @@ int lockstep_loop(Session& s) {
         s.take_commands();
         gbuf.clear();
         s.grants->take(gbuf);
-        for (const auto& g : gbuf) {
+        for (const auto& g : gbuf) {  // in publication order: the last one is in force
             if (!run_id || g.data.run_id != *run_id) continue;
-            if (g.data.step != static_cast<std::uint64_t>(s.k)) continue;  // old (or not ours)
+            if (grant && g.data.step < grant->step) continue;  // an older copy
             if (std::find(g.data.members.begin(), g.data.members.end(), o.id) ==
                 g.data.members.end()) {
-                s.log->error("removed from the run's membership at step {} (t = {:.2f} s)",
-                             g.data.step, g.data.t);
+                s.log->error("removed from the run's membership at step {} (t = {:.2f} s)", s.k,
+                             static_cast<double>(s.k) * dt);
                 s.stop_reason = "removed from membership";
                 return kExitFailure;
             }
+            if (!grant || g.data.step > grant->step || g.data.members != grant->members) {
+                last_progress = Clock::now();
+            }
             grant = g.data;
-            last_progress = Clock::now();
         }
-        take_states();
+        pump();  // a grant or a command may have unblocked a step
         const auto now = Clock::now();
         const double idle = std::chrono::duration<double>(now - last_progress).count();
 
@@ -475,10 +587,7 @@ int lockstep_loop(Session& s) {
                 s.stop_reason = "no start";
                 return kExitFailure;
             }
-            (void)s.grants->wait(5ms);
-            return std::nullopt;
-        }
-        if (!grant) {
+        } else if (!grant || s.k > static_cast<std::int64_t>(grant->step)) {  // past the horizon
             if (idle > (s.k >= total ? o.stop_grace : o.master_timeout)) {
                 s.log->error("time master lost: no {} for {:.1f} s at step {} (t = {:.2f} s)",
                              s.k >= total ? "stop" : "ClockGrant", idle, s.k,
@@ -486,48 +595,53 @@ int lockstep_loop(Session& s) {
                 s.stop_reason = "time master lost";
                 return kExitFailure;
             }
-            (void)s.grants->wait(2ms);
-            return std::nullopt;
-        }
-        // Grant k held: wait for its command and for x_k of every other member.
-        const bool commands_held = s.max_command_seq >= grant->command_seq;
-        const bool states_held = inbox.complete(grant->step, grant->members);
-        if (!commands_held || !states_held) {
-            // The time master granted k holding every member's x_k and relays them if a step
-            // stalls (a member may die right after its write reached only some readers), so
-            // waiting is always right; only a time master that stopped answering ends it.
-            if (idle <= o.master_timeout) {
-                (void)s.state_in->wait(2ms);
-                return std::nullopt;
+        } else if (now - last_progress > kRelayAfter) {
+            // Step k is granted but its command or some member's x_k is missing. Every x_k is
+            // on its way (reliable) unless a member died right after its write reached only
+            // some readers: after a stall, relay what we hold, as the time master does. The
+            // master removes a member that stays silent, so waiting is right; only a time
+            // master that stopped answering ends it.
+            if (relayed_at != s.k) {
+                for (const PeerState& p : inbox.relayable()) {
+                    (void)s.state_out->write(to_message(p));
+                }
+                relayed_at = s.k;
+                ++relays;
             }
-            const auto missing = inbox.missing(grant->step, grant->members);
-            if (!commands_held) {
-                s.log->error("time master lost: FormationCommand {} of step {} not received for "
-                             "{:.1f} s",
-                             grant->command_seq, grant->step, idle);
-            } else {
-                s.log->error("time master lost: step {} waits {:.1f} s for the state of {} "
-                             "member(s) (first: agent {})",
-                             grant->step, idle, missing.size(), missing.front());
+            if (idle > o.master_timeout) {
+                const bool commands_held = s.max_command_seq >= grant->command_seq;
+                const auto missing =
+                    inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
+                if (!commands_held || missing.empty()) {
+                    s.log->error("time master lost: FormationCommand {} of step {} not received "
+                                 "for {:.1f} s",
+                                 grant->command_seq, s.k, idle);
+                } else {
+                    s.log->error("time master lost: step {} waits {:.1f} s for the state of {} "
+                                 "member(s) (first: agent {})",
+                                 s.k, idle, missing.size(), missing.front());
+                }
+                s.stop_reason = "time master lost";
+                return kExitFailure;
             }
-            s.stop_reason = "time master lost";
-            return kExitFailure;
         }
-        const double t = static_cast<double>(s.k) * dt;
-        clock.grant(s.k);
-        for (const PeerState& p : inbox.take(grant->step, grant->members)) {
-            (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
+        return std::nullopt;
+    };
+
+    return guarded_loop(s, [&]() -> std::optional<int> {
+        gate.lock();
+        std::optional<int> rc;
+        try {
+            rc = control();
+        } catch (...) {
+            gate.unlock(pump_guarded);
+            throw;
         }
-        const AgentStepResult res = core.step(s.k);
-        ++s.k;
-        s.publish(res.state, static_cast<std::uint64_t>(s.k) + 1);
-        grant.reset();
-        last_progress = Clock::now();
-        s.after_step(res, t);
-        if (s.k == total) {
-            s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total,
-                        std::chrono::duration<double>(Clock::now() - wall0).count(), refused);
-        }
+        gate.unlock(pump_guarded);
+        if (rc) return rc;
+        // The gate is free while we wait: states arriving meanwhile are stepped on the state
+        // reader's thread.
+        (void)s.grants->wait(s.k == 0 ? 5ms : 2ms);
         return std::nullopt;
     });
 }

@@ -51,8 +51,14 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
             ->check(CLI::NonNegativeNumber)
             ->capture_default_str();
         cmd.add_option("--member-timeout", o.member_timeout,
-                       "Lockstep: remove an agent that does not answer a grant within this [s]")
+                       "Lockstep: remove an agent whose state is missing this long after the "
+                       "others' arrived [s]")
             ->check(CLI::PositiveNumber)
+            ->capture_default_str();
+        cmd.add_option("--window", o.window,
+                       "Lockstep: agents may run this many steps ahead of the step the time "
+                       "master has confirmed (1: one grant per step, the slowest)")
+            ->check(CLI::Range(1, 48))
             ->capture_default_str();
         cmd.add_option("--wall-limit", o.wall_limit,
                        "Stop every process after this wall time [s] (default: realtime "

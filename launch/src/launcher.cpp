@@ -286,7 +286,8 @@ int run_launch(const LaunchOptions& o) {
                            "--start-delay", std::to_string(o.start_delay)});
         if (lockstep) {
             a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",
-                               std::to_string(o.member_timeout), "--result",
+                               std::to_string(o.member_timeout), "--window",
+                               std::to_string(o.window), "--result",
                                (dir / "lockstep.json").string()});
         }
         supervisor[0].name = "supervisor";
@@ -310,7 +311,7 @@ int run_launch(const LaunchOptions& o) {
         : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
                      : 4.0 * scenario.time.duration + 300.0;
     std::vector<mw::Received<msg::ClockGrant>> gbuf;
-    double granted_t = -1.0;  // lockstep: t of the latest grant
+    double granted_t = -1.0;  // lockstep: t every member has reached (the latest grant's t)
     std::optional<std::chrono::steady_clock::time_point> first_grant;  // lockstep: stepping began
     bool interrupted = false;
     bool timed_out = false;

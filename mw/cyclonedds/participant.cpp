@@ -202,6 +202,7 @@ class CycloneReader final : public Reader<Msg> {
         }
     }
     ~CycloneReader() override {
+        (void)dds_set_listener(reader_, nullptr);
         dds_delete(waitset_);
         dds_delete(reader_);  // also deletes the read condition
     }
@@ -243,6 +244,19 @@ class CycloneReader final : public Reader<Msg> {
                              std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count());
         return rc > 0;
     }
+    void on_data(std::function<void()> fn) override {
+        if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
+        on_data_ = std::move(fn);
+        dds_listener_t* l = dds_create_listener(this);
+        dds_lset_data_available(l, [](dds_entity_t, void* self) {
+            static_cast<CycloneReader*>(self)->on_data_();
+        });
+        const dds_return_t rc = dds_set_listener(reader_, l);
+        dds_delete_listener(l);
+        if (rc != DDS_RETCODE_OK) {
+            throw RuntimeError("Cyclone could not set a data listener: " + error_text(rc));
+        }
+    }
     int matched() const noexcept override {
         dds_subscription_matched_status_t st{};
         if (dds_get_subscription_matched_status(reader_, &st) != DDS_RETCODE_OK) return 0;
@@ -270,6 +284,7 @@ class CycloneReader final : public Reader<Msg> {
     dds_entity_t reader_ = 0;
     dds_entity_t waitset_ = 0;
     dds_entity_t condition_ = 0;
+    std::function<void()> on_data_;
     std::map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
 };
 

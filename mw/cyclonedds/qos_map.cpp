@@ -56,6 +56,7 @@ QosPtr to_qos(const qos::Profile& p) {
         p.depth, p.limits.max_samples, p.limits.max_instances, p.limits.max_samples_per_instance);
     dds_qset_liveliness(q.get(), to_cyclone(p.liveliness), to_duration(p.lease_ns));
     dds_qset_deadline(q.get(), to_duration(p.deadline_ns));
+    if (p.ignore_local) dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
     return q;
 }
 
@@ -101,6 +102,8 @@ qos::Profile read_back(dds_entity_t entity, const std::string& name) {
     p.liveliness = from_cyclone(live);
     p.lease_ns = from_duration(lease);
     p.deadline_ns = from_duration(deadline);
+    dds_ignorelocal_kind_t local = DDS_IGNORELOCAL_NONE;
+    p.ignore_local = dds_qget_ignorelocal(q.get(), &local) && local == DDS_IGNORELOCAL_PARTICIPANT;
     return p;
 }
 

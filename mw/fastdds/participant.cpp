@@ -126,6 +126,9 @@ class Core {
 
     dds::Publisher* publisher() const { return publisher_; }
     dds::Subscriber* subscriber() const { return subscriber_; }
+    [[nodiscard]] eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix() const {
+        return participant_->guid().guidPrefix;
+    }
 
   private:
     void destroy() {
@@ -186,7 +189,10 @@ template <class Msg, class Wire, class PubSubType>
 class FastReader final : public Reader<Msg> {
   public:
     FastReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
-        : core_(std::move(core)), profile_(p.name) {
+        : core_(std::move(core)),
+          profile_(p.name),
+          ignore_local_(p.ignore_local),
+          own_prefix_(core_->guid_prefix()) {
         reader_ =
             core_->subscriber()->create_datareader(core_->topic<PubSubType>(topic), reader_qos(p));
         if (reader_ == nullptr) {
@@ -194,7 +200,10 @@ class FastReader final : public Reader<Msg> {
                                qos::describe(p) + ")");
         }
     }
-    ~FastReader() override { core_->subscriber()->delete_datareader(reader_); }
+    ~FastReader() override {
+        if (on_data_) (void)reader_->set_listener(nullptr);
+        core_->subscriber()->delete_datareader(reader_);
+    }
     FastReader(const FastReader&) = delete;
     FastReader& operator=(const FastReader&) = delete;
 
@@ -210,11 +219,12 @@ class FastReader final : public Reader<Msg> {
                 if (rc == ReturnCode::RETCODE_NO_DATA) break;
                 if (rc != ReturnCode::RETCODE_OK) continue;
                 if (!info.valid_data) continue;  // dispose/unregister notifications
+                const auto& guid = info.sample_identity.writer_guid();
+                if (ignore_local_ && guid.guidPrefix == own_prefix_) continue;  // qos ignore_local
                 Received<Msg> r;
                 from_wire(wire_, r.data);
                 r.info.source_timestamp_ns = to_ns(info.source_timestamp);
                 r.info.reception_timestamp_ns = now_ns();
-                const auto& guid = info.sample_identity.writer_guid();
                 std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
                           r.info.writer_guid.begin());
                 std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
@@ -239,6 +249,16 @@ class FastReader final : public Reader<Msg> {
             return false;
         }
     }
+    void on_data(std::function<void()> fn) override {
+        if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
+        on_data_ = std::move(fn);
+        listener_.fn = &on_data_;
+        if (reader_->set_listener(&listener_, dds::StatusMask::data_available()) !=
+            ReturnCode::RETCODE_OK) {
+            throw RuntimeError("Fast DDS could not set a data listener on a reader of " +
+                               profile_);
+        }
+    }
     int matched() const noexcept override {
         dds::SubscriptionMatchedStatus st;
         if (reader_->get_subscription_matched_status(st) != ReturnCode::RETCODE_OK) return 0;
@@ -251,8 +271,18 @@ class FastReader final : public Reader<Msg> {
   private:
     std::shared_ptr<Core> core_;
     std::string profile_;
+    struct Listener final : dds::DataReaderListener {
+        const std::function<void()>* fn = nullptr;
+        void on_data_available(dds::DataReader*) override {
+            if (fn != nullptr) (*fn)();
+        }
+    };
     dds::DataReader* reader_ = nullptr;
+    bool ignore_local_ = false;
+    eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
     Wire wire_;
+    std::function<void()> on_data_;
+    Listener listener_;
 };
 
 class FastParticipant final : public Participant {

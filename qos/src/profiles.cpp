@@ -38,8 +38,13 @@ const std::array<Profile, 7>& table() {
         // Lockstep: a fast peer may publish step k+1 before a slow reader took step k, so keep
         // several samples per instance and repair losses. Deep enough that a recorder lagging
         // by a few dozen steps loses nothing (a KEEP_LAST writer drops unacknowledged samples
-        // beyond the depth).
-        keep_last("state_lockstep", kReliable, kVolatile, 64, kMaxAgents),
+        // beyond the depth). Own samples are not delivered back (agents write from within their
+        // state reader's listener; see Profile::ignore_local).
+        [] {
+            Profile p = keep_last("state_lockstep", kReliable, kVolatile, 64, kMaxAgents);
+            p.ignore_local = true;
+            return p;
+        }(),
         // Recorders of the state topic: matches both state writers (BEST_EFFORT reader), with a
         // deep per-instance history so that a take loop slower than 50 Hz loses nothing.
         keep_last("state_record", kBestEffort, kVolatile, 64, kMaxAgents),
@@ -73,6 +78,7 @@ std::string describe(const Profile& p) {
        << (p.history == History::kKeepLast ? "KEEP_LAST " + std::to_string(p.depth) : "KEEP_ALL")
        << " limits=" << p.limits.max_samples << '/' << p.limits.max_instances << '/'
        << p.limits.max_samples_per_instance << " liveliness=" << static_cast<int>(p.liveliness)
+       << (p.ignore_local ? " ignore_local" : "")
        << " lease=" << p.lease_ns << "ns deadline=" << p.deadline_ns
        << "ns heartbeat=" << p.heartbeat_period_ns << "ns";
     return os.str();

@@ -4,35 +4,54 @@
 
 namespace swarm::supervisor {
 
-Membership::Membership(std::vector<std::uint32_t> members) : members_(std::move(members)) {
+Membership::Membership(std::vector<std::uint32_t> members, std::uint64_t ahead)
+    : members_(std::move(members)), ahead_(ahead) {
     std::sort(members_.begin(), members_.end());
     members_.erase(std::unique(members_.begin(), members_.end()), members_.end());
-    arrived_.assign(members_.size(), false);
 }
 
-void Membership::expect(std::uint64_t k) {
-    step_ = k;
-    arrived_.assign(members_.size(), false);
+bool Membership::arrive(const msg::AgentState& s) {
+    if (s.step <= done_ || s.step > done_ + 1 + ahead_ || !contains(s.id)) return false;
+    return held_[s.step].try_emplace(s.id, s).second;
 }
 
-bool Membership::arrive(std::uint32_t id, std::uint64_t step) {
-    if (step != step_) return false;
-    const auto it = std::lower_bound(members_.begin(), members_.end(), id);
-    if (it == members_.end() || *it != id) return false;
-    const auto i = static_cast<std::size_t>(it - members_.begin());
-    if (arrived_[i]) return false;
-    arrived_[i] = true;
-    return true;
-}
-
-bool Membership::complete() const noexcept {
-    return std::all_of(arrived_.begin(), arrived_.end(), [](bool a) { return a; });
+std::optional<std::vector<msg::AgentState>> Membership::pop_complete() {
+    const auto it = held_.find(done_ + 1);
+    if (it == held_.end() || it->second.size() < members_.size()) return std::nullopt;
+    std::vector<msg::AgentState> out;
+    out.reserve(members_.size());
+    for (std::uint32_t id : members_) {
+        const auto s = it->second.find(id);
+        if (s == it->second.end()) return std::nullopt;
+        out.push_back(s->second);
+    }
+    held_.erase(it);
+    ++done_;
+    return out;
 }
 
 std::vector<std::uint32_t> Membership::missing() const {
+    const auto it = held_.find(done_ + 1);
     std::vector<std::uint32_t> out;
-    for (std::size_t i = 0; i < members_.size(); ++i) {
-        if (!arrived_[i]) out.push_back(members_[i]);
+    for (std::uint32_t id : members_) {
+        if (it == held_.end() || it->second.count(id) == 0) out.push_back(id);
+    }
+    return out;
+}
+
+bool Membership::any_answered() const {
+    const auto it = held_.find(done_ + 1);
+    return it != held_.end() && !it->second.empty();
+}
+
+bool Membership::any_beyond_next() const {
+    return !held_.empty() && held_.rbegin()->first > done_ + 1;
+}
+
+std::vector<msg::AgentState> Membership::held(std::uint64_t step) const {
+    std::vector<msg::AgentState> out;
+    if (const auto it = held_.find(step); it != held_.end()) {
+        for (const auto& [id, s] : it->second) out.push_back(s);
     }
     return out;
 }
@@ -40,11 +59,12 @@ std::vector<std::uint32_t> Membership::missing() const {
 std::vector<std::uint32_t> Membership::remove_missing() {
     std::vector<std::uint32_t> gone = missing();
     std::vector<std::uint32_t> kept;
-    for (std::size_t i = 0; i < members_.size(); ++i) {
-        if (arrived_[i]) kept.push_back(members_[i]);
-    }
+    std::set_difference(members_.begin(), members_.end(), gone.begin(), gone.end(),
+                        std::back_inserter(kept));
     members_ = std::move(kept);
-    arrived_.assign(members_.size(), true);
+    for (auto& [step, by_id] : held_) {
+        for (std::uint32_t id : gone) by_id.erase(id);
+    }
     return gone;
 }
 

@@ -105,7 +105,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     }
     std::vector<std::uint32_t> ids;
     for (const auto& [id, s] : x0) ids.push_back(id);
-    Membership members(ids);
+    Membership members(ids, o.window + 4);
     log->info("lockstep: {} members after {:.2f} s", ids.size(),
               std::chrono::duration<double>(Clock::now() - t_wait).count());
 
@@ -138,105 +138,140 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     sim::StateHash hash;
     for (const auto& [id, s] : x0) hash_state(hash, s);
     nlohmann::json removed = nlohmann::json::array();
-    std::map<std::uint32_t, msg::AgentState> got;
-    std::map<std::uint32_t, msg::AgentState> prev = x0;  // x_k of the members, for relaying
     std::uint64_t relays = 0;
+    std::uint64_t raced = 0;      // removals while a later state was held (see below)
+    std::uint64_t grants_sent = 0;
+    const auto window = static_cast<std::int64_t>(o.window);
+    const std::int64_t regrant = std::max<std::int64_t>(1, window / 4);
     const auto relay_after = std::chrono::duration<double>(std::min(0.5, o.member_timeout / 4));
+    const auto member_timeout = std::chrono::duration<double>(o.member_timeout);
     const auto stall_limit = std::chrono::duration<double>(std::max(60.0, 10 * o.member_timeout));
     const auto wall0 = Clock::now();
-    auto last_progress = wall0;
+    auto last_progress_line = wall0;
+    auto last_done = wall0;      // `done` last advanced
+    auto last_arrival = wall0;   // a state was last stored
+    bool relayed = false;        // relayed since `done` last advanced
     std::size_t next_switch = 1;
     int exit_code = kExitOk;
-    std::int64_t k = 0;
-    for (; k < total; ++k) {
-        publish_due_commands(k);
-        while (next_switch < scenario.phases.size() &&
-               std::llround(scenario.phases[next_switch].t_start / dt) <= k) {
-            const auto& ph = scenario.phases[next_switch];
-            log->info("phase {} ({}) at t = {:.2f} s: mu {} r {} k ({}, {}, {}) u_x {}",
-                      next_switch, ph.name, ph.t_start, ph.params.mu, ph.params.r,
-                      ph.params.k.x(), ph.params.k.y(), ph.params.k.z(), ph.params.u_x);
-            ++next_switch;
-        }
-        if (o.rtf > 0) {
-            std::this_thread::sleep_until(
-                wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                            static_cast<double>(k) * dt / o.rtf)));
-        }
+    std::int64_t horizon = -1;   // the last step granted
+    std::int64_t paced = total;  // --rtf: the last step due by now
+    std::vector<msg::AgentState> last_complete;  // x_done of every member, for relaying
+    for (const auto& [id, s] : x0) last_complete.push_back(s);
+
+    const auto grant = [&](std::int64_t h) {
+        publish_due_commands(h);
         msg::ClockGrant g;
-        g.step = static_cast<std::uint64_t>(k);
-        g.t = static_cast<double>(k) * dt;
+        g.step = static_cast<std::uint64_t>(h);
+        g.t = static_cast<double>(members.done()) * dt;  // time every member has reached
         g.run_id = rc.run_id;
         g.command_seq = seq;
         g.members = members.members();
         if (!grants->write(g)) throw RuntimeError("ClockGrant refused by the middleware");
+        horizon = h;
+        ++grants_sent;
+    };
 
-        members.expect(static_cast<std::uint64_t>(k) + 1);
-        got.clear();
-        const auto granted = Clock::now();
-        auto last_arrival = granted;
-        bool relayed = false;
-        while (!members.complete()) {
-            if (app::stop_requested()) break;
-            const auto now = Clock::now();
+    while (static_cast<std::int64_t>(members.done()) < total) {
+        if (app::stop_requested()) {
+            log->warn("interrupted at step {} (t = {:.2f} s)", members.done(),
+                      static_cast<double>(members.done()) * dt);
+            exit_code = kExitInterrupted;
+            break;
+        }
+        const auto done = static_cast<std::int64_t>(members.done());
+        // Grant a horizon `window` steps beyond the confirmed step (every window / 4 steps, so
+        // that grants are rarer than states), or up to the step due by now under --rtf.
+        if (o.rtf > 0) {
+            const double elapsed = std::chrono::duration<double>(Clock::now() - wall0).count();
+            paced = static_cast<std::int64_t>(std::floor(elapsed * o.rtf / dt));
+        }
+        const std::int64_t cap = std::min(total - 1, paced);
+        const std::int64_t target = std::min(cap, done + window - 1);
+        if (target > horizon && (target - horizon >= regrant || target == cap)) grant(target);
+
+        // Collect states. The swarm does not wait for us (up to the horizon): poll, so that
+        // a step's nine arrivals cost one wake-up here, not nine.
+        std::this_thread::sleep_for(std::chrono::microseconds(o.rtf > 0 ? 500 : 1000));
+        buf.clear();
+        states->take(buf);
+        for (const auto& r : buf) {
+            if (members.arrive(r.data)) last_arrival = Clock::now();
+        }
+        bool advanced = false;
+        while (auto complete = members.pop_complete()) {
+            for (const auto& x : *complete) hash_state(hash, x);
+            last_complete = std::move(*complete);
+            advanced = true;
+            const auto k = static_cast<std::int64_t>(members.done());
+            while (next_switch < scenario.phases.size() &&
+                   std::llround(scenario.phases[next_switch].t_start / dt) <= k) {
+                const auto& ph = scenario.phases[next_switch];
+                log->info("phase {} ({}) at t = {:.2f} s: mu {} r {} k ({}, {}, {}) u_x {}",
+                          next_switch, ph.name, ph.t_start, ph.params.mu, ph.params.r,
+                          ph.params.k.x(), ph.params.k.y(), ph.params.k.z(), ph.params.u_x);
+                ++next_switch;
+            }
+        }
+        const auto now = Clock::now();
+        if (advanced) {
+            last_done = now;
+            relayed = false;
+        } else if (static_cast<std::int64_t>(members.done()) <= horizon) {
             // A member may die right after its x_k reached us but not every peer, which would
-            // leave the others waiting for it forever: after a short stall, republish x_k of
-            // every member (the same samples; receivers keep the first copy of a (step, id)).
-            if (!relayed && now - granted > relay_after) {
-                for (std::uint32_t id : members.members()) {
-                    if (auto it = prev.find(id); it != prev.end()) (void)relay->write(it->second);
-                }
+            // leave the others waiting for it forever: after a short stall, republish what we
+            // hold of steps done and done + 1 (the same samples; receivers keep the first copy
+            // of a (step, id)). The members relay what they hold, too.
+            if (!relayed && now - last_done > relay_after) {
+                for (const auto& x : last_complete) (void)relay->write(x);
+                for (const auto& x : members.held(members.done() + 1)) (void)relay->write(x);
                 relayed = true;
                 ++relays;
             }
             // Remove a member only when it is silent long after the others answered (a slow
-            // machine slows every member; a dead one stays silent alone). If nobody answers
-            // at all, give up only after the stall limit.
-            const bool others_done = !got.empty();
-            if ((others_done &&
-                 now - last_arrival > std::chrono::duration<double>(o.member_timeout)) ||
-                now - granted > stall_limit) {
+            // machine slows every member; a dead one stays silent alone). Every other member
+            // is then blocked at step done + 1, which needs the silent one's state, so none
+            // computed it with the old membership. If nobody answers at all, give up only
+            // after the stall limit.
+            if ((members.any_answered() && now - last_arrival > member_timeout) ||
+                now - last_done > stall_limit) {
+                const double t_stall = static_cast<double>(members.done() + 1) * dt;
+                if (members.any_beyond_next()) {
+                    // A member holds a state of a later step: it computed step done + 1, so it
+                    // had the silent member's state that never reached us. Counted, not hidden.
+                    ++raced;
+                    log->warn("membership change at step {} while a later state is held: that "
+                              "step may have been computed with a removed member",
+                              members.done() + 1);
+                }
                 for (std::uint32_t id : members.remove_missing()) {
                     log->warn("agent {} removed from membership at step {} (t = {:.2f} s): no "
                               "state for {:.1f} s",
-                              id, k, g.t, std::chrono::duration<double>(now - granted).count());
-                    removed.push_back({{"id", id}, {"step", k}, {"t", g.t}});
+                              id, members.done() + 1, t_stall,
+                              std::chrono::duration<double>(now - last_done).count());
+                    removed.push_back({{"id", id}, {"step", members.done() + 1}, {"t", t_stall}});
                 }
-                break;
-            }
-            (void)states->wait(1ms);
-            buf.clear();
-            states->take(buf);
-            for (const auto& r : buf) {
-                if (members.arrive(r.data.id, r.data.step)) {
-                    got.emplace(r.data.id, r.data);
-                    last_arrival = Clock::now();
+                if (members.members().empty()) {
+                    log->error("every agent left the run at step {} (t = {:.2f} s)",
+                               members.done() + 1, t_stall);
+                    exit_code = kExitFailure;
+                    break;
                 }
+                grant(std::max(horizon, static_cast<std::int64_t>(members.done()) + 1));
+                last_done = now;
+                last_arrival = now;
             }
         }
-        if (app::stop_requested()) {
-            log->warn("interrupted at step {} (t = {:.2f} s)", k, g.t);
-            exit_code = kExitInterrupted;
-            break;
-        }
-        for (std::uint32_t id : members.members()) hash_state(hash, got.at(id));
-        prev = got;
-        if (members.members().empty()) {
-            log->error("every agent left the run at step {} (t = {:.2f} s)", k, g.t);
-            exit_code = kExitFailure;
-            ++k;
-            break;
-        }
-        const auto now = Clock::now();
         if (o.progress_interval > 0 &&
-            now - last_progress >= std::chrono::duration<double>(o.progress_interval)) {
+            now - last_progress_line >= std::chrono::duration<double>(o.progress_interval)) {
             const double wall = std::chrono::duration<double>(now - wall0).count();
-            log->info("step {} / {} (t = {:.1f} s), {} members, {:.1f}x real time", k + 1, total,
-                      static_cast<double>(k + 1) * dt, members.members().size(),
-                      static_cast<double>(k + 1) * dt / wall);
-            last_progress = now;
+            const auto k = members.done();
+            log->info("step {} / {} (t = {:.1f} s), {} members, {:.1f}x real time", k, total,
+                      static_cast<double>(k) * dt, members.members().size(),
+                      static_cast<double>(k) * dt / wall);
+            last_progress_line = now;
         }
     }
+    const std::int64_t k = static_cast<std::int64_t>(members.done());
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
     const double simulated = static_cast<double>(k) * dt;
     rc.state = 1;
@@ -254,6 +289,9 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
                              {"final_members", members.members()},
                              {"removed", removed},
                              {"stalled_steps_relayed", relays},
+                             {"window", o.window},
+                             {"grants", grants_sent},
+                             {"membership_races", raced},
                              {"states", {{"count", hash.count()}, {"hash", hash.hex()}}},
                              {"wall_time_s", wall},
                              {"rtf_target", o.rtf},

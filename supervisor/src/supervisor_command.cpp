@@ -41,13 +41,18 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->capture_default_str();
         cmd.add_option("--time", cli->time,
                        "realtime (publish an epoch; agents step on the wall clock) | lockstep "
-                       "(be the time master: grant each step once every member answered)")
+                       "(be the time master: grant steps as the members' states arrive)")
             ->check(CLI::IsMember({"realtime", "lockstep"}))
             ->capture_default_str();
         cmd.add_option("--rtf", o.rtf, "Lockstep: pace to this real-time factor (0: max speed)")
             ->capture_default_str();
         cmd.add_option("--member-timeout", o.member_timeout,
                        "Lockstep: remove a member that does not answer a grant within this [s]")
+            ->capture_default_str();
+        cmd.add_option("--window", o.window,
+                       "Lockstep: the members may run this many steps beyond the step every "
+                       "member's state reached the master (1: one grant per step)")
+            ->check(CLI::Range(1, 48))
             ->capture_default_str();
         cmd.add_option("--progress-interval", o.progress_interval,
                        "Lockstep: progress line every this many wall seconds (0: none)")

@@ -1,4 +1,4 @@
-// The time master's per-step bookkeeping: who answered, who is removed.
+// The time master's bookkeeping: which steps every member answered, who is removed.
 #include <gtest/gtest.h>
 
 #include "swarm/supervisor/time_master.hpp"
@@ -6,36 +6,75 @@
 namespace swarm::supervisor {
 namespace {
 
-TEST(Membership, CompletesWhenEveryMemberAnsweredTheExpectedStep) {
-    Membership m({4, 1, 2, 2});
-    EXPECT_EQ(m.members(), (std::vector<std::uint32_t>{1, 2, 4}));
-    m.expect(5);
-    EXPECT_FALSE(m.arrive(1, 4));  // old step
-    EXPECT_FALSE(m.arrive(3, 5));  // not a member
-    EXPECT_TRUE(m.arrive(1, 5));
-    EXPECT_FALSE(m.arrive(1, 5));  // duplicate
-    EXPECT_TRUE(m.arrive(4, 5));
-    EXPECT_FALSE(m.complete());
-    EXPECT_EQ(m.missing(), (std::vector<std::uint32_t>{2}));
-    EXPECT_TRUE(m.arrive(2, 5));
-    EXPECT_TRUE(m.complete());
-    m.expect(6);
-    EXPECT_FALSE(m.complete());
+msg::AgentState x(std::uint32_t id, std::uint64_t step, double px = 0.0) {
+    msg::AgentState s;
+    s.id = id;
+    s.step = step;
+    s.seq = step + 1;
+    s.position = {px, 0.0, 0.0};
+    return s;
 }
 
-TEST(Membership, RemovesTheSilentMembersOnly) {
+std::vector<std::uint32_t> ids(const std::vector<msg::AgentState>& v) {
+    std::vector<std::uint32_t> out;
+    for (const auto& s : v) out.push_back(s.id);
+    return out;
+}
+
+TEST(Membership, ConfirmsAStepWhenEveryMemberAnsweredIt) {
+    Membership m({4, 1, 2, 2});
+    EXPECT_EQ(m.members(), (std::vector<std::uint32_t>{1, 2, 4}));
+    EXPECT_EQ(m.done(), 0U);
+    EXPECT_FALSE(m.arrive(x(1, 0)));  // x_0 is the announcement: already known
+    EXPECT_FALSE(m.arrive(x(3, 1)));  // not a member
+    EXPECT_TRUE(m.arrive(x(4, 1)));
+    EXPECT_FALSE(m.arrive(x(4, 1, 9.0)));  // a second copy: the first one wins
+    EXPECT_TRUE(m.arrive(x(1, 1)));
+    EXPECT_FALSE(m.pop_complete());
+    EXPECT_EQ(m.missing(), (std::vector<std::uint32_t>{2}));
+    EXPECT_TRUE(m.any_answered());
+    EXPECT_TRUE(m.arrive(x(2, 1)));
+    const auto step1 = m.pop_complete();
+    ASSERT_TRUE(step1);
+    EXPECT_EQ(ids(*step1), (std::vector<std::uint32_t>{1, 2, 4}));  // ascending id
+    EXPECT_EQ((*step1)[2].position[0], 0.0);                        // the first copy
+    EXPECT_EQ(m.done(), 1U);
+    EXPECT_FALSE(m.pop_complete());
+    EXPECT_FALSE(m.any_answered());
+}
+
+TEST(Membership, HoldsStatesOfLaterStepsUntilTheirTurn) {
+    Membership m({0, 1}, 4);
+    EXPECT_TRUE(m.arrive(x(0, 1)));
+    EXPECT_TRUE(m.arrive(x(0, 2)));
+    EXPECT_TRUE(m.arrive(x(1, 2)));   // member 1 is ahead of its own step 1 in arrival order
+    EXPECT_FALSE(m.arrive(x(1, 6)));  // beyond done + 1 + ahead: refused, bounded memory
+    EXPECT_TRUE(m.any_beyond_next());
+    EXPECT_FALSE(m.pop_complete());
+    EXPECT_TRUE(m.arrive(x(1, 1)));
+    EXPECT_TRUE(m.pop_complete());
+    EXPECT_TRUE(m.pop_complete());  // step 2 was complete already
+    EXPECT_EQ(m.done(), 2U);
+    EXPECT_FALSE(m.arrive(x(1, 2)));  // confirmed steps are closed
+    EXPECT_EQ(m.held(3).size(), 0U);
+}
+
+TEST(Membership, RemovesTheSilentMembersOnlyAndForgetsTheirStates) {
     Membership m({0, 1, 2, 3});
-    m.expect(1);
-    m.arrive(0, 1);
-    m.arrive(3, 1);
+    m.arrive(x(0, 1));
+    m.arrive(x(3, 1));
+    m.arrive(x(2, 2));  // 2 is silent at step 1 but something of step 2 claims to be from it
+    EXPECT_EQ(ids(m.held(1)), (std::vector<std::uint32_t>{0, 3}));
     EXPECT_EQ(m.remove_missing(), (std::vector<std::uint32_t>{1, 2}));
     EXPECT_EQ(m.members(), (std::vector<std::uint32_t>{0, 3}));
-    EXPECT_TRUE(m.complete());
     EXPECT_FALSE(m.contains(1));
-    m.expect(2);
-    m.arrive(0, 2);
-    m.arrive(3, 2);
-    EXPECT_TRUE(m.complete());
+    EXPECT_TRUE(m.held(2).empty());
+    ASSERT_TRUE(m.pop_complete());  // step 1 is complete with the remaining members
+    EXPECT_FALSE(m.arrive(x(1, 2)));  // a removed member's late state is not taken
+    m.arrive(x(0, 2));
+    m.arrive(x(3, 2));
+    EXPECT_TRUE(m.pop_complete());
+    EXPECT_EQ(m.done(), 2U);
 }
 
 }  // namespace

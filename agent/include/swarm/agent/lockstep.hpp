@@ -4,15 +4,21 @@
 // Protocol (docs/agent.md "Lockstep"):
 //   - Every member announces its initial state x_0 (step 0, seq 1) until the first grant, with
 //     `neighbours` = the number of other agents whose x_0 it holds. The time master starts
-//     (grants step 0) once every member holds every other member's x_0: then every
-//     writer-reader pair of the state topic is matched (the topic is VOLATILE: a sample written
-//     before a pair matched would never reach that reader).
-//   - The time master (supervisor) grants step k (msg::ClockGrant: step, t_k, members,
-//     command_seq) once it holds x_k of every member. A member, on grant k, waits until it holds
-//     the FormationCommand numbered command_seq and x_k of every other member named in the
-//     grant (reliable delivery), offers those states to its LinkFilter in ascending sender id
-//     with latency counted from their state time t_k, computes step k and publishes x_{k+1}
-//     (step k + 1, seq k + 2).
+//     (grants) once every member holds every other member's x_0: then every writer-reader pair
+//     of the state topic is matched (the topic is VOLATILE: a sample written before a pair
+//     matched would never reach that reader).
+//   - The time master (supervisor) grants a horizon (msg::ClockGrant: step = H, t = the time
+//     every member has reached, members, command_seq): a member may compute any step k <= H.
+//     It computes step k once it holds the FormationCommand numbered command_seq and x_k of
+//     every other member named in the latest grant (reliable delivery), offers those states to
+//     its LinkFilter in ascending sender id with latency counted from their state time t_k,
+//     and publishes x_{k+1} (step k + 1, seq k + 2). H runs `window` steps ahead of the step
+//     whose states the master holds from every member, so the swarm steps at the pace of the
+//     state exchange (window 1: one grant per step, a round trip through the master each).
+//   - Membership changes only where every remaining member is blocked (a removed member's
+//     state of that step never arrived), so all compute each step with the same members.
+//   - A member blocked on a step for a while republishes the peer states it holds of that
+//     step and of the one before (a member that died mid-write may have reached only some).
 //   - So a run is a pure function of (scenario, seed): no wall-clock time enters a decision.
 // LockstepInbox holds the states as they arrive (any order, duplicates, one step ahead) until
 // the step they belong to is computed.
@@ -52,6 +58,9 @@ class LockstepInbox {
     /// of a step <= k. Later steps stay.
     [[nodiscard]] std::vector<PeerState> take(std::uint64_t k,
                                               std::span<const std::uint32_t> members);
+    /// States held for relaying: those taken last (the step before floor()) and those of
+    /// floor() (ascending step, then id).
+    [[nodiscard]] std::vector<PeerState> relayable() const;
     /// The step the inbox waits for: states of older steps are refused.
     [[nodiscard]] std::uint64_t floor() const noexcept { return floor_; }
     [[nodiscard]] std::size_t size() const noexcept { return held_.size(); }
@@ -63,6 +72,7 @@ class LockstepInbox {
     std::uint32_t agent_count_;
     std::uint64_t floor_ = 0;
     std::map<std::pair<std::uint64_t, std::uint32_t>, PeerState> held_;  // (step, id)
+    std::vector<PeerState> last_taken_;
 };
 
 /// The time source of a lockstep member: simulation time is the granted step's; a sample's

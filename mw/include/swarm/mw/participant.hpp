@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -68,6 +69,12 @@ public:
     virtual std::size_t take(std::vector<Received<T>>& out) noexcept = 0;
     /// Block until data is available or the timeout expires. Returns true if data is available.
     virtual bool wait(std::chrono::milliseconds timeout) noexcept = 0;
+    /// Calls `fn` on a middleware thread each time samples arrive (and on the writing thread for
+    /// a local writer's sample, inside its write()). Set once, before the samples of interest
+    /// arrive; it stays set for the reader's lifetime. `fn` may call take() but must never
+    /// block on a lock that a thread calling into the middleware could hold (use try_lock and
+    /// leave the work to the holder): the vendor may hold its own locks while calling it.
+    virtual void on_data(std::function<void()> fn) = 0;
     [[nodiscard]] virtual int matched() const noexcept = 0;
     /// See Writer::effective_qos().
     [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const { return std::nullopt; }

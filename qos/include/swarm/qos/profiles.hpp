@@ -42,6 +42,12 @@ struct Profile {
     /// delays TRANSIENT_LOCAL history to Cyclone late joiners); Cyclone's heartbeat is a domain
     /// setting (Internal/HeartbeatInterval, default 100 ms), not a QoS, so it is not read back.
     std::int64_t heartbeat_period_ns = 100'000'000;
+    /// Readers do not receive the samples of writers of their own participant. Cyclone:
+    /// IGNORELOCAL = PARTICIPANT (read back); Fast DDS 2.9 has no such QoS: its backend drops
+    /// them in take() by the writer's GUID prefix. Lockstep agents write from within their state
+    /// reader's listener, and Cyclone would otherwise deliver that write to the same reader and
+    /// wait for the running listener to return first: a deadlock.
+    bool ignore_local = false;
 
     friend bool operator==(const Profile&, const Profile&) = default;
 };

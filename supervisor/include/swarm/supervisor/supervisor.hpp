@@ -10,7 +10,8 @@
 //   t_start, so every agent switches on the same step), and a log line at the switch;
 //   at t = duration: RunControl{stop}; linger briefly so reliable delivery completes; exit.
 // With `lockstep` the supervisor is the run's time master instead (time_master.hpp): no epoch
-// clock, step k+1 is granted once every member has published its state of step k.
+// clock; the members may compute up to `window` steps beyond the step the master has
+// confirmed (every member's state held), each step once it holds every member's state.
 
 #include <cstdint>
 #include <optional>
@@ -40,6 +41,7 @@ struct SupervisorOptions {
     bool lockstep = false;         ///< be the time master (ClockGrant) instead of an epoch clock
     double rtf = 0.0;              ///< pace grants to this real-time factor (0: as fast as possible)
     double member_timeout = 10.0;  ///< remove a member silent this long after the others answered [s]
+    int window = 32;               ///< steps granted beyond the confirmed one (1: a grant per step)
     double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
     std::string result_file;       ///< lockstep result JSON (steps, members, removals, hash)
 };

@@ -2,42 +2,61 @@
 // The lockstep time master (issue 5), run by the supervisor with --time lockstep: it owns
 // simulation time. Protocol in agent/include/swarm/agent/lockstep.hpp; in short:
 //   announce (x_0 of each agent) -> members fixed -> RunControl{running, lockstep}
-//   for k = 0 .. K-1: phase commands due by step k (lead steps early), ClockGrant{k, members,
-//     command_seq}; collect x_{k+1} of every member. If that stalls (min(0.5 s, timeout / 4)),
-//     x_k of every member is republished (a member that died right after publishing may have
-//     reached only some peers). A member still silent member_timeout after the last other
-//     member answered is removed (log line, listed in the result) and the run goes on; if
-//     nobody answers for max(60 s, 10 x timeout), all are.
+//   The master confirms step s once it holds x_s of every member ("done" = the highest such s)
+//   and grants a horizon: ClockGrant{step = H, t = t_done, members, command_seq} lets the
+//   members compute every step k <= H, H = done + window - 1 (window 1: a grant per step). A
+//   member computes step k once it holds x_k of every member, so the swarm advances at the pace
+//   of the state exchange itself, not of a round trip through the master.
+//   If `done` stalls (min(0.5 s, timeout / 4)), the master republishes the states it holds of
+//   steps done and done + 1 (so do the members, for what they hold). A member whose
+//   x_{done+1} is still missing member_timeout after the last arrival, while others have
+//   answered, is removed (log line, listed in the result) and the next grant names the rest;
+//   every other member is then blocked at step done + 1, so no member computed that step with
+//   the removed one. If nobody answers for max(60 s, 10 x timeout), all are removed.
 //   RunControl{stop}; the result (steps, members, removals, state hash, wall time) as JSON.
-// Membership is the pure bookkeeping of one step, unit-tested without DDS.
+// Membership is the pure bookkeeping of that, unit-tested without DDS.
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <vector>
+
+#include "swarm/mw/messages.hpp"
 
 namespace swarm::supervisor {
 
 class Membership {
   public:
-    /// The members (sorted, duplicates removed).
-    explicit Membership(std::vector<std::uint32_t> members);
+    /// @param members  the members (sorted, duplicates removed); their x_0 is known (done = 0)
+    /// @param ahead    states more than this many steps beyond done + 1 are refused (bounded
+    ///                 memory whatever a peer sends; a member is at most `window` ahead)
+    explicit Membership(std::vector<std::uint32_t> members, std::uint64_t ahead = 64);
 
-    /// Starts expecting a state of step k from every member.
-    void expect(std::uint64_t k);
-    /// A state of `step` from `id`; true if it is the first expected one of that member.
-    bool arrive(std::uint32_t id, std::uint64_t step);
-    [[nodiscard]] bool complete() const noexcept;
-    /// Members whose expected state has not arrived, ascending.
+    /// Stores a member's state of a step after done(); the first copy of (step, id) wins.
+    /// True if stored.
+    bool arrive(const msg::AgentState& s);
+    /// If x_{done+1} of every member is held: those states (ascending id), and done() + 1.
+    [[nodiscard]] std::optional<std::vector<msg::AgentState>> pop_complete();
+    /// The highest step s for which x_s of every member was popped (0: the announcements).
+    [[nodiscard]] std::uint64_t done() const noexcept { return done_; }
+    /// Members whose x_{done+1} has not arrived, ascending.
     [[nodiscard]] std::vector<std::uint32_t> missing() const;
-    /// Removes the members whose expected state is missing; returns them.
+    /// True if at least one member's x_{done+1} arrived (somebody answered).
+    [[nodiscard]] bool any_answered() const;
+    /// True if some state of a step beyond done + 1 is held.
+    [[nodiscard]] bool any_beyond_next() const;
+    /// The states held of `step` (ascending id).
+    [[nodiscard]] std::vector<msg::AgentState> held(std::uint64_t step) const;
+    /// Removes the members whose x_{done+1} is missing (and forgets their states); returns them.
     std::vector<std::uint32_t> remove_missing();
     [[nodiscard]] const std::vector<std::uint32_t>& members() const noexcept { return members_; }
     [[nodiscard]] bool contains(std::uint32_t id) const noexcept;
-    [[nodiscard]] std::uint64_t step() const noexcept { return step_; }
 
   private:
     std::vector<std::uint32_t> members_;
-    std::vector<bool> arrived_;  // parallel to members_
-    std::uint64_t step_ = 0;
+    std::uint64_t ahead_;
+    std::uint64_t done_ = 0;
+    std::map<std::uint64_t, std::map<std::uint32_t, msg::AgentState>> held_;  // step -> id -> x
 };
 
 }  // namespace swarm::supervisor
