@@ -71,7 +71,9 @@ inline std::string_view record_qos(Kind k) {
 /// does not expose the RTPS one: Cyclone 0.10).
 inline std::optional<std::uint64_t> app_sequence(const msg::AgentState& m) { return m.seq; }
 inline std::optional<std::uint64_t> app_sequence(const msg::FormationCommand& m) { return m.seq; }
-inline std::optional<std::uint64_t> app_sequence(const msg::ClockGrant& m) { return m.step + 1; }
+// Grants carry a horizon that advances by several steps (and repeats after a removal): no
+// per-sample number; arrivals are counted.
+inline std::optional<std::uint64_t> app_sequence(const msg::ClockGrant&) { return std::nullopt; }
 inline std::optional<std::uint64_t> app_sequence(const msg::RunControl&) { return std::nullopt; }
 inline std::optional<std::uint64_t> app_sequence(const msg::LinkStats&) { return std::nullopt; }
 

@@ -53,13 +53,14 @@ struct RunControl {
     std::uint8_t time_mode = 0;      ///< 0 = realtime (epoch clock), 1 = lockstep (ClockGrant)
 };
 
-/// Topic "swarm_clock" (RELIABLE). Lockstep time grant: step k may be computed by the members.
+/// Topic "swarm_clock" (RELIABLE). Lockstep time grant: the members may compute every step up
+/// to `step` (each once they hold every member's state of it); the latest grant names them.
 struct ClockGrant {
-    std::uint64_t step = 0;                ///< step index being granted
-    double t = 0.0;                        ///< simulation time of that step's start [s]
+    std::uint64_t step = 0;                ///< horizon: the last step the members may compute
+    double t = 0.0;                        ///< simulation time every member has reached [s]
     std::uint64_t run_id = 0;              ///< RunControl::run_id of the run
     std::uint64_t command_seq = 0;         ///< FormationCommand seq to hold first (0: none)
-    std::vector<std::uint32_t> members;    ///< agent ids expected to answer this step
+    std::vector<std::uint32_t> members;    ///< agent ids whose states every step needs
 };
 
 /// Topic "swarm_link_stats" (RELIABLE). Per directed link counters, published by the receiver.
