@@ -10,6 +10,7 @@ add_library(swarm_agent_core STATIC
   src/network_engine.cpp
   src/lockstep.cpp
   src/age_stats.cpp
+  src/time_source.cpp
 )
 add_library(swarm::agent_core ALIAS swarm_agent_core)
 target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -17,7 +18,6 @@ target_link_libraries(swarm_agent_core PUBLIC swarm::guidance swarm::plant swarm
                       PRIVATE swarm::warnings swarm::sanitizers)
 
 add_library(swarm_agent STATIC
-  src/time_source.cpp
   src/runtime.cpp
 )
 add_library(swarm::agent ALIAS swarm_agent)

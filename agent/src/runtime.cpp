@@ -319,11 +319,19 @@ int realtime_loop(Session& s) {
     auto last_initial = wall0 - 1s;
     const auto next_seq = [&] { return ++s.seq; };
 
+    // Distinct peers whose samples arrived (before the link model: the supervisor's start waits
+    // for every agent to see every other one, whatever the loss configured).
+    std::vector<bool> seen(static_cast<std::size_t>(std::max(0, s.scenario.agents.count)), false);
+    std::uint32_t seen_count = 0;
     const auto take_states = [&](double now) {
         s.states.clear();
         s.state_in->take(s.states);
         for (const auto& r : s.states) {
             if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
+            if (r.data.id < seen.size() && r.data.id != o.id && !seen[r.data.id]) {
+                seen[r.data.id] = true;
+                ++seen_count;
+            }
             s.timing.on_sample(r.data.t, r.info.source_timestamp_ns,
                                r.info.reception_timestamp_ns);
             const double base =
@@ -338,7 +346,10 @@ int realtime_loop(Session& s) {
         for (const auto& r : s.runs) {
             if (auto rc = check_time_mode(s, r.data)) return rc;
             if (r.data.state == 0 && !clock) {
-                clock.emplace(r.data.epoch_ns, dt);
+                const auto n = static_cast<std::uint32_t>(std::max(1, s.scenario.agents.count));
+                const double offset =
+                    o.stagger ? dt * static_cast<double>(o.id % n) / static_cast<double>(n) : 0.0;
+                clock.emplace(r.data.epoch_ns, dt, offset);
                 run_id = r.data.run_id;
                 s.log->info("run {}: epoch received, t = {:.3f} s", r.data.run_id, clock->now());
             } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
@@ -368,7 +379,11 @@ int realtime_loop(Session& s) {
             // run is already under way: a late joiner's t = 0 state would be a lie (it starts
             // where the formation is now, start_at below).
             if (!o.join && !(clock && joining_late) && now_wall - last_initial >= 100ms) {
-                s.publish(core.state(), next_seq());
+                // `neighbours` of an announcement: the peers seen so far (the supervisor starts
+                // the clock once every agent sees every other one).
+                PeerState x0 = core.state();
+                x0.neighbours = seen_count;
+                s.publish(x0, next_seq());
                 last_initial = now_wall;
             }
             std::this_thread::sleep_for(10ms);
@@ -405,7 +420,7 @@ int realtime_loop(Session& s) {
         s.timing.on_step(t, clock->now(), core.links().table());
         ++s.k;
         s.publish(res.state, next_seq());
-        if (clock->now() - static_cast<double>(s.k) * dt > dt) ++s.late_steps;
+        if (clock->now() - clock->offset() - static_cast<double>(s.k) * dt > dt) ++s.late_steps;
         s.after_step(res, t);
         return std::nullopt;
     });
@@ -473,10 +488,12 @@ int lockstep_loop(Session& s) {
     std::optional<std::uint64_t> run_id;
     std::optional<msg::ClockGrant> grant;  // the latest grant: horizon, members, command_seq
     std::vector<mw::Received<msg::ClockGrant>> gbuf;
+    std::vector<mw::Received<msg::ClockGrant>> gbuf_early;  // taken before the RunControl
     const auto wall0 = Clock::now();
     auto last_progress = wall0;  // last grant or step that moved the run on
     auto last_initial = wall0 - 1s;
-    std::int64_t relayed_at = -1;  // the step whose held states were last relayed
+    std::int64_t relayed_at = -1;
+    std::int64_t reported_at = -1;  // the step whose blocking was last logged  // the step whose held states were last relayed
     std::uint64_t refused = 0;
     std::uint64_t relays = 0;
     std::uint64_t callback_errors = 0;
@@ -552,10 +569,24 @@ int lockstep_loop(Session& s) {
             }
         }
         s.take_commands();
+        // Grants of a run whose RunControl has not arrived yet are kept, not dropped: the
+        // master writes RunControl first, but the two topics are separate readers, and a grant
+        // taken in the same pass as a RunControl still in flight would be lost (the next one
+        // comes only once the swarm has moved on, which it cannot without us).
         gbuf.clear();
         s.grants->take(gbuf);
+        if (!run_id) {
+            gbuf_early.insert(gbuf_early.end(), gbuf.begin(), gbuf.end());
+            if (gbuf_early.size() > 16) {  // bounded whatever is published
+                gbuf_early.erase(gbuf_early.begin(), gbuf_early.end() - 16);
+            }
+            gbuf.clear();
+        } else if (!gbuf_early.empty()) {
+            gbuf.insert(gbuf.begin(), gbuf_early.begin(), gbuf_early.end());
+            gbuf_early.clear();
+        }
         for (const auto& g : gbuf) {  // in publication order: the last one is in force
-            if (!run_id || g.data.run_id != *run_id) continue;
+            if (g.data.run_id != *run_id) continue;
             if (grant && g.data.step < grant->step) continue;  // an older copy
             if (std::find(g.data.members.begin(), g.data.members.end(), o.id) ==
                 g.data.members.end()) {
@@ -607,6 +638,21 @@ int lockstep_loop(Session& s) {
                 }
                 relayed_at = s.k;
                 ++relays;
+            }
+            if (reported_at != s.k && now - last_progress > 2s) {
+                const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
+                std::string ids;
+                for (std::size_t i = 0; i < missing.size() && i < 8; ++i) {
+                    ids += (i ? ", " : "") + std::to_string(missing[i]);
+                }
+                s.log->warn("step {} blocked for {:.1f} s: {}{}", s.k, idle,
+                            s.max_command_seq < grant->command_seq
+                                ? "FormationCommand " + std::to_string(grant->command_seq) +
+                                      " not received; "
+                                : std::string(),
+                            missing.empty() ? std::string("every state held")
+                                            : "waiting for the state of agent(s) " + ids);
+                reported_at = s.k;
             }
             if (idle > o.master_timeout) {
                 const bool commands_held = s.max_command_seq >= grant->command_seq;

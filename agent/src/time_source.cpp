@@ -13,11 +13,11 @@ double RealtimeClock::to_sim(std::int64_t t_ns) const noexcept {
 double RealtimeClock::now() const noexcept { return to_sim(realtime_ns()); }
 
 bool RealtimeClock::step_due(std::int64_t k) const noexcept {
-    return now() >= static_cast<double>(k) * dt_;
+    return now() >= static_cast<double>(k) * dt_ + offset_;
 }
 
 void RealtimeClock::wait_for(std::int64_t k, std::chrono::milliseconds max) noexcept {
-    const double wait_s = static_cast<double>(k) * dt_ - now();
+    const double wait_s = static_cast<double>(k) * dt_ + offset_ - now();
     if (wait_s <= 0.0) return;
     const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(std::ceil(wait_s * 1e9)));
     std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(wait, max));

@@ -12,7 +12,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
+#include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <set>
 
 #include "backend.hpp"
@@ -201,7 +203,15 @@ class FastReader final : public Reader<Msg> {
         }
     }
     ~FastReader() override {
-        if (on_data_) (void)reader_->set_listener(nullptr);
+        if (on_data_) {
+            (void)reader_->set_listener(nullptr);
+            {
+                std::lock_guard<std::mutex> lock(dispatch_mu_);
+                stopping_ = true;
+            }
+            dispatch_cv_.notify_one();
+            if (dispatcher_.joinable()) dispatcher_.join();
+        }
         core_->subscriber()->delete_datareader(reader_);
     }
     FastReader(const FastReader&) = delete;
@@ -249,10 +259,25 @@ class FastReader final : public Reader<Msg> {
             return false;
         }
     }
+    // Fast DDS calls the listener on its UDP receive thread, holding the reader's lock; work
+    // done there (a take, a write that sends to 30 readers) stalls reception and, at 30
+    // lockstep agents, stalled whole swarms. So the listener only raises a flag, and a thread
+    // of this reader calls `fn`.
     void on_data(std::function<void()> fn) override {
         if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
         on_data_ = std::move(fn);
-        listener_.fn = &on_data_;
+        listener_.owner = this;
+        dispatcher_ = std::thread([this] {
+            std::unique_lock<std::mutex> lock(dispatch_mu_);
+            while (true) {
+                dispatch_cv_.wait(lock, [this] { return pending_ || stopping_; });
+                if (stopping_) return;
+                pending_ = false;
+                lock.unlock();
+                on_data_();
+                lock.lock();
+            }
+        });
         if (reader_->set_listener(&listener_, dds::StatusMask::data_available()) !=
             ReturnCode::RETCODE_OK) {
             throw RuntimeError("Fast DDS could not set a data listener on a reader of " +
@@ -271,10 +296,17 @@ class FastReader final : public Reader<Msg> {
   private:
     std::shared_ptr<Core> core_;
     std::string profile_;
+    void raise() {
+        {
+            std::lock_guard<std::mutex> lock(dispatch_mu_);
+            pending_ = true;
+        }
+        dispatch_cv_.notify_one();
+    }
     struct Listener final : dds::DataReaderListener {
-        const std::function<void()>* fn = nullptr;
+        FastReader* owner = nullptr;
         void on_data_available(dds::DataReader*) override {
-            if (fn != nullptr) (*fn)();
+            if (owner != nullptr) owner->raise();
         }
     };
     dds::DataReader* reader_ = nullptr;
@@ -283,6 +315,11 @@ class FastReader final : public Reader<Msg> {
     Wire wire_;
     std::function<void()> on_data_;
     Listener listener_;
+    std::mutex dispatch_mu_;
+    std::condition_variable dispatch_cv_;
+    bool pending_ = false;
+    bool stopping_ = false;
+    std::thread dispatcher_;
 };
 
 class FastParticipant final : public Participant {

@@ -352,21 +352,40 @@ int run_supervisor(const SupervisorOptions& o) {
                       ? participant->state_reader(std::string(mw::kStateTopic), "state")
                       : nullptr;
 
-    if (states) {  // the agents announce their initial state until the start
-        std::set<std::uint32_t> seen;
+    if (states) {
+        // The agents announce their initial state until the start, with `neighbours` = the
+        // peers they have seen. Start once every expected agent announced and sees every other
+        // one: then every pair is discovered and the first steps use the whole swarm (with
+        // Fast DDS, discovery of some pairs among 20+ participants took seconds).
+        std::map<std::uint32_t, std::uint32_t> seen;  // id -> peers it has seen
         std::vector<mw::Received<msg::AgentState>> buf;
         const auto t0 = std::chrono::steady_clock::now();
-        while (static_cast<int>(seen.size()) < o.wait_agents && !app::stop_requested()) {
+        const auto mesh_complete = [&] {
+            if (static_cast<int>(seen.size()) < o.wait_agents) return false;
+            for (const auto& [id, n] : seen) {
+                if (static_cast<int>(n) + 1 < o.wait_agents) return false;
+            }
+            return true;
+        };
+        while (!mesh_complete() && !app::stop_requested()) {
             if (std::chrono::steady_clock::now() - t0 >
                 std::chrono::duration<double>(o.wait_timeout)) {
-                log->warn("only {} of {} agents announced after {} s; starting anyway", seen.size(),
-                          o.wait_agents, o.wait_timeout);
+                int partial = 0;
+                for (const auto& [id, n] : seen) partial += static_cast<int>(n) + 1 < o.wait_agents;
+                log->warn("after {} s: {} of {} agents announced, {} of them do not see every "
+                          "other one; starting anyway",
+                          o.wait_timeout, seen.size(), o.wait_agents, partial);
                 break;
             }
             (void)states->wait(50ms);
             buf.clear();
             states->take(buf);
-            for (const auto& r : buf) seen.insert(r.data.id);
+            for (const auto& r : buf) {
+                if (r.data.step != 0 || r.data.id >= static_cast<std::uint32_t>(scenario.agents.count)) {
+                    continue;
+                }
+                seen[r.data.id] = std::max(seen[r.data.id], r.data.neighbours);
+            }
         }
         log->info("{} agents announced after {:.2f} s", seen.size(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

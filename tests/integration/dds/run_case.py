@@ -61,9 +61,13 @@ def wait(proc, timeout=150):
 
 
 def read_states(out):
+    """The states computed by a step (step >= 1). Step-0 states are the announcements before
+    the start, whose `neighbours` field is the number of peers seen, not used."""
     rows = []
     with open(os.path.join(out, "states.csv")) as f:
         for r in csv.DictReader(f):
+            if int(r["step"]) == 0:
+                continue
             rows.append({"t": float(r["t"]), "id": int(r["id"]), "step": int(r["step"]),
                          "phase": int(r["phase"]), "n": int(r["neighbours"]),
                          "p": (float(r["x"]), float(r["y"]), float(r["z"])),

@@ -34,6 +34,9 @@ struct AgentOptions {
     /// Realtime: this agent joins a running swarm (late start or restart): it never announces
     /// its t = 0 initial state, it starts where the formation is when the epoch shows.
     bool join = false;
+    /// Realtime: agent i steps (i mod N) / N of a period after the epoch grid (N = agents.count)
+    /// instead of every agent at the same instant (see RealtimeClock).
+    bool stagger = true;
     /// Lockstep: the run stops with an error ("time master lost") if it makes no progress
     /// (no new grant, or a granted step's states or command missing) for this long [s].
     double master_timeout = 30.0;

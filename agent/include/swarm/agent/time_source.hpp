@@ -25,10 +25,15 @@ class TimeSource {
 };
 
 /// Free-running realtime mode: t = (CLOCK_REALTIME - epoch) on every process of the machine;
-/// step k is due at epoch + k dt; latency counts from the reception time.
+/// step k is due at epoch + k dt + offset (0 <= offset < dt: the agents' step instants spread
+/// over the period, so that N processes do not all wake at once); latency counts from the
+/// reception time.
 class RealtimeClock final : public TimeSource {
   public:
-    RealtimeClock(std::int64_t epoch_ns, double dt) noexcept : epoch_ns_(epoch_ns), dt_(dt) {}
+    RealtimeClock(std::int64_t epoch_ns, double dt, double offset_s = 0.0) noexcept
+        : epoch_ns_(epoch_ns), dt_(dt), offset_(offset_s) {}
+    /// The step instants' offset within the period [s].
+    [[nodiscard]] double offset() const noexcept { return offset_; }
     [[nodiscard]] bool step_due(std::int64_t k) const noexcept override;
     void wait_for(std::int64_t k, std::chrono::milliseconds max) noexcept override;
     [[nodiscard]] double now() const noexcept override;
@@ -40,6 +45,7 @@ class RealtimeClock final : public TimeSource {
   private:
     std::int64_t epoch_ns_;
     double dt_;
+    double offset_;
 };
 
 /// CLOCK_REALTIME now [ns] (one definition for the whole project).

@@ -25,7 +25,8 @@ struct AgentState {
     Vec3 euler{};                ///< roll, pitch, yaw, world frame [rad]
     Vec3 body_rates{};           ///< p, q, r, body FRD axes [rad/s]
     std::uint32_t phase = 0;     ///< index of the formation phase the agent is applying
-    std::uint32_t neighbours = 0;  ///< neighbours used in this step [-]
+    std::uint32_t neighbours = 0;  ///< neighbours used in the step that produced this state;
+                                   ///< in a step-0 announcement: the peers received so far [-]
 };
 
 /// Topic "swarm_command" (RELIABLE, TRANSIENT_LOCAL). A formation phase, effective at t_effective.

@@ -1,0 +1,38 @@
+// The realtime clock's step instants: on the epoch grid plus the agent's stagger offset.
+#include "swarm/agent/time_source.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm::agent {
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+TEST(RealtimeClock, StepsAreDueOnTheGridShiftedByTheOffset) {
+    const double dt = 0.02;
+    // Epoch 10 s ago: step 500 (t = 10 s) is due without an offset, not with 15 ms of it.
+    const std::int64_t epoch = realtime_ns() - 10 * kSecond;
+    const RealtimeClock plain(epoch, dt);
+    const RealtimeClock shifted(epoch, dt, 0.015);
+    EXPECT_TRUE(plain.step_due(500));
+    EXPECT_FALSE(plain.step_due(501));
+    EXPECT_FALSE(shifted.step_due(500));
+    EXPECT_TRUE(shifted.step_due(499));
+    EXPECT_EQ(shifted.offset(), 0.015);
+    // The simulation time itself is not shifted: both clocks read the same t.
+    EXPECT_NEAR(plain.now(), shifted.now(), 1e-3);
+    EXPECT_NEAR(plain.now(), 10.0, 0.5);
+}
+
+TEST(RealtimeClock, WaitsUntilTheShiftedInstantAtMost) {
+    const double dt = 0.02;
+    const std::int64_t epoch = realtime_ns();
+    RealtimeClock shifted(epoch, dt, 0.01);
+    shifted.wait_for(0, std::chrono::milliseconds(50));  // until t = 10 ms
+    EXPECT_TRUE(shifted.step_due(0));
+    EXPECT_GE(shifted.now(), 0.01);
+    EXPECT_LT(shifted.now(), 0.045);  // generous: a shared machine may be slow to wake us
+}
+
+}  // namespace
+}  // namespace swarm::agent
