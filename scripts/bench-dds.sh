@@ -42,6 +42,8 @@ Options:
   --max-fail K         consecutive failed sizes per vendor before stopping [default: 2]
   --ddsperf-duration S seconds per ddsperf measurement, 0 = skip [default: 15]
   --swarm PATH         the swarm executable [default: build/bin/swarm]
+  --agent-arg ARG      extra argument for every agent, e.g. --agent-arg=--stagger-slots=1
+                       (repeatable)
   --report-only        do not run anything: re-analyse the runs in OUT, print the tables
   -h, --help           this text
 
@@ -60,6 +62,7 @@ max_fail=2
 ddsperf_duration=15
 swarm=build/bin/swarm
 report_only=0
+agent_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --vendors) vendors="${2//,/ }"; shift 2 ;;
@@ -72,6 +75,8 @@ while [ $# -gt 0 ]; do
     --ddsperf-duration) ddsperf_duration="$2"; shift 2 ;;
     --swarm) swarm="$2"; shift 2 ;;
     --report-only) report_only=1; shift ;;
+    --agent-arg) agent_args+=("--agent-arg=$2"); shift 2 ;;
+    --agent-arg=*) agent_args+=("--agent-arg=${1#--agent-arg=}"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench-dds: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
@@ -333,11 +338,11 @@ for v in $vendors; do
     [ "$fails" -ge "$max_fail" ] && { log "$v: stopping after $fails consecutive failed sizes"; break; }
     d="$out/$v/n$n"
     rm -rf "$d"; mkdir -p "$d"
-    extra=()
+    extra=("${agent_args[@]}")
     dds=$v
     if [ "$v" = fastdds-shm ]; then
       dds=fastdds
-      extra=(--agent-arg="--network-config=$root/qos/fastdds_shm_loopback.xml")
+      extra+=(--agent-arg="--network-config=$root/qos/fastdds_shm_loopback.xml")
     fi
     uptime > "$d/uptime_before.txt"
     read -r tot0 idle0 < <(cpu_stat)

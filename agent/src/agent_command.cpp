@@ -47,9 +47,12 @@ const swarm::app::CommandRegistrar kRegisterAgent{
         cmd.add_flag("--join", o.join,
                      "Realtime: join a running swarm (late start or restart): never announce the "
                      "t = 0 initial state");
-        cmd.add_flag("--stagger,!--no-stagger", o.stagger,
-                     "Realtime: step at id/N of a period after the epoch grid, so that N agents "
-                     "do not all wake at the same instant (default on)");
+        cmd.add_option("--stagger-slots", o.stagger_slots,
+                       "Realtime: spread the agents' step instants over this many slots of the "
+                       "period (agent i in slot i mod S), so that N agents do not all wake at "
+                       "once; 1 = every agent on the epoch grid (see docs/benchmarks.md)")
+            ->check(CLI::Range(1, 1000))
+            ->capture_default_str();
         cmd.add_option("--master-timeout", o.master_timeout,
                        "Lockstep: stop with an error after this long without a grant [s]")
             ->capture_default_str();

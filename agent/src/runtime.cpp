@@ -346,9 +346,10 @@ int realtime_loop(Session& s) {
         for (const auto& r : s.runs) {
             if (auto rc = check_time_mode(s, r.data)) return rc;
             if (r.data.state == 0 && !clock) {
-                const auto n = static_cast<std::uint32_t>(std::max(1, s.scenario.agents.count));
+                const auto slots = static_cast<std::uint32_t>(
+                    std::max(1, std::min(o.stagger_slots, s.scenario.agents.count)));
                 const double offset =
-                    o.stagger ? dt * static_cast<double>(o.id % n) / static_cast<double>(n) : 0.0;
+                    dt * static_cast<double>(o.id % slots) / static_cast<double>(slots);
                 clock.emplace(r.data.epoch_ns, dt, offset);
                 run_id = r.data.run_id;
                 s.log->info("run {}: epoch received, t = {:.3f} s", r.data.run_id, clock->now());

@@ -34,9 +34,12 @@ struct AgentOptions {
     /// Realtime: this agent joins a running swarm (late start or restart): it never announces
     /// its t = 0 initial state, it starts where the formation is when the epoch shows.
     bool join = false;
-    /// Realtime: agent i steps (i mod N) / N of a period after the epoch grid (N = agents.count)
-    /// instead of every agent at the same instant (see RealtimeClock).
-    bool stagger = true;
+    /// Realtime: agent i steps (i mod S) / S of a period after the epoch grid, S = this (at
+    /// most agents.count), instead of every agent at the same instant (RealtimeClock); 1: all
+    /// on the grid. Default 1: measured at 30 agents (docs/benchmarks.md), spreading the
+    /// instants did not reduce late steps and cost 25-50 % more CPU (a receiver wakes once per
+    /// slot instead of once per burst).
+    int stagger_slots = 1;
     /// Lockstep: the run stops with an error ("time master lost") if it makes no progress
     /// (no new grant, or a granted step's states or command missing) for this long [s].
     double master_timeout = 30.0;
