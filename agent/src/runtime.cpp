@@ -563,6 +563,7 @@ int lockstep_loop(Session& s) {
             if (auto rc = check_time_mode(s, r.data)) return rc;
             if (r.data.state == 0 && !run_id) {
                 run_id = r.data.run_id;
+                last_progress = Clock::now();  // the master timeout counts from here
                 s.log->info("run {}: lockstep, waiting for grants", r.data.run_id);
             } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
                 s.stop_reason = "supervisor stop";
@@ -613,7 +614,7 @@ int lockstep_loop(Session& s) {
                 last_initial = now;
             }
             const double limit = run_id ? o.master_timeout : o.start_timeout;
-            if (std::chrono::duration<double>(now - wall0).count() > limit && idle > limit) {
+            if (idle > limit) {
                 s.log->error("no {} from a time master within {} s",
                              run_id ? "ClockGrant" : "RunControl", limit);
                 s.stop_reason = "no start";

@@ -252,6 +252,14 @@ int run_launch(const LaunchOptions& o) {
         if (join) a.push_back("--join");
         a.insert(a.end(), {"--id", std::to_string(id), "--counters",
                            (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
+        // Until the RunControl the agent waits for the recorder's readiness (lockstep, up to
+        // 60 s) and the supervisor's discovery wait (max(30 s, 1 s per agent), see below).
+        const bool own_timeout =
+            std::any_of(o.agent_args.begin(), o.agent_args.end(),
+                        [](const std::string& x) { return x.rfind("--start-timeout", 0) == 0; });
+        if (!own_timeout) {
+            a.insert(a.end(), {"--start-timeout", std::to_string(90 + std::max(30, n))});
+        }
         a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
         Child& c = agents[id];
         c.name = "agent " + std::to_string(id);
@@ -282,7 +290,10 @@ int run_launch(const LaunchOptions& o) {
     std::vector<Child> supervisor(1);
     {
         auto a = base_args("supervisor", supervisor_vendor);
+        // Discovery among N participants on unicast loopback grows with N (60 Cyclone agents
+        // under load took over 30 s to see each other): allow 1 s per agent, at least 30 s.
         a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
+                           "--wait-timeout", std::to_string(std::max(30, n)),
                            "--start-delay", std::to_string(o.start_delay)});
         if (lockstep) {
             a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",
