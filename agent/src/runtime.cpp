@@ -493,12 +493,9 @@ int lockstep_loop(Session& s) {
     const auto wall0 = Clock::now();
     auto last_progress = wall0;  // last grant or step that moved the run on
     auto last_initial = wall0 - 1s;
-    std::int64_t relayed_at = -1;
-    std::int64_t reported_at = -1;  // the step whose blocking was last logged  // the step whose held states were last relayed
+    std::int64_t reported_at = -1;  // the step whose blocking was last logged
     std::uint64_t refused = 0;
-    std::uint64_t relays = 0;
     std::uint64_t callback_errors = 0;
-    constexpr auto kRelayAfter = 500ms;
     // The reader keeps the callback (and so the gate) after we return; closed, it does nothing.
     auto gate_ptr = std::make_shared<StepGate>();
 
@@ -534,10 +531,9 @@ int lockstep_loop(Session& s) {
             last_progress = Clock::now();
             s.after_step(res, t);
             if (s.k == total) {
-                s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused, {} "
-                            "relays",
-                            total, std::chrono::duration<double>(Clock::now() - wall0).count(),
-                            refused, relays);
+                s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total,
+                            std::chrono::duration<double>(Clock::now() - wall0).count(),
+                            refused);
             }
         }
     };
@@ -628,19 +624,12 @@ int lockstep_loop(Session& s) {
                 s.stop_reason = "time master lost";
                 return kExitFailure;
             }
-        } else if (now - last_progress > kRelayAfter) {
+        } else if (now - last_progress > 2s) {
             // Step k is granted but its command or some member's x_k is missing. Every x_k is
-            // on its way (reliable) unless a member died right after its write reached only
-            // some readers: after a stall, relay what we hold, as the time master does. The
-            // master removes a member that stays silent, so waiting is right; only a time
-            // master that stopped answering ends it.
-            if (relayed_at != s.k) {
-                for (const PeerState& p : inbox.relayable()) {
-                    (void)s.state_out->write(to_message(p));
-                }
-                relayed_at = s.k;
-                ++relays;
-            }
+            // on its way (reliable; the time master relays what it holds after a stall) or its
+            // member is dead and the master removes it, so waiting is right; only a time
+            // master that stopped answering ends it. (Members do not relay: each stall then
+            // cost N^2 sends, and under load a 60-agent swarm fed on its own relay storms.)
             if (reported_at != s.k && now - last_progress > 2s) {
                 const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
                 std::string ids;

@@ -7,8 +7,11 @@
 - converged: over the last 2 s of common sim time the agents' distances to the swarm centroid
   (in the x-y plane: phase A's formation plane, k = (0, 0, 1)) change by < 0.3 m, and every
   agent's velocity is within 0.5 m/s of the swarm's mean velocity;
-- with --reference (trajectory.csv of `swarm sim` on the same scenario): the sorted distances
-  to the centroid at the end match the in-process run's within 1.0 m each;
+- with --reference (trajectory.csv of `swarm sim` on the same scenario): the same rings at the
+  end: every agent's distance to the centroid is within 1.0 m of a ring radius of the
+  in-process run, and every ring of it has an agent within 1.0 m (the split of the agents
+  between the rings may differ: distributed asynchrony can send an agent to the other ring of
+  the double ring, which compared sorted radii position by position did not allow);
 - with --cut-length: the agents in --cut-ids (behind the cut link, away from the recorder) have
   a gap of at least half that length in their recorded states, and kept flying meanwhile: they
   moved forward by at least half of the swarm speed times the gap; every other agent has no
@@ -99,11 +102,22 @@ def main():
         ref = load(a.reference, {"id": "id", "t": "t", "x": "x", "y": "y", "z": "z",
                                  "vx": "vx", "vy": "vy", "vz": "vz"})
         r_ref, _ = radii(ref, min(t_end, min(s[-1][0] for s in ref.values())))
-        worst = max(abs(x - y) for x, y in zip(r_end, r_ref))
-        print(f"in-process reference radii {' '.join(f'{r:.2f}' for r in r_ref)} m; largest "
-              f"difference {worst:.3f} m")
-        if worst >= 1.0:
-            fail(f"pattern differs from the in-process run by {worst:.3f} m")
+        rings = []  # the reference's ring radii: clusters of radii closer than 1 m
+        for r in r_ref:
+            if rings and r - rings[-1][-1] < 1.0:
+                rings[-1].append(r)
+            else:
+                rings.append([r])
+        ring_r = [sum(c) / len(c) for c in rings]
+        off = max(min(abs(r - q) for q in ring_r) for r in r_end)
+        empty = [q for q in ring_r if min(abs(r - q) for r in r_end) >= 1.0]
+        print(f"in-process reference radii {' '.join(f'{r:.2f}' for r in r_ref)} m (rings "
+              f"{' '.join(f'{q:.2f}' for q in ring_r)} m); largest distance of an agent to a "
+              f"ring {off:.3f} m")
+        if off >= 1.0:
+            fail(f"an agent is {off:.3f} m from every ring of the in-process run")
+        if empty:
+            fail(f"no agent on the in-process run's ring(s) at {empty} m")
 
     if a.cut_length:
         # The recorder sits on host 1: during the cut it hears nothing from the cut host, so

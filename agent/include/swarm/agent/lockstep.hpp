@@ -17,7 +17,7 @@
 //     state exchange (window 1: one grant per step, a round trip through the master each).
 //   - Membership changes only where every remaining member is blocked (a removed member's
 //     state of that step never arrived), so all compute each step with the same members.
-//   - A member blocked on a step for a while republishes the peer states it holds of that
+//   - A member blocked on a step for 2 s republishes (once) the peer states it holds of that
 //     step and of the one before (a member that died mid-write may have reached only some).
 //   - So a run is a pure function of (scenario, seed): no wall-clock time enters a decision.
 // LockstepInbox holds the states as they arrive (any order, duplicates, one step ahead) until
