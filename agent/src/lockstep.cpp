@@ -48,15 +48,6 @@ std::vector<PeerState> LockstepInbox::take(std::uint64_t k,
     }
     held_.erase(held_.begin(), held_.lower_bound({k + 1, 0}));
     floor_ = std::max(floor_, k + 1);
-    last_taken_ = out;
-    return out;
-}
-
-std::vector<PeerState> LockstepInbox::relayable() const {
-    std::vector<PeerState> out = last_taken_;
-    for (auto it = held_.lower_bound({floor_, 0}); it != held_.lower_bound({floor_ + 1, 0}); ++it) {
-        out.push_back(it->second);
-    }
     return out;
 }
 

@@ -57,8 +57,9 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
             ->capture_default_str();
         cmd.add_option("--window", o.window,
                        "Lockstep: agents may run this many steps ahead of the step the time "
-                       "master has confirmed (1: one grant per step, the slowest)")
-            ->check(CLI::Range(1, 48))
+                       "master has confirmed (1: one grant per step; 0: by swarm size, 32 up to "
+                       "16 agents, 4 up to 40, else 1)")
+            ->check(CLI::Range(0, 48))
             ->capture_default_str();
         cmd.add_option("--wall-limit", o.wall_limit,
                        "Stop every process after this wall time [s] (default: realtime "

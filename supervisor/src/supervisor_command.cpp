@@ -51,8 +51,9 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->capture_default_str();
         cmd.add_option("--window", o.window,
                        "Lockstep: the members may run this many steps beyond the step every "
-                       "member's state reached the master (1: one grant per step)")
-            ->check(CLI::Range(1, 48))
+                       "member's state reached the master (1: one grant per step; 0: by swarm "
+                       "size, 32 up to 16 agents, 4 up to 40, else 1)")
+            ->check(CLI::Range(0, 48))
             ->capture_default_str();
         cmd.add_option("--progress-interval", o.progress_interval,
                        "Lockstep: progress line every this many wall seconds (0: none)")

@@ -69,26 +69,6 @@ TEST(LockstepInbox, RefusesOldFarAheadForeignAndOwnStates) {
     EXPECT_LE(box.size(), 2 * (LockstepInbox::kWindow + 1));
 }
 
-TEST(LockstepInbox, RelaysTheStatesOfTheLastTakenAndTheAwaitedStep) {
-    LockstepInbox box(0, 4);
-    const std::vector<std::uint32_t> members{0, 1, 2, 3};
-    (void)box.take(4, members);  // waiting for step 5
-    EXPECT_TRUE(box.relayable().empty());
-    for (std::uint32_t id : {3U, 1U, 2U}) (void)box.add(state(id, 5, id));
-    (void)box.add(state(2, 6, 20.0));  // one step ahead
-    (void)box.add(state(1, 7));        // two ahead: not relayed (nobody can wait for it yet)
-    (void)box.take(5, members);
-    (void)box.add(state(3, 6, 30.0));
-    const auto r = box.relayable();
-    ASSERT_EQ(r.size(), 5u);
-    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(r[i].step, 5u);
-    EXPECT_EQ(r[0].id, 1u);  // ascending id within a step
-    EXPECT_EQ(r[3].id, 2u);
-    EXPECT_EQ(r[3].position.x(), 20.0);
-    EXPECT_EQ(r[4].id, 3u);
-    EXPECT_EQ(r[4].step, 6u);
-}
-
 TEST(LockstepClock, LatencyCountsFromTheStateTime) {
     LockstepClock c(0.02);
     EXPECT_FALSE(c.step_due(0));

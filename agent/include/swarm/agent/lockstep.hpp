@@ -17,8 +17,6 @@
 //     state exchange (window 1: one grant per step, a round trip through the master each).
 //   - Membership changes only where every remaining member is blocked (a removed member's
 //     state of that step never arrived), so all compute each step with the same members.
-//   - A member blocked on a step for 2 s republishes (once) the peer states it holds of that
-//     step and of the one before (a member that died mid-write may have reached only some).
 //   - So a run is a pure function of (scenario, seed): no wall-clock time enters a decision.
 // LockstepInbox holds the states as they arrive (any order, duplicates, one step ahead) until
 // the step they belong to is computed.
@@ -58,9 +56,6 @@ class LockstepInbox {
     /// of a step <= k. Later steps stay.
     [[nodiscard]] std::vector<PeerState> take(std::uint64_t k,
                                               std::span<const std::uint32_t> members);
-    /// States held for relaying: those taken last (the step before floor()) and those of
-    /// floor() (ascending step, then id).
-    [[nodiscard]] std::vector<PeerState> relayable() const;
     /// The step the inbox waits for: states of older steps are refused.
     [[nodiscard]] std::uint64_t floor() const noexcept { return floor_; }
     [[nodiscard]] std::size_t size() const noexcept { return held_.size(); }
@@ -72,7 +67,6 @@ class LockstepInbox {
     std::uint32_t agent_count_;
     std::uint64_t floor_ = 0;
     std::map<std::pair<std::uint64_t, std::uint32_t>, PeerState> held_;  // (step, id)
-    std::vector<PeerState> last_taken_;
 };
 
 /// The time source of a lockstep member: simulation time is the granted step's; a sample's

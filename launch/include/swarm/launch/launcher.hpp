@@ -40,7 +40,7 @@ struct LaunchOptions {
     std::string time = "realtime";        ///< realtime | lockstep (supervisor = time master)
     double rtf = 0.0;                     ///< lockstep pacing (0: as fast as possible)
     double member_timeout = 10.0;         ///< lockstep: drop a silent member after this [s]
-    int window = 32;                      ///< lockstep: steps granted beyond the confirmed one
+    int window = 0;                       ///< lockstep: steps granted beyond the confirmed one (0: by size)
     std::optional<double> wall_limit;     ///< stop everything after this wall time [s]
 };
 

@@ -41,7 +41,7 @@ struct SupervisorOptions {
     bool lockstep = false;         ///< be the time master (ClockGrant) instead of an epoch clock
     double rtf = 0.0;              ///< pace grants to this real-time factor (0: as fast as possible)
     double member_timeout = 10.0;  ///< remove a member silent this long after the others answered [s]
-    int window = 32;               ///< steps granted beyond the confirmed one (1: a grant per step)
+    int window = 0;  ///< steps granted beyond the confirmed one (1: a grant per step; 0: by size)
     double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
     std::string result_file;       ///< lockstep result JSON (steps, members, removals, hash)
 };

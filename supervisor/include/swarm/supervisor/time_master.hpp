@@ -4,15 +4,16 @@
 //   announce (x_0 of each agent) -> members fixed -> RunControl{running, lockstep}
 //   The master confirms step s once it holds x_s of every member ("done" = the highest such s)
 //   and grants a horizon: ClockGrant{step = H, t = t_done, members, command_seq} lets the
-//   members compute every step k <= H, H = done + window - 1 (window 1: a grant per step). A
+//   members compute every step k <= H, H = done + window - 1 (window 1: a grant per step; by
+//   default 32 up to 16 members, 4 up to 40, else 1). A
 //   member computes step k once it holds x_k of every member, so the swarm advances at the pace
 //   of the state exchange itself, not of a round trip through the master.
-//   If `done` stalls (min(0.5 s, timeout / 4)), the master republishes the states it holds of
-//   steps done and done + 1 (so do the members, for what they hold). A member whose
+//   If `done` stalls (min(2.5 s, timeout / 4)), the master republishes the states it holds of
+//   steps done and done + 1 (a member may die right after its write reached only some). A member whose
 //   x_{done+1} is still missing member_timeout after the last arrival, while others have
 //   answered, is removed (log line, listed in the result) and the next grant names the rest;
 //   every other member is then blocked at step done + 1, so no member computed that step with
-//   the removed one. If nobody answers for max(60 s, 10 x timeout), all are removed.
+//   the removed one (unless its state reached a member but not us: counted, membership_races). If nobody answers for max(60 s, 10 x timeout), all are removed.
 //   RunControl{stop}; the result (steps, members, removals, state hash, wall time) as JSON.
 // Membership is the pure bookkeeping of that, unit-tested without DDS.
 
