@@ -8,10 +8,11 @@
   (in the x-y plane: phase A's formation plane, k = (0, 0, 1)) change by < 0.3 m, and every
   agent's velocity is within 0.5 m/s of the swarm's mean velocity;
 - with --reference (trajectory.csv of `swarm sim` on the same scenario): the same rings at the
-  end: every agent's distance to the centroid is within 1.0 m of a ring radius of the
-  in-process run, and every ring of it has an agent within 1.0 m (the split of the agents
-  between the rings may differ: distributed asynchrony can send an agent to the other ring of
-  the double ring, which compared sorted radii position by position did not allow);
+  end: every agent's distance to the centroid is within 1.0 m of some agent's in the in-process
+  run, and every ring of it (radii closer than 1 m grouped) has an agent within 1.0 m (the
+  split of the agents between the rings may differ: distributed asynchrony can send an agent
+  to the other ring of the double ring, which comparing sorted radii position by position did
+  not allow);
 - with --cut-length: the agents in --cut-ids (behind the cut link, away from the recorder) have
   a gap of at least half that length in their recorded states, and kept flying meanwhile: they
   moved forward by at least half of the swarm speed times the gap; every other agent has no
@@ -109,13 +110,14 @@ def main():
             else:
                 rings.append([r])
         ring_r = [sum(c) / len(c) for c in rings]
-        off = max(min(abs(r - q) for q in ring_r) for r in r_end)
-        empty = [q for q in ring_r if min(abs(r - q) for r in r_end) >= 1.0]
+        off = max(min(abs(r - q) for q in r_ref) for r in r_end)
+        empty = [round(sum(c) / len(c), 2) for c in rings
+                 if min(abs(r - q) for r in r_end for q in c) >= 1.0]
         print(f"in-process reference radii {' '.join(f'{r:.2f}' for r in r_ref)} m (rings "
-              f"{' '.join(f'{q:.2f}' for q in ring_r)} m); largest distance of an agent to a "
-              f"ring {off:.3f} m")
+              f"{' '.join(f'{q:.2f}' for q in ring_r)} m); largest distance of an agent's radius to "
+              f"the nearest in-process one {off:.3f} m")
         if off >= 1.0:
-            fail(f"an agent is {off:.3f} m from every ring of the in-process run")
+            fail(f"an agent's radius is {off:.3f} m from every radius of the in-process run")
         if empty:
             fail(f"no agent on the in-process run's ring(s) at {empty} m")
 
