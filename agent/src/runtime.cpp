@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -624,31 +624,15 @@ int lockstep_loop(Session& s) {
                 s.stop_reason = "time master lost";
                 return kExitFailure;
             }
-        } else if (now - last_progress > 2s) {
+        } else if (idle > 2.0) {
             // Step k is granted but its command or some member's x_k is missing. Every x_k is
             // on its way (reliable; the time master relays what it holds after a stall) or its
             // member is dead and the master removes it, so waiting is right; only a time
             // master that stopped answering ends it. (Members do not relay: each stall then
             // cost N^2 sends, and under load a 60-agent swarm fed on its own relay storms.)
-            if (reported_at != s.k && now - last_progress > 2s) {
-                const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
-                std::string ids;
-                for (std::size_t i = 0; i < missing.size() && i < 8; ++i) {
-                    ids += (i ? ", " : "") + std::to_string(missing[i]);
-                }
-                s.log->warn("step {} blocked for {:.1f} s: {}{}", s.k, idle,
-                            s.max_command_seq < grant->command_seq
-                                ? "FormationCommand " + std::to_string(grant->command_seq) +
-                                      " not received; "
-                                : std::string(),
-                            missing.empty() ? std::string("every state held")
-                                            : "waiting for the state of agent(s) " + ids);
-                reported_at = s.k;
-            }
+            const bool commands_held = s.max_command_seq >= grant->command_seq;
+            const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
             if (idle > o.master_timeout) {
-                const bool commands_held = s.max_command_seq >= grant->command_seq;
-                const auto missing =
-                    inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
                 if (!commands_held || missing.empty()) {
                     s.log->error("time master lost: FormationCommand {} of step {} not received "
                                  "for {:.1f} s",
@@ -660,6 +644,20 @@ int lockstep_loop(Session& s) {
                 }
                 s.stop_reason = "time master lost";
                 return kExitFailure;
+            }
+            if (reported_at != s.k) {
+                std::string ids;
+                for (std::size_t i = 0; i < missing.size() && i < 8; ++i) {
+                    ids += (i ? ", " : "") + std::to_string(missing[i]);
+                }
+                s.log->warn("step {} blocked for {:.1f} s: {}{}", s.k, idle,
+                            commands_held ? std::string()
+                                          : "FormationCommand " +
+                                                std::to_string(grant->command_seq) +
+                                                " not received; ",
+                            missing.empty() ? std::string("every state held")
+                                            : "waiting for the state of agent(s) " + ids);
+                reported_at = s.k;
             }
         }
         return std::nullopt;

@@ -4,6 +4,23 @@
 
 namespace swarm::supervisor {
 
+void Announcements::add(const msg::AgentState& s) {
+    if (s.step != 0 || s.id >= agent_count_) return;
+    first_.try_emplace(s.id, s);
+    auto& n = seen_[s.id];
+    n = std::max(n, s.neighbours);
+}
+
+std::size_t Announcements::partial() const noexcept {
+    std::size_t out = 0;
+    for (const auto& [id, n] : seen_) out += static_cast<std::size_t>(n) + 1 < first_.size();
+    return out;
+}
+
+bool Announcements::complete(std::size_t expected) const noexcept {
+    return first_.size() >= expected && partial() == 0;
+}
+
 Membership::Membership(std::vector<std::uint32_t> members, std::uint64_t ahead)
     : members_(std::move(members)), ahead_(ahead) {
     std::sort(members_.begin(), members_.end());

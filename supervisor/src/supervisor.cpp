@@ -70,35 +70,22 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     // Membership: every agent that announced its x_0. Start once each member holds every
     // other member's x_0 (its announcement's `neighbours`), so the state topic is fully matched.
     const int expected = o.wait_agents > 0 ? o.wait_agents : scenario.agents.count;
-    std::map<std::uint32_t, msg::AgentState> x0;
-    std::map<std::uint32_t, std::uint32_t> seen;  // id -> peers whose x_0 it holds
-    const auto mesh_complete = [&] {
-        if (static_cast<int>(x0.size()) < expected) return false;
-        for (const auto& [id, n] : seen) {
-            if (n + 1 < x0.size()) return false;
-        }
-        return true;
-    };
+    Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
     const auto t_wait = Clock::now();
-    while (!mesh_complete()) {
+    while (!announced.complete(static_cast<std::size_t>(expected))) {
         if (app::stop_requested()) return kExitInterrupted;
         if (Clock::now() - t_wait > std::chrono::duration<double>(o.wait_timeout)) {
-            log->warn("after {} s: {} of {} agents announced; not every one sees all others "
-                      "(non-deterministic start); starting anyway",
-                      o.wait_timeout, x0.size(), expected);
+            log->warn("after {} s: {} of {} agents announced, {} of them do not see every other "
+                      "one (non-deterministic start); starting anyway",
+                      o.wait_timeout, announced.states().size(), expected, announced.partial());
             break;
         }
         (void)states->wait(20ms);
         buf.clear();
         states->take(buf);
-        for (const auto& r : buf) {
-            const auto& d = r.data;
-            if (d.step == 0 && d.id < static_cast<std::uint32_t>(scenario.agents.count)) {
-                x0.try_emplace(d.id, d);
-                seen[d.id] = std::max(seen[d.id], d.neighbours);
-            }
-        }
+        for (const auto& r : buf) announced.add(r.data);
     }
+    const auto& x0 = announced.states();
     if (x0.empty()) {
         log->error("no agent announced itself within {} s: nothing to run", o.wait_timeout);
         return kExitFailure;
@@ -226,7 +213,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
             // A member may die right after its x_k reached us but not every peer, which would
             // leave the others waiting for it forever: after a short stall, republish what we
             // hold of steps done and done + 1 (the same samples; receivers keep the first copy
-            // of a (step, id)). The members relay what they hold, too.
+            // of a (step, id)).
             if (!relayed && now - last_done > relay_after) {
                 for (const auto& x : last_complete) (void)relay->write(x);
                 for (const auto& x : members.held(members.done() + 1)) (void)relay->write(x);
@@ -363,37 +350,25 @@ int run_supervisor(const SupervisorOptions& o) {
         // peers they have seen. Start once every expected agent announced and sees every other
         // one: then every pair is discovered and the first steps use the whole swarm (with
         // Fast DDS, discovery of some pairs among 20+ participants took seconds).
-        std::map<std::uint32_t, std::uint32_t> seen;  // id -> peers it has seen
+        Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
         std::vector<mw::Received<msg::AgentState>> buf;
         const auto t0 = std::chrono::steady_clock::now();
-        const auto mesh_complete = [&] {
-            if (static_cast<int>(seen.size()) < o.wait_agents) return false;
-            for (const auto& [id, n] : seen) {
-                if (static_cast<int>(n) + 1 < o.wait_agents) return false;
-            }
-            return true;
-        };
-        while (!mesh_complete() && !app::stop_requested()) {
+        while (!announced.complete(static_cast<std::size_t>(o.wait_agents)) &&
+               !app::stop_requested()) {
             if (std::chrono::steady_clock::now() - t0 >
                 std::chrono::duration<double>(o.wait_timeout)) {
-                int partial = 0;
-                for (const auto& [id, n] : seen) partial += static_cast<int>(n) + 1 < o.wait_agents;
                 log->warn("after {} s: {} of {} agents announced, {} of them do not see every "
                           "other one; starting anyway",
-                          o.wait_timeout, seen.size(), o.wait_agents, partial);
+                          o.wait_timeout, announced.states().size(), o.wait_agents,
+                          announced.partial());
                 break;
             }
             (void)states->wait(50ms);
             buf.clear();
             states->take(buf);
-            for (const auto& r : buf) {
-                if (r.data.step != 0 || r.data.id >= static_cast<std::uint32_t>(scenario.agents.count)) {
-                    continue;
-                }
-                seen[r.data.id] = std::max(seen[r.data.id], r.data.neighbours);
-            }
+            for (const auto& r : buf) announced.add(r.data);
         }
-        log->info("{} agents announced after {:.2f} s", seen.size(),
+        log->info("{} agents announced after {:.2f} s", announced.states().size(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
 

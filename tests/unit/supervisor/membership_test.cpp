@@ -77,5 +77,29 @@ TEST(Membership, RemovesTheSilentMembersOnlyAndForgetsTheirStates) {
     EXPECT_EQ(m.done(), 2U);
 }
 
+TEST(Announcements, CompleteOnlyWhenEveryAnnouncedAgentSeesEveryOther) {
+    Announcements a(4);
+    auto ann = [](std::uint32_t id, std::uint32_t seen) {
+        msg::AgentState s = x(id, 0);
+        s.neighbours = seen;
+        return s;
+    };
+    a.add(ann(0, 2));
+    a.add(ann(1, 2));
+    EXPECT_FALSE(a.complete(3));  // two of three expected
+    a.add(ann(2, 1));             // sees only one other
+    a.add(x(3, 5));               // not an announcement (step 5): ignored
+    a.add(ann(9, 3));             // unknown id: ignored
+    EXPECT_EQ(a.states().size(), 3U);
+    EXPECT_EQ(a.partial(), 1U);
+    EXPECT_FALSE(a.complete(3));
+    a.add(ann(2, 2));  // later announcement: now it sees both others
+    EXPECT_EQ(a.partial(), 0U);
+    EXPECT_TRUE(a.complete(3));
+    a.add(ann(3, 3));  // a fourth agent: the others must now see it too
+    EXPECT_FALSE(a.complete(3));
+    EXPECT_EQ(a.partial(), 3U);
+}
+
 }  // namespace
 }  // namespace swarm::supervisor

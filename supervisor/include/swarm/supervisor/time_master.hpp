@@ -26,6 +26,29 @@
 
 namespace swarm::supervisor {
 
+/// The agents' announcements before the start (step-0 states, `neighbours` = peers received):
+/// the mesh is complete once at least `expected` agents announced and every announced one
+/// has received every other one. Both time modes start on it.
+class Announcements {
+  public:
+    /// @param agent_count  ids 0..agent_count-1 are valid; other samples are ignored
+    explicit Announcements(std::uint32_t agent_count) noexcept : agent_count_(agent_count) {}
+    /// Takes a step-0 state (anything else is ignored); the first copy per id is kept.
+    void add(const msg::AgentState& s);
+    [[nodiscard]] bool complete(std::size_t expected) const noexcept;
+    /// Announced agents that have not received every other announced one.
+    [[nodiscard]] std::size_t partial() const noexcept;
+    /// The first announcement of each agent, by id.
+    [[nodiscard]] const std::map<std::uint32_t, msg::AgentState>& states() const noexcept {
+        return first_;
+    }
+
+  private:
+    std::uint32_t agent_count_;
+    std::map<std::uint32_t, msg::AgentState> first_;
+    std::map<std::uint32_t, std::uint32_t> seen_;  // id -> most peers it reported
+};
+
 class Membership {
   public:
     /// @param members  the members (sorted, duplicates removed); their x_0 is known (done = 0)
