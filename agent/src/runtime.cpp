@@ -103,16 +103,6 @@ nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps
             {"timing", timing.to_json()}};  // benchmark instrumentation (age_stats.hpp)
 }
 
-/// The simulation time of agent `id`'s first realtime report: one interval, plus id / count of
-/// an interval, so that the agents' once-per-interval reports (a LinkStats sample per link, the
-/// counters file) do not all fall on the same step. When they did, 30 agents reporting on the
-/// same tick made the steps after every full second late (measured: 3 % late steps at 30
-/// agents, every one of them 1-6 steps after a whole second).
-double first_report(double interval, std::uint32_t id, int count) noexcept {
-    const double n = static_cast<double>(std::max(1, count));
-    return interval * (1.0 + static_cast<double>(id % static_cast<std::uint32_t>(n)) / n);
-}
-
 void write_counters(const std::string& file, const nlohmann::json& j) {
     if (file.empty()) return;
     const std::string tmp = file + ".tmp";
@@ -190,7 +180,7 @@ struct Session {
 
     Session(const AgentOptions& options, sim::Scenario s)
         : o(options), scenario(std::move(s)), core(scenario, o.id),
-          next_stats(first_report(o.stats_interval, o.id, scenario.agents.count)) {
+          next_stats(first_report_time(o.stats_interval, o.id, scenario.agents.count)) {
         mw::ParticipantConfig pc;
         pc.vendor = o.vendor;
         pc.domain = o.domain;

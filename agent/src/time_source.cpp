@@ -27,4 +27,9 @@ double RealtimeClock::latency_base(double /*state_t*/, std::int64_t reception_ns
     return reception_ns > 0 ? to_sim(reception_ns) : now();
 }
 
+double first_report_time(double interval, std::uint32_t id, int count) noexcept {
+    const auto n = static_cast<std::uint32_t>(std::max(1, count));
+    return interval * (1.0 + static_cast<double>(id % n) / static_cast<double>(n));
+}
+
 }  // namespace swarm::agent

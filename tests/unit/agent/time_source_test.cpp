@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 namespace swarm::agent {
 namespace {
 
@@ -32,6 +35,24 @@ TEST(RealtimeClock, WaitsUntilTheShiftedInstantAtMost) {
     EXPECT_TRUE(shifted.step_due(0));
     EXPECT_GE(shifted.now(), 0.01);
     EXPECT_LT(shifted.now(), 0.045);  // generous: a shared machine may be slow to wake us
+}
+
+TEST(FirstReportTime, SpreadsTheSwarmsReportsOverOneInterval) {
+    // 30 agents at 50 Hz, one report per second: every agent reports first within [1 s, 2 s)
+    // and no two on the same step (the instants are interval / 30 = 33 ms apart, dt = 20 ms).
+    const double dt = 0.02;
+    const int n = 30;
+    std::set<long> steps;
+    for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
+        const double t = first_report_time(1.0, id, n);
+        EXPECT_GE(t, 1.0) << "agent " << id;
+        EXPECT_LT(t, 2.0) << "agent " << id;
+        steps.insert(std::lround(std::ceil(t / dt - 1e-9)));
+    }
+    EXPECT_EQ(steps.size(), static_cast<std::size_t>(n));
+    // Ids beyond the count wrap instead of leaving the interval; a count of 0 is one agent.
+    EXPECT_DOUBLE_EQ(first_report_time(1.0, 31, n), first_report_time(1.0, 1, n));
+    EXPECT_DOUBLE_EQ(first_report_time(2.0, 5, 0), 2.0);
 }
 
 }  // namespace

@@ -48,6 +48,13 @@ class RealtimeClock final : public TimeSource {
     double offset_;
 };
 
+/// The simulation time [s] of agent `id`'s first periodic report in realtime mode (a LinkStats
+/// sample per link and the counters file, then every `interval`): one interval plus id / count
+/// of an interval, so that the agents of a swarm report on different steps. When every agent
+/// reported on the same tick, the steps after each whole second were late (3 % late steps at
+/// 30 Cyclone agents, each 1-6 steps after a whole second; 0 % with this spread).
+[[nodiscard]] double first_report_time(double interval, std::uint32_t id, int count) noexcept;
+
 /// CLOCK_REALTIME now [ns] (one definition for the whole project).
 using swarm::realtime_ns;
 
