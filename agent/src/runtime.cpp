@@ -425,7 +425,9 @@ int realtime_loop(Session& s) {
         s.timing.on_step(t, clock->now(), core.links().table());
         ++s.k;
         s.publish(res.state, next_seq());
-        if (clock->now() - clock->offset() - static_cast<double>(s.k) * dt > dt) ++s.late_steps;
+        // Late: step k (due at t_k) finished after t_{k+1}, more than one period after it was
+        // due (s.k is already k + 1 here).
+        if (clock->now() - clock->offset() > static_cast<double>(s.k) * dt) ++s.late_steps;
         s.after_step(res, t);
         return std::nullopt;
     });
