@@ -44,6 +44,14 @@ Options:
   --swarm PATH         the swarm executable [default: build/bin/swarm]
   --agent-arg ARG      extra argument for every agent, e.g. --agent-arg=--stagger-slots=1
                        (repeatable)
+  --net MODE           loopback: the default network settings (qos/*_loopback.xml: unicast
+                       on 127.0.0.1, as every run of the swarm by default) |
+                       multicast-netns: every run (and ddsperf) inside a network namespace this
+                       script creates and removes, whose loopback has multicast enabled, with
+                       discovery and user data over multicast on it (Cyclone: AllowMulticast;
+                       Fast DDS: scripts/dds-netconfig.sh --data-multicast 239.255.0.2): a
+                       writer sends one datagram per sample instead of one per reader. Needs
+                       root (ip netns). Traffic never leaves the namespace. [default: loopback]
   --report-only        do not run anything: re-analyse the runs in OUT, print the tables
   -h, --help           this text
 
@@ -63,6 +71,7 @@ ddsperf_duration=15
 swarm=build/bin/swarm
 report_only=0
 agent_args=()
+net=loopback
 while [ $# -gt 0 ]; do
   case "$1" in
     --vendors) vendors="${2//,/ }"; shift 2 ;;
@@ -75,6 +84,8 @@ while [ $# -gt 0 ]; do
     --ddsperf-duration) ddsperf_duration="$2"; shift 2 ;;
     --swarm) swarm="$2"; shift 2 ;;
     --report-only) report_only=1; shift ;;
+    --net) net="$2"; shift 2 ;;
+    --net=*) net="${1#--net=}"; shift ;;
     --agent-arg) agent_args+=("--agent-arg=$2"); shift 2 ;;
     --agent-arg=*) agent_args+=("--agent-arg=${1#--agent-arg=}"); shift ;;
     -h|--help) usage; exit 0 ;;
@@ -86,6 +97,9 @@ for v in $vendors; do
     *) echo "bench-dds: --vendors: unknown vendor $v (cyclonedds fastdds fastdds-shm)" >&2; exit 2 ;;
   esac
 done
+case "$net" in loopback|multicast-netns) ;;
+  *) echo "bench-dds: --net: unknown mode '$net' (loopback multicast-netns)" >&2; exit 2 ;;
+esac
 for n in $agents; do
   [[ "$n" =~ ^[0-9]+$ && "$n" -ge 2 ]] || { echo "bench-dds: --agents: $n is not a size >= 2" >&2; exit 2; }
 done
@@ -246,7 +260,7 @@ if os.path.exists(p): meta = json.load(open(p))
 if meta:
     lines.append(f"Run {meta.get('started', '?')} .. {meta.get('ended', '?')} UTC, "
                  f"{meta.get('duration')} s per size, {meta.get('cpus')} CPUs, "
-                 f"commit {meta.get('commit', '?')}")
+                 f"commit {meta.get('commit', '?')}, network {meta.get('net', 'loopback')}")
     lines.append("")
 lines.append("| vendor | N | delivered min / mean | table coverage min | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
              "p99 age at use pooled (worst) | p99 wall age pooled (worst) | late steps max | "
@@ -324,8 +338,35 @@ children_cpu() {  # FILE: user + system CPU of this shell's reaped children (lau
 }
 
 child=""
-cleanup() { [ -n "$child" ] && kill -TERM "$child" 2>/dev/null; wait 2>/dev/null; exit 130; }
+netns=""
+remove_netns() {
+  if [ -n "$netns" ]; then ip netns del "$netns" 2>/dev/null || true; netns=""; fi
+}
+cleanup() { [ -n "$child" ] && kill -TERM "$child" 2>/dev/null; wait 2>/dev/null; remove_netns; exit 130; }
 trap cleanup INT TERM
+trap remove_netns EXIT
+
+# How every run (and ddsperf) reaches the network: as is (loopback), or inside a namespace of
+# ours with multicast on its loopback and the vendors' multicast configuration.
+in_net=()
+if [ "$net" = multicast-netns ]; then
+  [ "$(id -u)" = 0 ] || { echo "bench-dds: --net multicast-netns needs root (ip netns)" >&2; exit 2; }
+  command -v ip > /dev/null || { echo "bench-dds: --net multicast-netns needs ip (iproute2)" >&2; exit 2; }
+  netns="swarmbench-$$"
+  ip netns add "$netns" || { netns=""; echo "bench-dds: could not create network namespace" >&2; exit 2; }
+  ip netns exec "$netns" ip link set lo up
+  ip netns exec "$netns" ip link set lo multicast on
+  ip netns exec "$netns" ip route add 224.0.0.0/4 dev lo
+  netcfg="$out/netcfg"
+  mkdir -p "$netcfg"
+  "$root/scripts/dds-netconfig.sh" --vendor cyclonedds --address 127.0.0.1 --iface lo \
+      --discovery multicast --out "$netcfg/cyclonedds_loopback.xml"
+  "$root/scripts/dds-netconfig.sh" --vendor fastdds --address 127.0.0.1 --iface lo \
+      --discovery multicast --data-multicast 239.255.0.2 --out "$netcfg/fastdds_loopback.xml"
+  in_net=(ip netns exec "$netns" env "SWARM_DDS_CONFIG_DIR=$netcfg"
+          "CYCLONEDDS_URI=file://$netcfg/cyclonedds_loopback.xml")
+  log "network: namespace $netns, multicast on its loopback; configuration in $netcfg"
+fi
 
 started=$(date -u +%Y-%m-%dT%H:%M:%S)
 log "swarm sizes [$agents], vendors [$vendors], $duration s each -> $out"
@@ -350,7 +391,7 @@ for v in $vendors; do
     t0=$(date +%s.%N)
     log "$v N=$n: running (domain $dom, $duration s) ..."
     set +e
-    "$swarm" launch "$scenario" --agents "$n" --dds "$dds" --out "$d" --domain "$dom" \
+    "${in_net[@]}" "$swarm" launch "$scenario" --agents "$n" --dds "$dds" --out "$d" --domain "$dom" \
         --duration "$duration" --seed 1 --no-progress --log-level warn "${extra[@]}" \
         > "$d/launch.log" 2>&1 &
     child=$!
@@ -376,10 +417,10 @@ done
 ddsperf_one() {  # MODE_LABEL PING_ARGS... -> one JSON object on stdout
   local label=$1; shift
   local pdom=$((domain_base + 3)) f="$out/ddsperf_${label// /_}.txt"
-  ddsperf -D $((ddsperf_duration + 5)) -i "$pdom" pong > "$out/ddsperf_pong.txt" 2>&1 &
+  "${in_net[@]}" ddsperf -D $((ddsperf_duration + 5)) -i "$pdom" pong > "$out/ddsperf_pong.txt" 2>&1 &
   local pong=$!
   child=$pong
-  ddsperf -D "$ddsperf_duration" -i "$pdom" -Qminmatch:1 -Qinitwait:5 ping "$@" > "$f" 2>&1 || true
+  "${in_net[@]}" ddsperf -D "$ddsperf_duration" -i "$pdom" -Qminmatch:1 -Qinitwait:5 ping "$@" > "$f" 2>&1 || true
   kill -TERM "$pong" 2>/dev/null || true
   wait "$pong" 2>/dev/null || true
   child=""
@@ -423,10 +464,11 @@ fi
 log "machine after: $(uptime)"
 ended=$(date -u +%Y-%m-%dT%H:%M:%S)
 /usr/bin/python3 - "$out/meta.json" "$started" "$ended" "$duration" "$(nproc)" \
-    "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" "$agents" "$vendors" <<'PY'
+    "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" "$agents" "$vendors" "$net" <<'PY'
 import json, sys
-f, started, ended, duration, cpus, commit, agents, vendors = sys.argv[1:9]
+f, started, ended, duration, cpus, commit, agents, vendors, net = sys.argv[1:10]
 json.dump({"started": started, "ended": ended, "duration": float(duration), "cpus": int(cpus),
-           "commit": commit, "agents": agents, "vendors": vendors}, open(f, "w"), indent=1)
+           "commit": commit, "agents": agents, "vendors": vendors, "net": net},
+          open(f, "w"), indent=1)
 PY
 report

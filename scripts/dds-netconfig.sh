@@ -21,11 +21,16 @@
 #                  probes that many port pairs per peer (Cyclone MaxAutoParticipantIndex, Fast DDS
 #                  maxInitialPeersRange). Default 32.
 #   --server       Discovery Server locator, HOST:PORT (with --discovery server)
+#   --data-multicast GROUP  Fast DDS only: user data (states, commands) also to this IPv4
+#                  multicast group (defaultMulticastLocatorList), so a writer sends one datagram
+#                  per sample instead of one per reader. Cyclone DDS with --discovery multicast
+#                  already sends data to multicast when several readers are reachable by it.
 set -euo pipefail
 
 die() { echo "dds-netconfig: $*" >&2; exit 2; }
 
 vendor="" address="" iface="" discovery="multicast" max_participants=32 server="" out=""
+data_multicast=""
 peers=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -36,8 +41,9 @@ while [ $# -gt 0 ]; do
     --peer) peers+=("${2:?}"); shift 2 ;;
     --max-participants) max_participants="${2:?}"; shift 2 ;;
     --server) server="${2:?}"; shift 2 ;;
+    --data-multicast) data_multicast="${2:?}"; shift 2 ;;
     --out) out="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -53,6 +59,11 @@ fi
 [[ "$max_participants" =~ ^[0-9]+$ ]] && [ "$max_participants" -ge 1 ] && [ "$max_participants" -le 120 ] \
   || die "--max-participants must be 1..120, got '$max_participants'"
 [ -n "$out" ] || die "--out FILE is required"
+if [ -n "$data_multicast" ]; then
+  [ "$vendor" = fastdds ] || die "--data-multicast is a Fast DDS setting (Cyclone DDS sends data to multicast by itself with --discovery multicast)"
+  [[ "$data_multicast" =~ ^(22[4-9]|23[0-9])\.[0-9]+\.[0-9]+\.[0-9]+$ ]] \
+    || die "--data-multicast must be an IPv4 multicast group (224.0.0.0-239.255.255.255), got '$data_multicast'"
+fi
 if [ "$discovery" = unicast ] && [ ${#peers[@]} -eq 0 ]; then
   die "--discovery unicast needs at least one --peer"
 fi
@@ -161,6 +172,13 @@ EOT
   echo "        </builtin>"
   if [ "$discovery" = serve ]; then
     echo "        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>"
+  fi
+  if [ -n "$data_multicast" ]; then
+    # Readers announce this group: a writer sends each sample once to it (the kernel delivers a
+    # copy to every joined socket) instead of once per matched reader.
+    echo "        <defaultMulticastLocatorList>"
+    echo "          <locator><udpv4><address>$data_multicast</address></udpv4></locator>"
+    echo "        </defaultMulticastLocatorList>"
   fi
   if [ "$discovery" = unicast ]; then
     echo "        <defaultUnicastLocatorList>"
