@@ -318,6 +318,7 @@ int realtime_loop(Session& s) {
     const std::int64_t total = core.total_steps();
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_initial = wall0 - 1s;
+    const auto announce_every = announce_interval(100ms, s.scenario.agents.count);
     const auto next_seq = [&] { return ++s.seq; };
 
     // Distinct peers whose samples arrived (before the link model: the supervisor's start waits
@@ -380,7 +381,7 @@ int realtime_loop(Session& s) {
             // Announce the initial state so the supervisor can count the agents; not when the
             // run is already under way: a late joiner's t = 0 state would be a lie (it starts
             // where the formation is now, start_at below).
-            if (!o.join && !(clock && joining_late) && now_wall - last_initial >= 100ms) {
+            if (!o.join && !(clock && joining_late) && now_wall - last_initial >= announce_every) {
                 // `neighbours` of an announcement: the peers seen so far (the supervisor starts
                 // the clock once every agent sees every other one).
                 PeerState x0 = core.state();
@@ -499,6 +500,8 @@ int lockstep_loop(Session& s) {
     const auto wall0 = Clock::now();
     auto last_progress = wall0;  // last grant or step that moved the run on
     auto last_initial = wall0 - 1s;
+    const auto announce_every = announce_interval(std::chrono::milliseconds(50),
+                                                  s.scenario.agents.count);
     std::int64_t reported_at = -1;  // the step whose blocking was last logged
     std::uint64_t refused = 0;
     std::uint64_t callback_errors = 0;
@@ -609,7 +612,7 @@ int lockstep_loop(Session& s) {
         const double idle = std::chrono::duration<double>(now - last_progress).count();
 
         if (s.k == 0 && !grant) {  // announce x_0 until the first grant
-            if (now - last_initial >= 50ms) {
+            if (now - last_initial >= announce_every) {
                 PeerState x0 = core.state();
                 x0.neighbours = static_cast<std::uint32_t>(inbox.count(0));  // peers seen
                 s.publish(x0, 1);

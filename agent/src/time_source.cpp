@@ -32,4 +32,12 @@ double first_report_time(double interval, std::uint32_t id, int count) noexcept 
     return interval * (1.0 + static_cast<double>(id % n) / static_cast<double>(n));
 }
 
+std::chrono::milliseconds announce_interval(std::chrono::milliseconds base, int count) noexcept {
+    constexpr double kDeliveriesPerSecond = 5000.0;
+    const double n = static_cast<double>(std::max(1, count));
+    const auto budget = std::chrono::milliseconds(
+        static_cast<std::int64_t>(std::ceil(1000.0 * n * (n - 1.0) / kDeliveriesPerSecond)));
+    return std::clamp(budget, base, std::max(base, std::chrono::milliseconds(1000)));
+}
+
 }  // namespace swarm::agent

@@ -55,5 +55,23 @@ TEST(FirstReportTime, SpreadsTheSwarmsReportsOverOneInterval) {
     EXPECT_DOUBLE_EQ(first_report_time(2.0, 5, 0), 2.0);
 }
 
+TEST(AnnounceInterval, KeepsTheSwarmsAnnouncementsNearABudgetAndWithinBounds) {
+    using std::chrono::milliseconds;
+    // Small swarms announce at the base period (9 agents: 72 deliveries per round).
+    EXPECT_EQ(announce_interval(milliseconds(50), 9), milliseconds(50));
+    EXPECT_EQ(announce_interval(milliseconds(100), 1), milliseconds(100));
+    EXPECT_EQ(announce_interval(milliseconds(100), 0), milliseconds(100));
+    // Large ones stretch it: N (N - 1) deliveries per round / interval <= 5000 per second.
+    for (int n : {30, 40, 60}) {
+        const auto every = announce_interval(milliseconds(50), n);
+        const double per_second = n * (n - 1) / (static_cast<double>(every.count()) * 1e-3);
+        EXPECT_LE(per_second, 5000.0 + 1e-9) << n << " agents";
+        EXPECT_GT(per_second, 4000.0) << n << " agents";  // not slower than needed
+    }
+    // Never more than a second, unless the base itself is longer.
+    EXPECT_EQ(announce_interval(milliseconds(50), 500), milliseconds(1000));
+    EXPECT_EQ(announce_interval(milliseconds(2000), 500), milliseconds(2000));
+}
+
 }  // namespace
 }  // namespace swarm::agent

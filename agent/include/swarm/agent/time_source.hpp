@@ -55,6 +55,14 @@ class RealtimeClock final : public TimeSource {
 /// 30 Cyclone agents, each 1-6 steps after a whole second; 0 % with this spread).
 [[nodiscard]] double first_report_time(double interval, std::uint32_t id, int count) noexcept;
 
+/// How often an agent announces its initial state while it waits for the start: `base` for
+/// small swarms, longer for large ones so that the announcements of all N agents (N (N - 1)
+/// deliveries per round) stay near 5000 deliveries per second, at most 1 s. At 60 agents a
+/// 50 ms period meant 70,000 reliable deliveries per second during discovery, more than this
+/// machine delivers at all, and discovery did not complete.
+[[nodiscard]] std::chrono::milliseconds announce_interval(std::chrono::milliseconds base,
+                                                          int count) noexcept;
+
 /// CLOCK_REALTIME now [ns] (one definition for the whole project).
 using swarm::realtime_ns;
 
