@@ -412,9 +412,9 @@ int realtime_loop(Session& s) {
             return std::nullopt;
         }
         if (!clock->step_due(s.k)) {
-            // Sleep until the step is due (one wake-up of this thread per step: waking every
-            // few ms to poll cost 4 of the agent's 5 context switches per period, which the
-            // 30-agent swarm could not afford); the cap bounds how late a stop is seen.
+            // Sleep until the step is due: one wake-up of this thread per step (polling every
+            // 5 ms woke it about 4 more times per period, for nothing); the cap bounds how late
+            // a stop is seen.
             clock->wait_for(s.k, 50ms);
             return std::nullopt;
         }

@@ -58,8 +58,8 @@ class RealtimeClock final : public TimeSource {
 /// How often an agent announces its initial state while it waits for the start: `base` for
 /// small swarms, longer for large ones so that the announcements of all N agents (N (N - 1)
 /// deliveries per round) stay near 5000 deliveries per second, at most 1 s. At 60 agents a
-/// 50 ms period meant 70,000 reliable deliveries per second during discovery, more than this
-/// machine delivers at all, and discovery did not complete.
+/// 50 ms period meant 70,000 reliable deliveries per second during discovery, more than a
+/// 2-core machine delivers, and discovery starved (docs/benchmarks.md, "Lockstep throughput").
 [[nodiscard]] std::chrono::milliseconds announce_interval(std::chrono::milliseconds base,
                                                           int count) noexcept;
 
