@@ -246,19 +246,22 @@ int run_launch(const LaunchOptions& o) {
         recorder[0].pid = spawn(a, dir / "recorder.log");
         recorder[0].running = true;
     }
+    // Discovery among N participants on unicast loopback grows with N (60 Cyclone agents under
+    // load took over 30 s to see each other): the supervisor waits 1 s per agent, at least 30 s.
+    const int discovery_wait_s = std::max(30, n);
+    // Until the RunControl an agent waits for the recorder's readiness (lockstep, up to 60 s)
+    // and that discovery wait; unless the user gave an agent --start-timeout.
+    const bool agents_own_start_timeout =
+        std::any_of(o.agent_args.begin(), o.agent_args.end(),
+                    [](const std::string& x) { return x.rfind("--start-timeout", 0) == 0; });
     std::vector<Child> agents(static_cast<std::size_t>(n));
     const auto start_agent = [&](std::uint32_t id, bool join) {
         auto a = base_args("agent", vendor_of(id));
         if (join) a.push_back("--join");
         a.insert(a.end(), {"--id", std::to_string(id), "--counters",
                            (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
-        // Until the RunControl the agent waits for the recorder's readiness (lockstep, up to
-        // 60 s) and the supervisor's discovery wait (max(30 s, 1 s per agent), see below).
-        const bool own_timeout =
-            std::any_of(o.agent_args.begin(), o.agent_args.end(),
-                        [](const std::string& x) { return x.rfind("--start-timeout", 0) == 0; });
-        if (!own_timeout) {
-            a.insert(a.end(), {"--start-timeout", std::to_string(90 + std::max(30, n))});
+        if (!agents_own_start_timeout) {
+            a.insert(a.end(), {"--start-timeout", std::to_string(90 + discovery_wait_s)});
         }
         a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
         Child& c = agents[id];
@@ -290,10 +293,8 @@ int run_launch(const LaunchOptions& o) {
     std::vector<Child> supervisor(1);
     {
         auto a = base_args("supervisor", supervisor_vendor);
-        // Discovery among N participants on unicast loopback grows with N (60 Cyclone agents
-        // under load took over 30 s to see each other): allow 1 s per agent, at least 30 s.
         a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
-                           "--wait-timeout", std::to_string(std::max(30, n)),
+                           "--wait-timeout", std::to_string(discovery_wait_s),
                            "--start-delay", std::to_string(o.start_delay)});
         if (lockstep) {
             a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",

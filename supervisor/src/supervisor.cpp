@@ -92,7 +92,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     }
     std::vector<std::uint32_t> ids;
     for (const auto& [id, s] : x0) ids.push_back(id);
-    Membership members(ids, 48 + 4);  // a member is at most `window` (<= 48) steps ahead
+    Membership members(ids, kMaxWindow + 4);  // a member is at most `window` steps ahead
     log->info("lockstep: {} members after {:.2f} s", ids.size(),
               std::chrono::duration<double>(Clock::now() - t_wait).count());
 
@@ -128,11 +128,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     std::uint64_t relays = 0;
     std::uint64_t raced = 0;      // removals while a later state was held (see below)
     std::uint64_t grants_sent = 0;
-    // --window 0 (auto), measured on Cyclone (docs/benchmarks.md): 9 agents 31x real time with
-    // 32 and 27x with 4; 30 agents 1.66x with 32, 1.69x with 4, 1.44x with 1; 60 agents 0.05x
-    // with 32, 0.13x with 4, 0.2x with 1 (a long horizon lets many steps' traffic overlap).
-    const std::int64_t window =
-        o.window > 0 ? o.window : ids.size() <= 16 ? 32 : ids.size() <= 40 ? 4 : 1;
+    const std::int64_t window = o.window > 0 ? o.window : default_window(ids.size());
     const std::int64_t regrant = std::max<std::int64_t>(1, window / 4);
     // Relaying is for a member that died mid-write, rare: a short threshold relayed (2 N
     // states to N readers) on most steps of a slow 60-agent run.

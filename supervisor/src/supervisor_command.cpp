@@ -6,6 +6,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/supervisor/supervisor.hpp"
+#include "swarm/supervisor/time_master.hpp"
 
 namespace {
 
@@ -53,7 +54,7 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
                        "Lockstep: the members may run this many steps beyond the step every "
                        "member's state reached the master (1: one grant per step; 0: by swarm "
                        "size, 32 up to 16 agents, 4 up to 40, else 1)")
-            ->check(CLI::Range(0, 48))
+            ->check(CLI::Range(0, swarm::supervisor::kMaxWindow))
             ->capture_default_str();
         cmd.add_option("--progress-interval", o.progress_interval,
                        "Lockstep: progress line every this many wall seconds (0: none)")

@@ -101,5 +101,14 @@ TEST(Announcements, CompleteOnlyWhenEveryAnnouncedAgentSeesEveryOther) {
     EXPECT_EQ(a.partial(), 3U);
 }
 
+TEST(DefaultWindow, ShortensTheHorizonAsTheSwarmGrows) {
+    EXPECT_EQ(default_window(1), 32);
+    EXPECT_EQ(default_window(16), 32);
+    EXPECT_EQ(default_window(17), 4);
+    EXPECT_EQ(default_window(40), 4);
+    EXPECT_EQ(default_window(41), 1);
+    for (std::size_t n = 1; n <= 200; ++n) EXPECT_LE(default_window(n), kMaxWindow) << n;
+}
+
 }  // namespace
 }  // namespace swarm::supervisor

@@ -5,18 +5,20 @@
 //   The master confirms step s once it holds x_s of every member ("done" = the highest such s)
 //   and grants a horizon: ClockGrant{step = H, t = t_done, members, command_seq} lets the
 //   members compute every step k <= H, H = done + window - 1 (window 1: a grant per step; by
-//   default 32 up to 16 members, 4 up to 40, else 1). A
-//   member computes step k once it holds x_k of every member, so the swarm advances at the pace
-//   of the state exchange itself, not of a round trip through the master.
+//   default `default_window`). A member computes step k once it holds x_k of every member, so
+//   the swarm advances at the pace of the state exchange itself, not of a round trip through
+//   the master.
 //   If `done` stalls (min(2.5 s, timeout / 4)), the master republishes the states it holds of
-//   steps done and done + 1 (a member may die right after its write reached only some). A member whose
-//   x_{done+1} is still missing member_timeout after the last arrival, while others have
-//   answered, is removed (log line, listed in the result) and the next grant names the rest;
-//   every other member is then blocked at step done + 1, so no member computed that step with
-//   the removed one (unless its state reached a member but not us: counted, membership_races). If nobody answers for max(60 s, 10 x timeout), all are removed.
+//   steps done and done + 1 (a member may die right after its write reached only some). A
+//   member whose x_{done+1} is still missing member_timeout after the last arrival, while
+//   others have answered, is removed (log line, listed in the result) and the next grant names
+//   the rest; every other member is then blocked at step done + 1, so no member computed that
+//   step with the removed one (unless its state reached a member but not us: counted,
+//   membership_races). If nobody answers for max(60 s, 10 x timeout), all are removed.
 //   RunControl{stop}; the result (steps, members, removals, state hash, wall time) as JSON.
 // Membership is the pure bookkeeping of that, unit-tested without DDS.
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -25,6 +27,17 @@
 #include "swarm/mw/messages.hpp"
 
 namespace swarm::supervisor {
+
+/// The longest horizon `--window` accepts [steps].
+inline constexpr int kMaxWindow = 48;
+
+/// The window for `--window 0`, by the number of members. Measured on Cyclone
+/// (docs/benchmarks.md, "Lockstep throughput"): 9 agents 31x real time with 32 and 27x with 4;
+/// 30 agents 1.66x with 32, 1.69x with 4, 1.44x with 1; 60 agents 0.05x with 32, 0.13x with 4,
+/// 0.2x with 1 (a long horizon lets many steps' traffic overlap on a saturated machine).
+[[nodiscard]] constexpr int default_window(std::size_t members) noexcept {
+    return members <= 16 ? 32 : members <= 40 ? 4 : 1;
+}
 
 /// The agents' announcements before the start (step-0 states, `neighbours` = peers received):
 /// the mesh is complete once at least `expected` agents announced and every announced one
