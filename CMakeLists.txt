@@ -15,6 +15,14 @@ option(SWARM_WITH_FASTDDS "Build the Fast DDS backend" ON)
 option(SWARM_WITH_CYCLONEDDS "Build the Cyclone DDS backend" ON)
 option(SWARM_BUILD_TESTS "Build the unit and integration tests" ON)
 option(SWARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# A compiler cache pays off when several checkouts (git worktrees) of the project build on one
+# machine; CI's fresh machine has no ccache and builds exactly as without this option.
+option(SWARM_CCACHE "Compile through ccache when it is installed" ON)
+find_program(SWARM_CCACHE_PROGRAM ccache)
+if(SWARM_CCACHE AND SWARM_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${SWARM_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SWARM_CCACHE_PROGRAM})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SwarmOptions)   # swarm::warnings, swarm::sanitizers, swarm_add_command()

@@ -106,11 +106,19 @@ nlohmann::json Histogram::to_json() const {
     for (std::size_t i = 0; i < bins_.size(); ++i) {
         if (bins_[i] != 0) bins.push_back({i, bins_[i]});
     }
-    return {{"count", count_},      {"mean", mean()},       {"min", min_},
-            {"p50", quantile(0.5)}, {"p90", quantile(0.9)}, {"p99", quantile(0.99)},
-            {"max", max_},          {"non_finite", non_finite_},
-            {"lo", lo_},            {"width", width_},      {"under", under_},
-            {"over", over_},        {"bins", bins}};
+    return {{"count", count_},
+            {"mean", mean()},
+            {"min", min_},
+            {"p50", quantile(0.5)},
+            {"p90", quantile(0.9)},
+            {"p99", quantile(0.99)},
+            {"max", max_},
+            {"non_finite", non_finite_},
+            {"lo", lo_},
+            {"width", width_},
+            {"under", under_},
+            {"over", over_},
+            {"bins", bins}};
 }
 
 ProcessUsage process_usage() noexcept {
@@ -160,13 +168,13 @@ void AgeStats::on_step(double t_k, double now, const PeerTable& table) noexcept 
 }
 
 nlohmann::json AgeStats::to_json() const {
-    return {{"samples", samples_},
-            {"steps", steps_},
-            {"publish_to_take_s", latency_.to_json()},
-            {"state_age_s", age_.to_json()},
-            {"state_age_wall_s", age_wall_.to_json()},
-            {"process", usage_json(process_usage(), at_create_,
-                                   stepped_ ? &at_first_step_ : nullptr)}};
+    return {
+        {"samples", samples_},
+        {"steps", steps_},
+        {"publish_to_take_s", latency_.to_json()},
+        {"state_age_s", age_.to_json()},
+        {"state_age_wall_s", age_wall_.to_json()},
+        {"process", usage_json(process_usage(), at_create_, stepped_ ? &at_first_step_ : nullptr)}};
 }
 
 }  // namespace swarm::agent

@@ -18,8 +18,7 @@ struct Cli {
 };
 
 const swarm::app::CommandRegistrar kRegisterAgent{
-    "agent", "Run one agent of a scenario as its own DDS participant",
-    [](CLI::App& cmd) {
+    "agent", "Run one agent of a scenario as its own DDS participant", [](CLI::App& cmd) {
         auto cli = std::make_shared<Cli>();
         auto& o = cli->options;
         cmd.add_option("--id", o.id, "Agent id, 0 .. agents.count-1")->required();

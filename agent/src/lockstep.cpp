@@ -32,8 +32,8 @@ std::vector<std::uint32_t> LockstepInbox::missing(std::uint64_t k,
 }
 
 std::size_t LockstepInbox::count(std::uint64_t k) const {
-    return static_cast<std::size_t>(std::distance(held_.lower_bound({k, 0}),
-                                                  held_.lower_bound({k + 1, 0})));
+    return static_cast<std::size_t>(
+        std::distance(held_.lower_bound({k, 0}), held_.lower_bound({k + 1, 0})));
 }
 
 std::vector<PeerState> LockstepInbox::take(std::uint64_t k,

@@ -56,9 +56,7 @@ bool NetworkEngine::required(const sim::Scenario& scenario) {
 }
 
 NetworkEngine::NetworkEngine(const sim::Scenario& scenario)
-    : dt_(1.0 / scenario.network.state_rate_hz),
-      total_(0),
-      schedule_(on_control_grid(scenario)) {
+    : dt_(1.0 / scenario.network.state_rate_hz), total_(0), schedule_(on_control_grid(scenario)) {
     const auto n = static_cast<std::uint32_t>(std::max(0, scenario.agents.count));
     const auto commands = scenario_commands(scenario);
     cores_.reserve(n);

@@ -163,9 +163,9 @@ struct Session {
     std::unique_ptr<mw::Writer<msg::LinkStats>> stats_out;
     std::unique_ptr<mw::Reader<msg::ClockGrant>> grants;  // lockstep only
     OwnEcho echo;
-    AgeStats timing;            ///< latency / age / CPU instrumentation (realtime benchmark)
-    std::uint64_t seq = 0;      ///< realtime: +1 per publication; lockstep: step + 1
-    std::int64_t k = 0;         ///< next step to compute
+    AgeStats timing;        ///< latency / age / CPU instrumentation (realtime benchmark)
+    std::uint64_t seq = 0;  ///< realtime: +1 per publication; lockstep: step + 1
+    std::int64_t k = 0;     ///< next step to compute
     std::uint64_t late_steps = 0;
     std::uint64_t max_command_seq = 0;
     double max_neighbour_distance = 0.0;
@@ -179,7 +179,9 @@ struct Session {
     std::vector<mw::Received<msg::RunControl>> runs;
 
     Session(const AgentOptions& options, sim::Scenario s)
-        : o(options), scenario(std::move(s)), core(scenario, o.id),
+        : o(options),
+          scenario(std::move(s)),
+          core(scenario, o.id),
           next_stats(first_report_time(o.stats_interval, o.id, scenario.agents.count)) {
         mw::ParticipantConfig pc;
         pc.vendor = o.vendor;
@@ -334,8 +336,7 @@ int realtime_loop(Session& s) {
                 seen[r.data.id] = true;
                 ++seen_count;
             }
-            s.timing.on_sample(r.data.t, r.info.source_timestamp_ns,
-                               r.info.reception_timestamp_ns);
+            s.timing.on_sample(r.data.t, r.info.source_timestamp_ns, r.info.reception_timestamp_ns);
             const double base =
                 clock ? clock->latency_base(r.data.t, r.info.reception_timestamp_ns) : now;
             (void)core.offer(from_message(r.data), base, now);
@@ -365,7 +366,8 @@ int realtime_loop(Session& s) {
         // Waiting for the start (the epoch, and a phase in force now, so that a late joiner
         // knows where the formation is).
         const std::int64_t k_now =
-            clock ? std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(clock->now() / dt)))
+            clock ? std::max<std::int64_t>(0,
+                                           static_cast<std::int64_t>(std::floor(clock->now() / dt)))
                   : 0;
         const bool joining_late = k_now > static_cast<std::int64_t>(std::lround(1.0 / dt));
         const bool can_start = clock && (started || core.ready(k_now));
@@ -500,8 +502,8 @@ int lockstep_loop(Session& s) {
     const auto wall0 = Clock::now();
     auto last_progress = wall0;  // last grant or step that moved the run on
     auto last_initial = wall0 - 1s;
-    const auto announce_every = announce_interval(std::chrono::milliseconds(50),
-                                                  s.scenario.agents.count);
+    const auto announce_every =
+        announce_interval(std::chrono::milliseconds(50), s.scenario.agents.count);
     std::int64_t reported_at = -1;  // the step whose blocking was last logged
     std::uint64_t refused = 0;
     std::uint64_t callback_errors = 0;
@@ -530,8 +532,7 @@ int lockstep_loop(Session& s) {
                inbox.complete(static_cast<std::uint64_t>(s.k), grant->members)) {
             const double t = static_cast<double>(s.k) * dt;
             clock.grant(s.k);
-            for (const PeerState& p :
-                 inbox.take(static_cast<std::uint64_t>(s.k), grant->members)) {
+            for (const PeerState& p : inbox.take(static_cast<std::uint64_t>(s.k), grant->members)) {
                 (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
             }
             const AgentStepResult res = core.step(s.k);
@@ -541,8 +542,7 @@ int lockstep_loop(Session& s) {
             s.after_step(res, t);
             if (s.k == total) {
                 s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total,
-                            std::chrono::duration<double>(Clock::now() - wall0).count(),
-                            refused);
+                            std::chrono::duration<double>(Clock::now() - wall0).count(), refused);
             }
         }
     };
@@ -643,13 +643,15 @@ int lockstep_loop(Session& s) {
             const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
             if (idle > o.master_timeout) {
                 if (!commands_held || missing.empty()) {
-                    s.log->error("time master lost: FormationCommand {} of step {} not received "
-                                 "for {:.1f} s",
-                                 grant->command_seq, s.k, idle);
+                    s.log->error(
+                        "time master lost: FormationCommand {} of step {} not received "
+                        "for {:.1f} s",
+                        grant->command_seq, s.k, idle);
                 } else {
-                    s.log->error("time master lost: step {} waits {:.1f} s for the state of {} "
-                                 "member(s) (first: agent {})",
-                                 s.k, idle, missing.size(), missing.front());
+                    s.log->error(
+                        "time master lost: step {} waits {:.1f} s for the state of {} "
+                        "member(s) (first: agent {})",
+                        s.k, idle, missing.size(), missing.front());
                 }
                 s.stop_reason = "time master lost";
                 return kExitFailure;
@@ -660,10 +662,10 @@ int lockstep_loop(Session& s) {
                     ids += (i ? ", " : "") + std::to_string(missing[i]);
                 }
                 s.log->warn("step {} blocked for {:.1f} s: {}{}", s.k, idle,
-                            commands_held ? std::string()
-                                          : "FormationCommand " +
-                                                std::to_string(grant->command_seq) +
-                                                " not received; ",
+                            commands_held
+                                ? std::string()
+                                : "FormationCommand " + std::to_string(grant->command_seq) +
+                                      " not received; ",
                             missing.empty() ? std::string("every state held")
                                             : "waiting for the state of agent(s) " + ids);
                 reported_at = s.k;

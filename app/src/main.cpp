@@ -28,9 +28,10 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
-    CLI::App cli{"swarmfield: UAV swarm formation flight with bounded bifurcating potential "
-                 "fields, in-process or distributed over DDS (Fast DDS / Cyclone DDS)",
-                 "swarm"};
+    CLI::App cli{
+        "swarmfield: UAV swarm formation flight with bounded bifurcating potential "
+        "fields, in-process or distributed over DDS (Fast DDS / Cyclone DDS)",
+        "swarm"};
     cli.set_version_flag("--version", std::string(kVersion));
     cli.require_subcommand(1);
     cli.footer("Run 'swarm <command> --help' for the options of a command.");

@@ -166,14 +166,16 @@ int run_launch(const LaunchOptions& o) {
         throw ConfigError("--time " + o.time + ": expected realtime or lockstep");
     }
     if (lockstep && !o.start_late.empty()) {
-        throw ConfigError("--start-late is not available with --time lockstep: the members of a "
-                          "lockstep run are fixed when it starts");
+        throw ConfigError(
+            "--start-late is not available with --time lockstep: the members of a "
+            "lockstep run are fixed when it starts");
     }
     if (lockstep && std::abs(scenario.time.dt - dt) > 1e-12 * dt) {
-        log->warn("time.dt = {} s differs from the control period 1 / network.state_rate_hz = {} "
-                  "s: lockstep agents step at the control period, so `swarm sim` of this "
-                  "scenario differs unless it uses the network engine",
-                  scenario.time.dt, dt);
+        log->warn(
+            "time.dt = {} s differs from the control period 1 / network.state_rate_hz = {} "
+            "s: lockstep agents step at the control period, so `swarm sim` of this "
+            "scenario differs unless it uses the network engine",
+            scenario.time.dt, dt);
     }
 
     const std::filesystem::path dir(o.out);
@@ -197,9 +199,9 @@ int run_launch(const LaunchOptions& o) {
     auto participant = mw::make_participant(pc);
     // Realtime: states counted for the progress line. Lockstep: the grants say how far the run
     // is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
-    auto states_in = lockstep ? nullptr
-                              : participant->state_reader(std::string(mw::kStateTopic),
-                                                          "state_record");
+    auto states_in = lockstep
+                         ? nullptr
+                         : participant->state_reader(std::string(mw::kStateTopic), "state_record");
     auto run_in = participant->run_reader(std::string(mw::kRunTopic), "run");
     // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
     auto clock_in =
@@ -226,20 +228,19 @@ int run_launch(const LaunchOptions& o) {
     std::vector<Child> recorder;
     const std::filesystem::path record_file = dir / "record.swrec";
     if (o.record) {
-        std::vector<std::string> a{exe,          "record",   "--out",
-                                   record_file.string(), "--overwrite",
-                                   "--dds",      logger_vendor, "--domain",
-                                   std::to_string(o.domain), "--scenario", o.scenario,
-                                   "--ignore-run-stop"};
+        std::vector<std::string> a{
+            exe,        "record",           "--out",    record_file.string(),     "--overwrite",
+            "--dds",    logger_vendor,      "--domain", std::to_string(o.domain), "--scenario",
+            o.scenario, "--ignore-run-stop"};
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
         for (const auto& s : common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
         if (lockstep) {
             // Lockstep states are VOLATILE: the time master starts only once the recorder has
             // matched every agent's writer, or the record would miss the first steps.
-            a.insert(a.end(), {"--state-qos", "state_lockstep", "--ready-file",
-                               (dir / "recorder.ready").string(), "--ready-writers",
-                               std::to_string(n)});
+            a.insert(a.end(),
+                     {"--state-qos", "state_lockstep", "--ready-file",
+                      (dir / "recorder.ready").string(), "--ready-writers", std::to_string(n)});
         }
         recorder.resize(1);
         recorder[0].name = "recorder";
@@ -282,9 +283,10 @@ int run_launch(const LaunchOptions& o) {
             reap(recorder);
             if (!recorder[0].running ||
                 std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60)) {
-                log->warn("the recorder did not match the {} agents' state writers; the record "
-                          "may miss the first steps",
-                          n);
+                log->warn(
+                    "the recorder did not match the {} agents' state writers; the record "
+                    "may miss the first steps",
+                    n);
                 break;
             }
             std::this_thread::sleep_for(20ms);
@@ -294,13 +296,13 @@ int run_launch(const LaunchOptions& o) {
     {
         auto a = base_args("supervisor", supervisor_vendor);
         a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
-                           "--wait-timeout", std::to_string(discovery_wait_s),
-                           "--start-delay", std::to_string(o.start_delay)});
+                           "--wait-timeout", std::to_string(discovery_wait_s), "--start-delay",
+                           std::to_string(o.start_delay)});
         if (lockstep) {
-            a.insert(a.end(), {"--rtf", std::to_string(o.rtf), "--member-timeout",
-                               std::to_string(o.member_timeout), "--window",
-                               std::to_string(o.window), "--result",
-                               (dir / "lockstep.json").string()});
+            a.insert(a.end(),
+                     {"--rtf", std::to_string(o.rtf), "--member-timeout",
+                      std::to_string(o.member_timeout), "--window", std::to_string(o.window),
+                      "--result", (dir / "lockstep.json").string()});
         }
         supervisor[0].name = "supervisor";
         supervisor[0].pid = spawn(a, dir / "supervisor.log");
@@ -317,11 +319,10 @@ int run_launch(const LaunchOptions& o) {
     for (const auto& e : o.kill) kills[e.id] = e.t;
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_progress = wall0;
-    const double wall_limit =
-        o.wall_limit ? *o.wall_limit
-        : !lockstep  ? scenario.time.duration + 120.0
-        : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
-                     : 4.0 * scenario.time.duration + 300.0;
+    const double wall_limit = o.wall_limit ? *o.wall_limit
+                              : !lockstep  ? scenario.time.duration + 120.0
+                              : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
+                                           : 4.0 * scenario.time.duration + 300.0;
     std::vector<mw::Received<msg::ClockGrant>> gbuf;
     double granted_t = -1.0;  // lockstep: t every member has reached (the latest grant's t)
     std::optional<std::chrono::steady_clock::time_point> first_grant;  // lockstep: stepping began
@@ -487,7 +488,8 @@ int run_launch(const LaunchOptions& o) {
         nlohmann::json result = nlohmann::json::parse(in, nullptr, false);
         if (result.is_discarded() || !result.is_object()) {
             failed = true;
-            log->error("{}: no lockstep result from the supervisor", (dir / "lockstep.json").string());
+            log->error("{}: no lockstep result from the supervisor",
+                       (dir / "lockstep.json").string());
         } else {
             info.extra["lockstep"] = result;
             info.extra["states"] = result["states"];
@@ -538,14 +540,10 @@ int run_launch(const LaunchOptions& o) {
         } else {
             log->warn("--no-record: summary.json has no pattern metrics (no states recorded)");
         }
-        nlohmann::json summary = {{"scenario", scenario.name},
-                                  {"seed", scenario.seed},
-                                  {"engine", info.engine},
-                                  {"command_line", info.command_line},
-                                  {"interrupted", interrupted},
-                                  {"wall_time_s", wall_time},
-                                  {"links", nullptr},
-                                  {"metrics", nullptr}};
+        nlohmann::json summary = {{"scenario", scenario.name},  {"seed", scenario.seed},
+                                  {"engine", info.engine},      {"command_line", info.command_line},
+                                  {"interrupted", interrupted}, {"wall_time_s", wall_time},
+                                  {"links", nullptr},           {"metrics", nullptr}};
         for (const auto& [key, value] : info.extra.items()) summary[key] = value;
         sim::write_json(dir / "summary.json", summary);
         log->info("wrote {}/summary.json without metrics{}", dir.string(),

@@ -248,9 +248,8 @@ class CycloneReader final : public Reader<Msg> {
         if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
         on_data_ = std::move(fn);
         dds_listener_t* l = dds_create_listener(this);
-        dds_lset_data_available(l, [](dds_entity_t, void* self) {
-            static_cast<CycloneReader*>(self)->on_data_();
-        });
+        dds_lset_data_available(
+            l, [](dds_entity_t, void* self) { static_cast<CycloneReader*>(self)->on_data_(); });
         const dds_return_t rc = dds_set_listener(reader_, l);
         dds_delete_listener(l);
         if (rc != DDS_RETCODE_OK) {

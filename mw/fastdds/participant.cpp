@@ -2,6 +2,7 @@
 // core, so a writer or reader outliving its Participant object is still deleted safely.
 
 #include <chrono>
+#include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -12,10 +13,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
-#include <condition_variable>
 #include <mutex>
-#include <thread>
 #include <set>
+#include <thread>
 
 #include "backend.hpp"
 #include "convert.hpp"
@@ -280,8 +280,7 @@ class FastReader final : public Reader<Msg> {
         });
         if (reader_->set_listener(&listener_, dds::StatusMask::data_available()) !=
             ReturnCode::RETCODE_OK) {
-            throw RuntimeError("Fast DDS could not set a data listener on a reader of " +
-                               profile_);
+            throw RuntimeError("Fast DDS could not set a data listener on a reader of " + profile_);
         }
     }
     int matched() const noexcept override {

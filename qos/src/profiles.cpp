@@ -78,9 +78,8 @@ std::string describe(const Profile& p) {
        << (p.history == History::kKeepLast ? "KEEP_LAST " + std::to_string(p.depth) : "KEEP_ALL")
        << " limits=" << p.limits.max_samples << '/' << p.limits.max_instances << '/'
        << p.limits.max_samples_per_instance << " liveliness=" << static_cast<int>(p.liveliness)
-       << (p.ignore_local ? " ignore_local" : "")
-       << " lease=" << p.lease_ns << "ns deadline=" << p.deadline_ns
-       << "ns heartbeat=" << p.heartbeat_period_ns << "ns";
+       << (p.ignore_local ? " ignore_local" : "") << " lease=" << p.lease_ns
+       << "ns deadline=" << p.deadline_ns << "ns heartbeat=" << p.heartbeat_period_ns << "ns";
     return os.str();
 }
 

@@ -42,7 +42,8 @@ std::vector<SerializedMessage> state_batch(std::size_t n, std::size_t agents, st
         m.source_timestamp_ns = t_ns - 150'000;
         m.reception_timestamp_ns = t_ns;
         m.payload.assign(kStatePayload, static_cast<std::uint8_t>(i));
-        for (std::size_t b = 8; b < kStatePayload; b += 8) m.payload[b] ^= static_cast<std::uint8_t>(seq >> (b % 24));
+        for (std::size_t b = 8; b < kStatePayload; b += 8)
+            m.payload[b] ^= static_cast<std::uint8_t>(seq >> (b % 24));
     }
     return v;
 }
@@ -73,7 +74,12 @@ void BM_StoreStateSamples(benchmark::State& state) {
         static_cast<double>(bytes) / static_cast<double>(std::max<std::uint64_t>(stored, 1));
     remove_recording(path);
 }
-BENCHMARK(BM_StoreStateSamples)->Arg(1)->Arg(100)->Arg(5000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_StoreStateSamples)
+    ->Arg(1)
+    ->Arg(100)
+    ->Arg(5000)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 // Reading back in reception order with payloads (what replay/export/analyze do).
 void BM_ReadStateSamples(benchmark::State& state) {

@@ -9,9 +9,9 @@
 #include "swarm/common/error.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/resample.hpp"
-#include "swarm/sim/state_hash.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "swarm/sim/engine.hpp"
+#include "swarm/sim/state_hash.hpp"
 #include "typed.hpp"
 
 namespace swarm::recorder {
@@ -53,7 +53,8 @@ sim::Scenario recorded_scenario(const std::string& file,
         try {
             scenario.seed = std::stoull(seed);
         } catch (const std::exception&) {
-            warnings.push_back("recorded seed '" + seed + "' is not a number; keeping the "
+            warnings.push_back("recorded seed '" + seed +
+                               "' is not a number; keeping the "
                                "scenario's");
         }
     }
@@ -111,15 +112,15 @@ void write_states_csv(const fs::path& path, std::vector<Used>& states) {
     if (!out) throw RuntimeError(path.string() + ": write failed");
 }
 
-void write_link_stats_csv(const fs::path& path,
-                          const std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStats>&
-                              latest) {
+void write_link_stats_csv(
+    const fs::path& path,
+    const std::map<std::pair<std::uint32_t, std::uint32_t>, msg::LinkStats>& latest) {
     std::ofstream out(path);
     if (!out) throw RuntimeError(path.string() + ": cannot write");
     out << "receiver,sender,t,offered,dropped,delayed,used,rejected\n";
     for (const auto& [key, m] : latest) {
-        out << m.receiver << ',' << m.sender << ',' << m.t << ',' << m.offered << ','
-            << m.dropped << ',' << m.delayed << ',' << m.used << ',' << m.rejected << '\n';
+        out << m.receiver << ',' << m.sender << ',' << m.t << ',' << m.offered << ',' << m.dropped
+            << ',' << m.delayed << ',' << m.used << ',' << m.rejected << '\n';
     }
     if (!out) throw RuntimeError(path.string() + ": write failed");
 }
@@ -177,10 +178,9 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
     if (samples.empty()) {
         throw ConfigError("recording '" + file + "' has no usable samples on '" + o.state_topic +
                           "'" +
-                          (result.states_skipped
-                               ? " (" + std::to_string(result.states_skipped) +
-                                     " skipped: foreign ids or non-finite states)"
-                               : std::string()));
+                          (result.states_skipped ? " (" + std::to_string(result.states_skipped) +
+                                                       " skipped: foreign ids or non-finite states)"
+                                                 : std::string()));
     }
     if (result.states_skipped) {
         result.warnings.push_back(std::to_string(result.states_skipped) +
@@ -223,8 +223,11 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
             t.rejected += x.rejected;
         }
         result.links = t;
-        links = {{"offered", t.offered}, {"dropped", t.dropped}, {"delayed", t.delayed},
-                 {"used", t.used},       {"rejected", t.rejected}};
+        links = {{"offered", t.offered},
+                 {"dropped", t.dropped},
+                 {"delayed", t.delayed},
+                 {"used", t.used},
+                 {"rejected", t.rejected}};
         write_link_stats_csv(out_dir / "link_stats.csv", latest);
     }
 

@@ -45,9 +45,10 @@ int run_analyze(const AnalyzeOptions& o) {
     ao.info.command_line = app::command_line();
     const auto r = recorder::analyze_recording(o.file, o.out, ao);
     for (const auto& w : r.warnings) log->warn("{}", w);
-    log->info("{} agents, {} frames (dt {} s, {} interpolated values) -> {}/summary.json, "
-              "trajectory.csv",
-              r.agents, r.frames, r.grid_dt_s, r.interpolated, o.out);
+    log->info(
+        "{} agents, {} frames (dt {} s, {} interpolated values) -> {}/summary.json, "
+        "trajectory.csv",
+        r.agents, r.frames, r.grid_dt_s, r.interpolated, o.out);
     return kExitOk;
 }
 

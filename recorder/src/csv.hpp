@@ -31,15 +31,24 @@ inline const char* csv_header(const msg::AgentState*) {
            "p_radps,q_radps,r_radps,phase,neighbours";
 }
 inline void csv_fields(std::string& s, const msg::AgentState& m) {
-    csv_int(s, m.id); s += ',';
-    csv_int(s, m.seq); s += ',';
-    csv_int(s, m.step); s += ',';
-    csv_double(s, m.t); s += ',';
-    csv_vec(s, m.position); s += ',';
-    csv_vec(s, m.velocity); s += ',';
-    csv_vec(s, m.euler); s += ',';
-    csv_vec(s, m.body_rates); s += ',';
-    csv_int(s, m.phase); s += ',';
+    csv_int(s, m.id);
+    s += ',';
+    csv_int(s, m.seq);
+    s += ',';
+    csv_int(s, m.step);
+    s += ',';
+    csv_double(s, m.t);
+    s += ',';
+    csv_vec(s, m.position);
+    s += ',';
+    csv_vec(s, m.velocity);
+    s += ',';
+    csv_vec(s, m.euler);
+    s += ',';
+    csv_vec(s, m.body_rates);
+    s += ',';
+    csv_int(s, m.phase);
+    s += ',';
     csv_int(s, m.neighbours);
 }
 
@@ -48,32 +57,47 @@ inline const char* csv_header(const msg::FormationCommand*) {
            "u_x_mps";
 }
 inline void csv_fields(std::string& s, const msg::FormationCommand& m) {
-    csv_int(s, m.seq); s += ',';
-    csv_int(s, m.phase); s += ',';
+    csv_int(s, m.seq);
+    s += ',';
+    csv_int(s, m.phase);
+    s += ',';
     for (double v : {m.t_effective, m.mu, m.r, m.c_r, m.l_r, m.c_h, m.c_e, m.l_e}) {
         csv_double(s, v);
         s += ',';
     }
-    csv_vec(s, m.k); s += ',';
+    csv_vec(s, m.k);
+    s += ',';
     csv_double(s, m.u_x);
 }
 
-inline const char* csv_header(const msg::RunControl*) { return "run_id,epoch_ns,duration_s,state,time_mode"; }
+inline const char* csv_header(const msg::RunControl*) {
+    return "run_id,epoch_ns,duration_s,state,time_mode";
+}
 inline void csv_fields(std::string& s, const msg::RunControl& m) {
-    csv_int(s, m.run_id); s += ',';
-    csv_int(s, m.epoch_ns); s += ',';
-    csv_double(s, m.duration); s += ',';
-    csv_int(s, unsigned{m.state}); s += ',';
+    csv_int(s, m.run_id);
+    s += ',';
+    csv_int(s, m.epoch_ns);
+    s += ',';
+    csv_double(s, m.duration);
+    s += ',';
+    csv_int(s, unsigned{m.state});
+    s += ',';
     csv_int(s, unsigned{m.time_mode});
 }
 
 /// members: agent ids separated by spaces in one column.
-inline const char* csv_header(const msg::ClockGrant*) { return "step,t_s,run_id,command_seq,members"; }
+inline const char* csv_header(const msg::ClockGrant*) {
+    return "step,t_s,run_id,command_seq,members";
+}
 inline void csv_fields(std::string& s, const msg::ClockGrant& m) {
-    csv_int(s, m.step); s += ',';
-    csv_double(s, m.t); s += ',';
-    csv_int(s, m.run_id); s += ',';
-    csv_int(s, m.command_seq); s += ',';
+    csv_int(s, m.step);
+    s += ',';
+    csv_double(s, m.t);
+    s += ',';
+    csv_int(s, m.run_id);
+    s += ',';
+    csv_int(s, m.command_seq);
+    s += ',';
     for (std::size_t i = 0; i < m.members.size(); ++i) {
         if (i) s += ' ';
         csv_int(s, m.members[i]);
@@ -84,13 +108,20 @@ inline const char* csv_header(const msg::LinkStats*) {
     return "receiver,sender,t_s,offered,dropped,delayed,used,rejected";
 }
 inline void csv_fields(std::string& s, const msg::LinkStats& m) {
-    csv_int(s, m.receiver); s += ',';
-    csv_int(s, m.sender); s += ',';
-    csv_double(s, m.t); s += ',';
-    csv_int(s, m.offered); s += ',';
-    csv_int(s, m.dropped); s += ',';
-    csv_int(s, m.delayed); s += ',';
-    csv_int(s, m.used); s += ',';
+    csv_int(s, m.receiver);
+    s += ',';
+    csv_int(s, m.sender);
+    s += ',';
+    csv_double(s, m.t);
+    s += ',';
+    csv_int(s, m.offered);
+    s += ',';
+    csv_int(s, m.dropped);
+    s += ',';
+    csv_int(s, m.delayed);
+    s += ',';
+    csv_int(s, m.used);
+    s += ',';
     csv_int(s, m.rejected);
 }
 

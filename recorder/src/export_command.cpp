@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "csv.hpp"
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/storage.hpp"
-#include "csv.hpp"
 #include "typed.hpp"
 
 namespace {

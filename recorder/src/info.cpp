@@ -155,7 +155,8 @@ std::string to_text(const RecordingSummary& s) {
     };
     o << "Vendor:    " << get(meta::kVendor) << "   domain: " << get(meta::kDomain)
       << "   seed: " << get(meta::kSeed) << "   swarm " << get(meta::kVersion) << '\n';
-    if (s.metadata.count(meta::kScenarioPath)) o << "Scenario:  " << get(meta::kScenarioPath) << '\n';
+    if (s.metadata.count(meta::kScenarioPath))
+        o << "Scenario:  " << get(meta::kScenarioPath) << '\n';
     std::snprintf(buf, sizeof buf, "Duration:  %.3f s   messages: %llu\n", s.duration_s,
                   static_cast<unsigned long long>(s.message_count));
     o << buf;
@@ -172,14 +173,12 @@ std::string to_text(const RecordingSummary& s) {
     std::uint64_t total_missing = 0;
     for (const auto& w : s.writers) {
         total_missing += w.missing;
-        std::snprintf(buf, sizeof buf,
-                      "  %-18s %s  %8llu msgs  seq %llu..%llu  missing %llu in %llu gaps",
-                      w.topic.c_str(), guid_to_hex(w.guid).c_str(),
-                      static_cast<unsigned long long>(w.count),
-                      static_cast<unsigned long long>(w.first_seq),
-                      static_cast<unsigned long long>(w.last_seq),
-                      static_cast<unsigned long long>(w.missing),
-                      static_cast<unsigned long long>(w.gap_count));
+        std::snprintf(
+            buf, sizeof buf, "  %-18s %s  %8llu msgs  seq %llu..%llu  missing %llu in %llu gaps",
+            w.topic.c_str(), guid_to_hex(w.guid).c_str(), static_cast<unsigned long long>(w.count),
+            static_cast<unsigned long long>(w.first_seq),
+            static_cast<unsigned long long>(w.last_seq), static_cast<unsigned long long>(w.missing),
+            static_cast<unsigned long long>(w.gap_count));
         o << buf;
         if (w.duplicates) o << "  duplicates " << w.duplicates;
         if (!w.gaps.empty()) {

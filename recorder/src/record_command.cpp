@@ -174,7 +174,8 @@ const swarm::app::CommandRegistrar kRecord{
         cmd.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
         cmd.add_option("--duration", o->duration, "Stop after this long [s] (0 = until stopped)")
             ->capture_default_str();
-        cmd.add_option("--scenario", o->scenario, "Scenario file of the run (stored in the record)");
+        cmd.add_option("--scenario", o->scenario,
+                       "Scenario file of the run (stored in the record)");
         cmd.add_option("--set", o->overrides,
                        "Scenario override FIELD=VALUE of the run (repeatable, stored with the "
                        "scenario; swarm analyze applies them)");

@@ -181,12 +181,13 @@ void Recorder::storage_loop() {
     const auto period = std::chrono::milliseconds(options_.flush_interval_ms);
     auto next = std::chrono::steady_clock::now() + period;
     while (!stopping_.load()) {
-        std::this_thread::sleep_until(std::min(next, std::chrono::steady_clock::now() +
-                                                         std::chrono::milliseconds(20)));
+        std::this_thread::sleep_until(
+            std::min(next, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
         if (std::chrono::steady_clock::now() >= next) {
             write_pending();
             next += period;
-            if (next < std::chrono::steady_clock::now()) next = std::chrono::steady_clock::now() + period;
+            if (next < std::chrono::steady_clock::now())
+                next = std::chrono::steady_clock::now() + period;
         }
     }
 }

@@ -122,15 +122,15 @@ int run_replay(const ReplayOptions& o) {
         writers[{w.topic, w.guid}] = recorder::detail::visit_kind(*kind, [&](auto tag) {
             using T = typename decltype(tag)::type;
             auto tw = std::make_unique<TypedReplayWriter<T>>();
-            tw->writer = recorder::detail::make_writer<T>(
-                *participant, w.topic, recorder::detail::default_qos(*kind));
+            tw->writer = recorder::detail::make_writer<T>(*participant, w.topic,
+                                                          recorder::detail::default_qos(*kind));
             return std::unique_ptr<ReplayWriter>(std::move(tw));
         });
     }
     // Wait (bounded) until every writer sees a reader, so the first samples are not lost.
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::duration<double>(o.match_timeout));
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::duration<double>(o.match_timeout));
     for (;;) {
         bool all = true;
         for (const auto& [key, w] : writers) all = all && w->matched() > 0;
@@ -144,14 +144,15 @@ int run_replay(const ReplayOptions& o) {
               o.rate, mw::vendor_name(pc.vendor), o.domain);
 
     recorder::SteadyClock clock;
-    const auto stats = recorder::play(*reader, po, clock, [&](const recorder::SerializedMessage& m) {
-        auto it = writers.find({m.topic, m.writer_guid});
-        return it != writers.end() && it->second->publish(m);
-    });
+    const auto stats =
+        recorder::play(*reader, po, clock, [&](const recorder::SerializedMessage& m) {
+            auto it = writers.find({m.topic, m.writer_guid});
+            return it != writers.end() && it->second->publish(m);
+        });
     // Let reliable samples reach late acknowledgers before the writers go away.
-    const auto linger_end = std::chrono::steady_clock::now() +
-                            std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                std::chrono::duration<double>(o.linger));
+    const auto linger_end =
+        std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::duration<double>(o.linger));
     while (!app::stop_requested() && std::chrono::steady_clock::now() < linger_end) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }

@@ -55,7 +55,7 @@ std::string describe(sqlite3* db, int rc) {
 
 /// RAII prepared statement.
 class Stmt {
-public:
+  public:
     Stmt() = default;
     Stmt(sqlite3* db, const char* sql) {
         const int rc = sqlite3_prepare_v3(db, sql, -1, SQLITE_PREPARE_PERSISTENT, &s_, nullptr);
@@ -80,7 +80,7 @@ public:
     [[nodiscard]] int prepare_rc() const noexcept { return rc_; }
     explicit operator bool() const noexcept { return s_ != nullptr; }
 
-private:
+  private:
     sqlite3_stmt* s_ = nullptr;
     int rc_ = SQLITE_OK;
 };
@@ -125,9 +125,8 @@ CREATE INDEX messages_by_reception ON messages(reception_ts);
 
 // ------------------------------------------------------------------------------------------
 class SqliteWriter final : public StorageWriter {
-public:
-    SqliteWriter(const std::string& path, const StorageWriterOptions& options)
-        : options_(options) {
+  public:
+    SqliteWriter(const std::string& path, const StorageWriterOptions& options) : options_(options) {
         db_.path = path;
         std::error_code ec;
         if (fs::exists(path, ec)) {
@@ -139,10 +138,9 @@ public:
                 fs::remove(path + suffix, ec);
             }
         }
-        const int rc = sqlite3_open_v2(path.c_str(), &db_.handle,
-                                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE |
-                                           SQLITE_OPEN_NOMUTEX,
-                                       nullptr);
+        const int rc = sqlite3_open_v2(
+            path.c_str(), &db_.handle,
+            SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
         if (rc != SQLITE_OK) fail("cannot create the file", rc);
         exec("PRAGMA page_size = 4096");
         exec_expect("PRAGMA journal_mode = WAL", "wal");
@@ -225,7 +223,7 @@ public:
 
     [[nodiscard]] std::uint64_t message_count() const noexcept override { return count_; }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& what, int rc) const {
         throw StorageWriteError("recording '" + db_.path + "': " + what + ": " +
                                 describe(db_.handle, rc));
@@ -362,7 +360,7 @@ struct Catalog {
 };
 
 class SqliteCursor final : public MessageCursor {
-public:
+  public:
     SqliteCursor(std::shared_ptr<Db> db, std::shared_ptr<const Catalog> catalog, Stmt stmt,
                  bool with_payload)
         : db_(std::move(db)),
@@ -406,7 +404,7 @@ public:
         return true;
     }
 
-private:
+  private:
     std::shared_ptr<Db> db_;
     std::shared_ptr<const Catalog> catalog_;
     Stmt stmt_;
@@ -415,7 +413,7 @@ private:
 };
 
 class SqliteReader final : public StorageReader {
-public:
+  public:
     SqliteReader(const std::string& path, bool integrity_check) : db_(std::make_shared<Db>()) {
         db_->path = path;
         std::error_code ec;
@@ -450,7 +448,8 @@ public:
         if (app_id != kSqliteApplicationId) {
             throw RecordingFormatError("recording '" + path +
                                        "': an SQLite database but not a swarm recording "
-                                       "(application_id " + std::to_string(app_id) + ")");
+                                       "(application_id " +
+                                       std::to_string(app_id) + ")");
         }
         const std::int64_t version = pragma_int("PRAGMA user_version");
         if (version < 1 || version > kSqliteSchemaVersion) {
@@ -533,7 +532,7 @@ public:
         return static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 0));
     }
 
-private:
+  private:
     // The SQLite header (first 100 bytes) stores the page size and, when valid, the page count:
     // a file shorter than that was truncated. Only checked without a WAL file, whose frames may
     // legitimately hold pages beyond the end of the main file.
@@ -556,9 +555,9 @@ private:
         const std::uint32_t pages = be32(28);
         const bool count_valid = be32(24) == be32(92) && pages > 0;
         if (count_valid && size < page_size * pages) {
-            throw RecordingFormatError(
-                "recording '" + path + "': truncated (the file has " + std::to_string(size) +
-                " bytes, its header describes " + std::to_string(page_size * pages) + ")");
+            throw RecordingFormatError("recording '" + path + "': truncated (the file has " +
+                                       std::to_string(size) + " bytes, its header describes " +
+                                       std::to_string(page_size * pages) + ")");
         }
     }
 
@@ -651,8 +650,7 @@ std::unique_ptr<StorageWriter> open_writer(const std::string& path,
                                            const StorageWriterOptions& options,
                                            std::string_view format) {
     if (format == "sqlite") return open_sqlite_writer(path, options);
-    throw ConfigError("unknown storage format '" + std::string(format) +
-                      "' (allowed: sqlite)");
+    throw ConfigError("unknown storage format '" + std::string(format) + "' (allowed: sqlite)");
 }
 
 std::unique_ptr<StorageReader> open_reader(const std::string& path) {

@@ -27,11 +27,16 @@ struct Tag {
 template <class Fn>
 decltype(auto) visit_kind(Kind k, Fn&& fn) {
     switch (k) {
-        case Kind::kState: return fn(Tag<msg::AgentState>{});
-        case Kind::kCommand: return fn(Tag<msg::FormationCommand>{});
-        case Kind::kRun: return fn(Tag<msg::RunControl>{});
-        case Kind::kClock: return fn(Tag<msg::ClockGrant>{});
-        case Kind::kStats: break;
+        case Kind::kState:
+            return fn(Tag<msg::AgentState>{});
+        case Kind::kCommand:
+            return fn(Tag<msg::FormationCommand>{});
+        case Kind::kRun:
+            return fn(Tag<msg::RunControl>{});
+        case Kind::kClock:
+            return fn(Tag<msg::ClockGrant>{});
+        case Kind::kStats:
+            break;
     }
     return fn(Tag<msg::LinkStats>{});
 }
@@ -42,22 +47,32 @@ inline constexpr Kind kAllKinds[] = {Kind::kState, Kind::kCommand, Kind::kRun, K
 /// Default topic name and QoS profile of each kind.
 inline std::string_view default_topic(Kind k) {
     switch (k) {
-        case Kind::kState: return mw::kStateTopic;
-        case Kind::kCommand: return mw::kCommandTopic;
-        case Kind::kRun: return mw::kRunTopic;
-        case Kind::kClock: return mw::kClockTopic;
-        case Kind::kStats: break;
+        case Kind::kState:
+            return mw::kStateTopic;
+        case Kind::kCommand:
+            return mw::kCommandTopic;
+        case Kind::kRun:
+            return mw::kRunTopic;
+        case Kind::kClock:
+            return mw::kClockTopic;
+        case Kind::kStats:
+            break;
     }
     return mw::kLinkStatsTopic;
 }
 /// QoS profile of the swarm's own writers (used by replay).
 inline std::string_view default_qos(Kind k) {
     switch (k) {
-        case Kind::kState: return "state";
-        case Kind::kCommand: return "command";
-        case Kind::kRun: return "run";
-        case Kind::kClock: return "clock";
-        case Kind::kStats: break;
+        case Kind::kState:
+            return "state";
+        case Kind::kCommand:
+            return "command";
+        case Kind::kRun:
+            return "run";
+        case Kind::kClock:
+            return "clock";
+        case Kind::kStats:
+            break;
     }
     return "stats";
 }
@@ -92,9 +107,8 @@ std::string type_name_of() {
 
 inline std::optional<Kind> kind_of_type(std::string_view type) {
     for (Kind k : kAllKinds) {
-        const bool match = visit_kind(k, [&](auto tag) {
-            return type_name_of<typename decltype(tag)::type>() == type;
-        });
+        const bool match = visit_kind(
+            k, [&](auto tag) { return type_name_of<typename decltype(tag)::type>() == type; });
         if (match) return k;
     }
     return std::nullopt;

@@ -894,9 +894,8 @@ std::string schema_markdown() {
         return escaped;
     };
     for (const auto& f : scenario_schema()) {
-        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " +
-               cell(f.default_value) + " | " + cell(f.range) + " | " + cell(f.description) +
-               " |\n";
+        out += "| `" + f.path + "` | " + f.type + " | " + f.unit + " | " + cell(f.default_value) +
+               " | " + cell(f.range) + " | " + cell(f.description) + " |\n";
     }
     return out;
 }

@@ -54,16 +54,17 @@ int run_sim(const SimOptions& o) {
     if (ec) throw RuntimeError(out_dir.string() + ": cannot create directory: " + ec.message());
 
     auto log = logger();
-    const bool network = o.engine == "network" ||
-                         (o.engine == "auto" && agent::NetworkEngine::required(scenario));
+    const bool network =
+        o.engine == "network" || (o.engine == "auto" && agent::NetworkEngine::required(scenario));
     std::unique_ptr<sim::Stepper> stepper;
     if (network) {
         // The agents' receive path steps at their control period.
         const sim::Scenario grid = agent::on_control_grid(scenario);
         if (grid.time.dt != scenario.time.dt) {
-            log->warn("network engine: dt = 1 / network.state_rate_hz = {} s (time.dt = {} s "
-                      "is not used)",
-                      grid.time.dt, scenario.time.dt);
+            log->warn(
+                "network engine: dt = 1 / network.state_rate_hz = {} s (time.dt = {} s "
+                "is not used)",
+                grid.time.dt, scenario.time.dt);
         }
         scenario = grid;
         stepper = std::make_unique<agent::NetworkEngine>(scenario);
@@ -111,15 +112,16 @@ int run_sim(const SimOptions& o) {
     info.extra["states"] = {{"count", result.state_count}, {"hash", result.state_hash_hex}};
     if (network) {
         const agent::LinkTotals l = static_cast<agent::NetworkEngine&>(engine).totals();
-        info.extra["links"] = {{"offered", l.offered}, {"dropped", l.dropped},
-                               {"delayed", l.delayed}, {"used", l.used},
+        info.extra["links"] = {{"offered", l.offered},   {"dropped", l.dropped},
+                               {"delayed", l.delayed},   {"used", l.used},
                                {"rejected", l.rejected}, {"expired", l.expired}};
     } else {
         // Ideal links: every agent receives every other agent's state at every step.
         const auto n = static_cast<std::uint64_t>(engine.size());
-        const auto delivered = n * (n > 0 ? n - 1 : 0) * static_cast<std::uint64_t>(engine.step_index());
-        info.extra["links"] = {{"offered", delivered}, {"dropped", 0}, {"delayed", 0},
-                               {"used", delivered}, {"rejected", 0}, {"expired", 0}};
+        const auto delivered =
+            n * (n > 0 ? n - 1 : 0) * static_cast<std::uint64_t>(engine.step_index());
+        info.extra["links"] = {{"offered", delivered}, {"dropped", 0},  {"delayed", 0},
+                               {"used", delivered},    {"rejected", 0}, {"expired", 0}};
     }
     const auto summary =
         sim::make_summary(scenario, result.frames, info, result.vehicle_statistics);

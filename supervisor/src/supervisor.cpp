@@ -75,9 +75,10 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     while (!announced.complete(static_cast<std::size_t>(expected))) {
         if (app::stop_requested()) return kExitInterrupted;
         if (Clock::now() - t_wait > std::chrono::duration<double>(o.wait_timeout)) {
-            log->warn("after {} s: {} of {} agents announced, {} of them do not see every other "
-                      "one (non-deterministic start); starting anyway",
-                      o.wait_timeout, announced.states().size(), expected, announced.partial());
+            log->warn(
+                "after {} s: {} of {} agents announced, {} of them do not see every other "
+                "one (non-deterministic start); starting anyway",
+                o.wait_timeout, announced.states().size(), expected, announced.partial());
             break;
         }
         (void)states->wait(20ms);
@@ -118,15 +119,15 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     };
     publish_due_commands(0);
     if (!out.run_out.write(rc)) throw RuntimeError("RunControl refused by the middleware");
-    log->info("run {}: lockstep, {} agents, {} steps of {} s, {}", rc.run_id, ids.size(), total,
-              dt, o.rtf > 0 ? "paced to " + std::to_string(o.rtf) + "x real time"
-                            : std::string("as fast as possible"));
+    log->info("run {}: lockstep, {} agents, {} steps of {} s, {}", rc.run_id, ids.size(), total, dt,
+              o.rtf > 0 ? "paced to " + std::to_string(o.rtf) + "x real time"
+                        : std::string("as fast as possible"));
 
     sim::StateHash hash;
     for (const auto& [id, s] : x0) hash_state(hash, s);
     nlohmann::json removed = nlohmann::json::array();
     std::uint64_t relays = 0;
-    std::uint64_t raced = 0;      // removals while a later state was held (see below)
+    std::uint64_t raced = 0;  // removals while a later state was held (see below)
     std::uint64_t grants_sent = 0;
     const std::int64_t window = o.window > 0 ? o.window : default_window(ids.size());
     const std::int64_t regrant = std::max<std::int64_t>(1, window / 4);
@@ -137,13 +138,13 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     const auto stall_limit = std::chrono::duration<double>(std::max(60.0, 10 * o.member_timeout));
     const auto wall0 = Clock::now();
     auto last_progress_line = wall0;
-    auto last_done = wall0;      // `done` last advanced
-    auto last_arrival = wall0;   // a state was last stored
-    bool relayed = false;        // relayed since `done` last advanced
+    auto last_done = wall0;     // `done` last advanced
+    auto last_arrival = wall0;  // a state was last stored
+    bool relayed = false;       // relayed since `done` last advanced
     std::size_t next_switch = 1;
     int exit_code = kExitOk;
-    std::int64_t horizon = -1;   // the last step granted
-    std::int64_t paced = total;  // --rtf: the last step due by now
+    std::int64_t horizon = -1;                   // the last step granted
+    std::int64_t paced = total;                  // --rtf: the last step due by now
     std::vector<msg::AgentState> last_complete;  // x_done of every member, for relaying
     for (const auto& [id, s] : x0) last_complete.push_back(s);
 
@@ -228,15 +229,17 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
                     // A member holds a state of a later step: it computed step done + 1, so it
                     // had the silent member's state that never reached us. Counted, not hidden.
                     ++raced;
-                    log->warn("membership change at step {} while a later state is held: that "
-                              "step may have been computed with a removed member",
-                              members.done() + 1);
+                    log->warn(
+                        "membership change at step {} while a later state is held: that "
+                        "step may have been computed with a removed member",
+                        members.done() + 1);
                 }
                 for (std::uint32_t id : members.remove_missing()) {
-                    log->warn("agent {} removed from membership at step {} (t = {:.2f} s): no "
-                              "state for {:.1f} s",
-                              id, members.done() + 1, t_stall,
-                              std::chrono::duration<double>(now - last_done).count());
+                    log->warn(
+                        "agent {} removed from membership at step {} (t = {:.2f} s): no "
+                        "state for {:.1f} s",
+                        id, members.done() + 1, t_stall,
+                        std::chrono::duration<double>(now - last_done).count());
                     removed.push_back({{"id", id}, {"step", members.done() + 1}, {"t", t_stall}});
                 }
                 if (members.members().empty()) {
@@ -265,10 +268,11 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     const double simulated = static_cast<double>(k) * dt;
     rc.state = 1;
     if (!out.run_out.write(rc)) log->error("stop refused by the middleware");
-    log->info("stop published after {} steps ({:.1f} simulated s in {:.2f} wall s, {:.1f}x real "
-              "time); {} removed; state hash {} over {} states",
-              k, simulated, wall, wall > 0 ? simulated / wall : 0.0, removed.size(), hash.hex(),
-              hash.count());
+    log->info(
+        "stop published after {} steps ({:.1f} simulated s in {:.2f} wall s, {:.1f}x real "
+        "time); {} removed; state hash {} over {} states",
+        k, simulated, wall, wall > 0 ? simulated / wall : 0.0, removed.size(), hash.hex(),
+        hash.count());
     nlohmann::json result = {{"time_mode", "lockstep"},
                              {"run_id", rc.run_id},
                              {"steps", k},
@@ -353,10 +357,10 @@ int run_supervisor(const SupervisorOptions& o) {
                !app::stop_requested()) {
             if (std::chrono::steady_clock::now() - t0 >
                 std::chrono::duration<double>(o.wait_timeout)) {
-                log->warn("after {} s: {} of {} agents announced, {} of them do not see every "
-                          "other one; starting anyway",
-                          o.wait_timeout, announced.states().size(), o.wait_agents,
-                          announced.partial());
+                log->warn(
+                    "after {} s: {} of {} agents announced, {} of them do not see every "
+                    "other one; starting anyway",
+                    o.wait_timeout, announced.states().size(), o.wait_agents, announced.partial());
                 break;
             }
             (void)states->wait(50ms);

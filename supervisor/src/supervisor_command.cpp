@@ -18,7 +18,8 @@ struct Cli {
 };
 
 const swarm::app::CommandRegistrar kRegisterSupervisor{
-    "supervisor", "Publish a scenario's start epoch (or, lockstep, its clock grants) and phase commands to the "
+    "supervisor",
+    "Publish a scenario's start epoch (or, lockstep, its clock grants) and phase commands to the "
     "agents, then stop",
     [](CLI::App& cmd) {
         auto cli = std::make_shared<Cli>();

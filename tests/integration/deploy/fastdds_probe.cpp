@@ -6,6 +6,10 @@
 //
 //   deploy_fastdds_probe --xml FILE --domain D --name NAME --expect N --duration S [--timeout S]
 
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -15,11 +19,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
-#include <array>
-#include <chrono>
-#include <cstdio>
-#include <cstring>
 #include <set>
 #include <string>
 #include <thread>
@@ -36,7 +35,7 @@ struct ProbeSample {
 };
 
 class ProbeType : public fdds::TopicDataType {
-public:
+  public:
     ProbeType() {
         setName("swarm::DeployProbe");
         m_typeSize = 4 + sizeof(ProbeSample);  // encapsulation header + payload
@@ -78,13 +77,20 @@ bool parse(int argc, char** argv, Options& o) {
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string k = argv[i];
         const std::string v = argv[i + 1];
-        if (k == "--xml") o.xml = v;
-        else if (k == "--domain") o.domain = std::stoi(v);
-        else if (k == "--name") o.name = v;
-        else if (k == "--expect") o.expect = std::stoul(v);
-        else if (k == "--duration") o.duration_s = std::stod(v);
-        else if (k == "--timeout") o.timeout_s = std::stod(v);
-        else return false;
+        if (k == "--xml")
+            o.xml = v;
+        else if (k == "--domain")
+            o.domain = std::stoi(v);
+        else if (k == "--name")
+            o.name = v;
+        else if (k == "--expect")
+            o.expect = std::stoul(v);
+        else if (k == "--duration")
+            o.duration_s = std::stod(v);
+        else if (k == "--timeout")
+            o.timeout_s = std::stod(v);
+        else
+            return false;
     }
     return argc % 2 == 1 && !o.xml.empty();
 }
@@ -94,8 +100,10 @@ bool parse(int argc, char** argv, Options& o) {
 int main(int argc, char** argv) {
     Options o;
     if (!parse(argc, argv, o)) {
-        std::fprintf(stderr, "usage: %s --xml FILE [--domain D] [--name N] [--expect K] "
-                             "[--duration S]\n", argv[0]);
+        std::fprintf(stderr,
+                     "usage: %s --xml FILE [--domain D] [--name N] [--expect K] "
+                     "[--duration S]\n",
+                     argv[0]);
         return 2;
     }
     auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -119,14 +127,17 @@ int main(int argc, char** argv) {
     type->auto_fill_type_information(false);
     type->auto_fill_type_object(false);
     type.register_type(p);
-    fdds::Topic* topic = p->create_topic("deploy_probe", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* topic =
+        p->create_topic("deploy_probe", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::DataWriterQos wqos = fdds::DATAWRITER_QOS_DEFAULT;
     wqos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     fdds::DataReaderQos rqos = fdds::DATAREADER_QOS_DEFAULT;
     rqos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     rqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    fdds::DataWriter* w = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(topic, wqos);
-    fdds::DataReader* r = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(topic, rqos);
+    fdds::DataWriter* w =
+        p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(topic, wqos);
+    fdds::DataReader* r =
+        p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(topic, rqos);
     if (w == nullptr || r == nullptr) {
         std::fprintf(stderr, "probe: cannot create the writer/reader\n");
         return 1;

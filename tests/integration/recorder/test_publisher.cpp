@@ -6,14 +6,13 @@
 //   recorder_test_publisher --dds cyclonedds --domain 60 --agents 9 --rate 50 --duration 3
 //                           --counts counts.json [--wait-readers 1] [--no-stop]
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
@@ -65,7 +64,8 @@ int main(int argc, char** argv) {
         auto p = mw::make_participant(pc);
         const std::string state_topic(mw::kStateTopic);
         std::vector<std::unique_ptr<mw::Writer<msg::AgentState>>> states;
-        for (std::uint32_t i = 0; i < agents; ++i) states.push_back(p->state_writer(state_topic, "state"));
+        for (std::uint32_t i = 0; i < agents; ++i)
+            states.push_back(p->state_writer(state_topic, "state"));
         auto command = p->command_writer(std::string(mw::kCommandTopic), "command");
         auto run = p->run_writer(std::string(mw::kRunTopic), "run");
         auto clock = p->clock_writer(std::string(mw::kClockTopic), "clock");
@@ -117,8 +117,8 @@ int main(int argc, char** argv) {
         const auto steps = static_cast<std::uint64_t>(std::llround(duration * rate));
         const auto t0 = std::chrono::steady_clock::now();
         for (std::uint64_t k = 0; k < steps && !g_stop; ++k) {
-            std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(
-                                                   static_cast<std::int64_t>(k * dt * 1e9)));
+            std::this_thread::sleep_until(
+                t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(k * dt * 1e9)));
             const double t = static_cast<double>(k) * dt;
             msg::ClockGrant g;
             g.step = k;

@@ -36,9 +36,15 @@ TEST(Histogram, QuantilesWithinOneBinAboveTheSortedValue) {
         for (int i = 0; i < n; ++i) {
             double x = 0.0;
             switch (trial % 3) {
-                case 0: x = uni(rng); break;
-                case 1: x = uni(rng) + tail(rng); break;
-                default: x = 0.02 * grid(rng); break;
+                case 0:
+                    x = uni(rng);
+                    break;
+                case 1:
+                    x = uni(rng) + tail(rng);
+                    break;
+                default:
+                    x = 0.02 * grid(rng);
+                    break;
             }
             v.push_back(x);
             h.add(x);
@@ -62,10 +68,10 @@ TEST(Histogram, ValuesOutsideTheRangeFallBackToTheExactExtremes) {
     h.add(std::nan(""));
     EXPECT_EQ(h.count(), 5u);
     EXPECT_EQ(h.non_finite(), 1u);
-    EXPECT_DOUBLE_EQ(h.quantile(0.2), -3.0);  // rank 1, in the underflow: min
-    EXPECT_DOUBLE_EQ(h.quantile(0.4), -3.0);  // rank 2, still underflow: min (<= exact -2)
+    EXPECT_DOUBLE_EQ(h.quantile(0.2), -3.0);   // rank 1, in the underflow: min
+    EXPECT_DOUBLE_EQ(h.quantile(0.4), -3.0);   // rank 2, still underflow: min (<= exact -2)
     EXPECT_NEAR(h.quantile(0.6), 0.6, 1e-12);  // rank 3: bin [0.5, 0.6)
-    EXPECT_DOUBLE_EQ(h.quantile(0.8), 9.0);   // overflow: max
+    EXPECT_DOUBLE_EQ(h.quantile(0.8), 9.0);    // overflow: max
     EXPECT_DOUBLE_EQ(h.quantile(1.0), 9.0);
     EXPECT_NEAR(h.mean(), (-3.0 - 2.0 + 0.55 + 7.0 + 9.0) / 5.0, 1e-12);
 }
@@ -123,10 +129,10 @@ TEST(AgeStats, AgesOfEveryTableEntryAtEveryStep) {
 
 TEST(AgeStats, LatencyFromTimestampsSkipsAnnouncements) {
     AgeStats stats;
-    stats.on_sample(0.0, 1'000'000, 2'000'000);      // announcement before the start (t = 0)
+    stats.on_sample(0.0, 1'000'000, 2'000'000);           // announcement before the start (t = 0)
     stats.on_sample(0.02, 5'000'000'000, 5'001'500'000);  // 1.5 ms
     stats.on_sample(0.04, 5'020'000'000, 5'031'000'000);  // 11 ms
-    stats.on_sample(0.06, 0, 5'050'000'000);          // no source timestamp: counted, no latency
+    stats.on_sample(0.06, 0, 5'050'000'000);  // no source timestamp: counted, no latency
     EXPECT_EQ(stats.samples(), 3u);
     ASSERT_EQ(stats.latency().count(), 2u);
     EXPECT_NEAR(stats.latency().min(), 0.0015, 1e-12);

@@ -1,4 +1,3 @@
-#include "paper_params.hpp"
 #include "swarm/guidance/analysis.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "paper_params.hpp"
 #include "swarm/guidance/potential.hpp"
 
 namespace {

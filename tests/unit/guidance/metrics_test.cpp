@@ -1,4 +1,3 @@
-#include "paper_params.hpp"
 #include "swarm/guidance/metrics.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +7,7 @@
 #include <numbers>
 #include <random>
 
+#include "paper_params.hpp"
 #include "swarm/guidance/analysis.hpp"
 #include "swarm/guidance/potential.hpp"
 

@@ -1,25 +1,39 @@
+#include "swarm/guidance/potential.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "swarm/guidance/potential.hpp"
-
 namespace {
 
-using swarm::guidance::PhaseParams;
 using Eigen::Vector3d;
+using swarm::guidance::PhaseParams;
 
 PhaseParams table1_a() {
     PhaseParams p;
-    p.mu = 2.0; p.r = 4.0; p.c_r = 10.0; p.l_r = 1.0; p.c_h = 1.0; p.c_e = 1.5; p.l_e = 1.5;
-    p.k = Vector3d(1, 0, 0); p.u_x = 1.0;
+    p.mu = 2.0;
+    p.r = 4.0;
+    p.c_r = 10.0;
+    p.l_r = 1.0;
+    p.c_h = 1.0;
+    p.c_e = 1.5;
+    p.l_e = 1.5;
+    p.k = Vector3d(1, 0, 0);
+    p.u_x = 1.0;
     return p;
 }
 
 PhaseParams table2_a() {
     PhaseParams p;
-    p.mu = 1.0; p.r = 8.0; p.c_r = 10.0; p.l_r = 1.8; p.c_h = 1.0; p.c_e = 5.0; p.l_e = 9.0;
-    p.k = Vector3d(0, 0, 1); p.u_x = 11.3;
+    p.mu = 1.0;
+    p.r = 8.0;
+    p.c_r = 10.0;
+    p.l_r = 1.8;
+    p.c_h = 1.0;
+    p.c_e = 5.0;
+    p.l_e = 9.0;
+    p.k = Vector3d(0, 0, 1);
+    p.u_x = 11.3;
     return p;
 }
 
@@ -31,7 +45,8 @@ Vector3d fd_gradient(const Vector3d& x, const PhaseParams& p) {
         xp[a] += h;
         xm[a] -= h;
         g[a] = (swarm::guidance::steering_potential(xp, p) -
-                swarm::guidance::steering_potential(xm, p)) / (2 * h);
+                swarm::guidance::steering_potential(xm, p)) /
+               (2 * h);
     }
     return g;
 }
@@ -93,8 +108,8 @@ TEST(SwarmEnergy, MovingFrameVelocityIsMinusGradientSoEnergyDecreases) {
             std::vector<Vector3d> vn(x.size());
             double rate = 0.0;
             for (std::size_t i = 0; i < x.size(); ++i) {
-                vn[i] = swarm::guidance::velocity_field(x[i], origin, x, p) -
-                        Vector3d(p.u_x, 0.0, 0.0);
+                vn[i] =
+                    swarm::guidance::velocity_field(x[i], origin, x, p) - Vector3d(p.u_x, 0.0, 0.0);
                 rate -= vn[i].squaredNorm();
             }
             const double h = 1e-6;
@@ -104,7 +119,8 @@ TEST(SwarmEnergy, MovingFrameVelocityIsMinusGradientSoEnergyDecreases) {
                 xm[i] -= h * vn[i];
             }
             const double fd = (swarm::guidance::swarm_energy(xp, origin, p) -
-                               swarm::guidance::swarm_energy(xm, origin, p)) / (2 * h);
+                               swarm::guidance::swarm_energy(xm, origin, p)) /
+                              (2 * h);
             EXPECT_NEAR(fd, rate, 1e-5 * std::max(1.0, std::abs(rate)));
             EXPECT_LE(rate, 0.0);
         }

@@ -1,11 +1,12 @@
 // Recording summary: sequence gap analysis against brute force, and per topic/writer counts.
+#include "swarm/recorder/info.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <set>
 
-#include "swarm/recorder/info.hpp"
 #include "test_util.hpp"
 
 namespace swarm::recorder {
@@ -21,9 +22,9 @@ TEST(SequenceGaps, MatchBruteForceOnRandomLossAndDuplicates) {
         std::vector<std::uint64_t> seqs;
         for (std::uint64_t s = first; s < first + n; ++s) {
             const auto roll = rng() % 10;
-            if (roll == 0) continue;                     // lost
+            if (roll == 0) continue;  // lost
             seqs.push_back(s);
-            if (roll == 1) seqs.push_back(s);            // duplicated
+            if (roll == 1) seqs.push_back(s);  // duplicated
         }
         if (seqs.empty()) continue;
         std::shuffle(seqs.begin(), seqs.end(), rng);
@@ -70,7 +71,8 @@ TEST(Summary, CountsTopicsWritersRatesAndGaps) {
         for (std::uint64_t k = 1; k <= 101; ++k) {
             const std::int64_t t = 1'000'000'000 + static_cast<std::int64_t>(k - 1) * 20'000'000;
             v.push_back(make_message("swarm_state", 1, k, t));
-            if ((k < 10 || k > 12) && k != 40) v.push_back(make_message("swarm_state", 2, k, t + 5));
+            if ((k < 10 || k > 12) && k != 40)
+                v.push_back(make_message("swarm_state", 2, k, t + 5));
         }
         v.push_back(make_message("swarm_command", 9, 1, 1'500'000'000));
         w->write(v);

@@ -1,10 +1,11 @@
 // Replay timing with an injected clock: publish times equal the recorded reception offsets
 // divided by the rate; begin/end/topics select; loop restarts; stop ends.
+#include "swarm/recorder/player.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "swarm/recorder/player.hpp"
 #include "test_util.hpp"
 
 namespace swarm::recorder {

@@ -1,12 +1,13 @@
 // Resampling recorded states onto a common grid: exact for lossless lockstep data, linear
 // interpolation across lost samples, agents joining late bound the grid.
+#include "swarm/recorder/resample.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
 #include "swarm/common/error.hpp"
-#include "swarm/recorder/resample.hpp"
 
 namespace swarm::recorder {
 namespace {
@@ -145,7 +146,8 @@ TEST(Resample, PartialFramesHoldTheAgentsPresentAroundEachTime) {
 
 TEST(Resample, RejectsEmptyAndDisjointInput) {
     EXPECT_THROW(resample({}), ConfigError);
-    std::vector<StateSample> v{{0, 0.0, {}, {}}, {0, 1.0, {}, {}}, {1, 2.0, {}, {}}, {1, 3.0, {}, {}}};
+    std::vector<StateSample> v{
+        {0, 0.0, {}, {}}, {0, 1.0, {}, {}}, {1, 2.0, {}, {}}, {1, 3.0, {}, {}}};
     EXPECT_THROW(resample(v), ConfigError);
 }
 

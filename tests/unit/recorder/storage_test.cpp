@@ -1,5 +1,7 @@
 // SQLite storage: round trip of every field, ordering and filters, metadata, clear errors on bad
 // files (missing, empty, foreign, truncated, corrupt, newer schema), and crash safety (SIGKILL).
+#include "swarm/recorder/storage.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -14,7 +16,6 @@
 #include <thread>
 
 #include "swarm/recorder/sqlite_storage.hpp"
-#include "swarm/recorder/storage.hpp"
 #include "test_util.hpp"
 
 namespace swarm::recorder {
@@ -46,10 +47,10 @@ std::vector<SerializedMessage> sample_set(std::size_t n, std::uint32_t seed) {
     const char* topics[] = {"swarm_state", "swarm_command", "swarm_clock"};
     for (std::size_t i = 0; i < n; ++i) {
         const auto w = static_cast<std::uint8_t>(i % 3);
-        v.push_back(make_message(topics[w], w, i / 3 + 1,
-                                 1'700'000'000'000'000'000 + static_cast<std::int64_t>(i) *
-                                                                 1'000'000 + jitter(rng),
-                                 static_cast<std::size_t>(i % 5) * 40));
+        v.push_back(make_message(
+            topics[w], w, i / 3 + 1,
+            1'700'000'000'000'000'000 + static_cast<std::int64_t>(i) * 1'000'000 + jitter(rng),
+            static_cast<std::size_t>(i % 5) * 40));
     }
     return v;
 }
@@ -83,7 +84,8 @@ TEST(SqliteStorage, RoundTripKeepsEveryFieldInReceptionOrder) {
     }
     // Same multiset: every stored message equals the one written at that reception time.
     for (std::size_t i = 0; i < got.size(); ++i) {
-        auto it = std::find_if(msgs.begin(), msgs.end(), [&](const auto& m) { return same(m, got[i]); });
+        auto it =
+            std::find_if(msgs.begin(), msgs.end(), [&](const auto& m) { return same(m, got[i]); });
         ASSERT_NE(it, msgs.end()) << "message " << i << " was altered";
     }
     const auto md = r->metadata();
@@ -203,16 +205,17 @@ TEST(SqliteStorage, ClearErrorsForMissingEmptyAndForeignFiles) {
     expect_format_error(dir.file("empty.swrec"), "empty");
     write_bytes(dir.file("text.swrec"), "time,x,y\n0,1,2\n");
     expect_format_error(dir.file("text.swrec"), "not an SQLite database");
-    write_bytes(dir.file("fake.swrec"), std::string("SQLite format 3\0", 16) + std::string(200, 'x'));
+    write_bytes(dir.file("fake.swrec"),
+                std::string("SQLite format 3\0", 16) + std::string(200, 'x'));
     expect_format_error(dir.file("fake.swrec"), "recording");
 
     // A valid SQLite database that is not a swarm recording.
     const std::string other = dir.file("other.db");
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(other.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE t(x); INSERT INTO t VALUES (1);", nullptr, nullptr,
-                           nullptr),
-              SQLITE_OK);
+    ASSERT_EQ(
+        sqlite3_exec(db, "CREATE TABLE t(x); INSERT INTO t VALUES (1);", nullptr, nullptr, nullptr),
+        SQLITE_OK);
     sqlite3_close(db);
     expect_format_error(other, "not a swarm recording");
 }
@@ -244,7 +247,8 @@ TEST(SqliteStorage, ClearErrorForTruncatedFiles) {
     for (const double keep : {0.9, 0.5, 0.1}) {
         const std::string cut = dir.file("cut" + std::to_string(keep) + ".swrec");
         std::filesystem::copy_file(path, cut);
-        std::filesystem::resize_file(cut, static_cast<std::uintmax_t>(keep * static_cast<double>(size)));
+        std::filesystem::resize_file(cut,
+                                     static_cast<std::uintmax_t>(keep * static_cast<double>(size)));
         expect_format_error(cut, "truncated");
     }
     const std::string tiny = dir.file("tiny.swrec");

@@ -14,7 +14,7 @@ namespace swarm::recorder::test {
 
 /// A fresh directory under the system temp dir, removed at destruction.
 class ScratchDir {
-public:
+  public:
     explicit ScratchDir(const std::string& tag) {
         path_ = std::filesystem::temp_directory_path() /
                 ("swarm_rec_" + tag + "_" + std::to_string(::getpid()) + "_" +
@@ -26,9 +26,11 @@ public:
         std::error_code ec;
         std::filesystem::remove_all(path_, ec);
     }
-    [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
+    [[nodiscard]] std::string file(const std::string& name) const {
+        return (path_ / name).string();
+    }
 
-private:
+  private:
     static int& counter() {
         static int c = 0;
         return c;

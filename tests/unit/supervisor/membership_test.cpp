@@ -69,7 +69,7 @@ TEST(Membership, RemovesTheSilentMembersOnlyAndForgetsTheirStates) {
     EXPECT_EQ(m.members(), (std::vector<std::uint32_t>{0, 3}));
     EXPECT_FALSE(m.contains(1));
     EXPECT_TRUE(m.held(2).empty());
-    ASSERT_TRUE(m.pop_complete());  // step 1 is complete with the remaining members
+    ASSERT_TRUE(m.pop_complete());    // step 1 is complete with the remaining members
     EXPECT_FALSE(m.arrive(x(1, 2)));  // a removed member's late state is not taken
     m.arrive(x(0, 2));
     m.arrive(x(3, 2));

@@ -57,13 +57,13 @@ class Histogram {
 
 /// CPU time, peak RSS and wall time of this process (getrusage(RUSAGE_SELF), CLOCK_MONOTONIC).
 struct ProcessUsage {
-    double cpu_s = 0.0;            ///< user + system CPU time since the process started [s]
-    double user_s = 0.0;           ///< user CPU time [s]
-    double system_s = 0.0;         ///< system CPU time [s]
-    double wall_s = 0.0;           ///< CLOCK_MONOTONIC now [s] (differences only)
-    std::int64_t max_rss_kb = 0;   ///< peak resident set size [KiB]
-    std::int64_t vol_ctx = 0;      ///< voluntary context switches [-]
-    std::int64_t invol_ctx = 0;    ///< involuntary context switches (preemptions) [-]
+    double cpu_s = 0.0;           ///< user + system CPU time since the process started [s]
+    double user_s = 0.0;          ///< user CPU time [s]
+    double system_s = 0.0;        ///< system CPU time [s]
+    double wall_s = 0.0;          ///< CLOCK_MONOTONIC now [s] (differences only)
+    std::int64_t max_rss_kb = 0;  ///< peak resident set size [KiB]
+    std::int64_t vol_ctx = 0;     ///< voluntary context switches [-]
+    std::int64_t invol_ctx = 0;   ///< involuntary context switches (preemptions) [-]
 };
 [[nodiscard]] ProcessUsage process_usage() noexcept;
 

@@ -3,9 +3,10 @@
 // (AgentCore) so that a second time mode (lockstep grants, issue 5) is another implementation
 // of this interface, not a change of the agent loop.
 
-#include "swarm/common/clock.hpp"
 #include <chrono>
 #include <cstdint>
+
+#include "swarm/common/clock.hpp"
 
 namespace swarm::agent {
 

@@ -65,7 +65,7 @@ struct LinkDecision {
 ///  - The three loss mechanisms draw independently; a sample is lost if any of them drops it.
 ///  - Latency = max(0, latency + J), J ~ U[0, jitter], N(0, jitter^2) or Exp(mean jitter).
 class LinkModel {
-public:
+  public:
     static constexpr std::uint64_t kGeBlock = 4096;  ///< GE chain restart period [samples]
 
     /// Validates config (throws ConfigError naming network.links.<field> and its range).
@@ -89,7 +89,7 @@ public:
     /// Stationary probability of the bad state, p_gb / (p_gb + p_bg) (0 if both are 0).
     [[nodiscard]] double ge_stationary_bad() const noexcept;
 
-private:
+  private:
     struct GeCursor {
         std::uint64_t seq = 0;
         bool bad = false;

@@ -37,11 +37,11 @@ struct LaunchOptions {
     /// Run `swarm record` into <out>/record.swrec. false: no states, so summary.json holds the
     /// run's facts (exit codes, killed agents) without pattern metrics.
     bool record = true;
-    std::string time = "realtime";        ///< realtime | lockstep (supervisor = time master)
-    double rtf = 0.0;                     ///< lockstep pacing (0: as fast as possible)
-    double member_timeout = 10.0;         ///< lockstep: drop a silent member after this [s]
-    int window = 0;                       ///< lockstep: steps granted beyond the confirmed one (0: by size)
-    std::optional<double> wall_limit;     ///< stop everything after this wall time [s]
+    std::string time = "realtime";  ///< realtime | lockstep (supervisor = time master)
+    double rtf = 0.0;               ///< lockstep pacing (0: as fast as possible)
+    double member_timeout = 10.0;   ///< lockstep: drop a silent member after this [s]
+    int window = 0;  ///< lockstep: steps granted beyond the confirmed one (0: by size)
+    std::optional<double> wall_limit;  ///< stop everything after this wall time [s]
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.

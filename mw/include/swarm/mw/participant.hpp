@@ -5,8 +5,8 @@
 
 #include <array>
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,7 +27,7 @@ std::string_view vendor_name(Vendor v) noexcept;
 struct ParticipantConfig {
     Vendor vendor = Vendor::kCycloneDds;
     std::uint32_t domain = 0;
-    std::string name = "swarm";       ///< participant name (shows in discovery tools)
+    std::string name = "swarm";  ///< participant name (shows in discovery tools)
     /// Vendor network configuration file (Fast DDS profiles XML / Cyclone XML). Empty = the
     /// project's loopback-only defaults: qos/fastdds_loopback.xml or qos/cyclonedds_loopback.xml
     /// in $SWARM_DDS_CONFIG_DIR, else in the source tree (docs/middleware.md).
@@ -36,10 +36,10 @@ struct ParticipantConfig {
 
 /// Metadata of a received sample.
 struct SampleInfo {
-    std::int64_t source_timestamp_ns = 0;     ///< writer's timestamp (CLOCK_REALTIME)
-    std::int64_t reception_timestamp_ns = 0;  ///< when the reader took it (CLOCK_REALTIME)
+    std::int64_t source_timestamp_ns = 0;        ///< writer's timestamp (CLOCK_REALTIME)
+    std::int64_t reception_timestamp_ns = 0;     ///< when the reader took it (CLOCK_REALTIME)
     std::array<std::uint8_t, 16> writer_guid{};  ///< RTPS GUID of the writer
-    std::uint64_t writer_seq = 0;             ///< RTPS sequence number of the sample
+    std::uint64_t writer_seq = 0;                ///< RTPS sequence number of the sample
 };
 
 template <class T>
@@ -50,7 +50,7 @@ struct Received {
 
 template <class T>
 class Writer {
-public:
+  public:
     virtual ~Writer() = default;
     /// Publish one sample. Returns false (never throws) if the middleware refused it.
     [[nodiscard]] virtual bool write(const T& sample) noexcept = 0;
@@ -63,7 +63,7 @@ public:
 
 template <class T>
 class Reader {
-public:
+  public:
     virtual ~Reader() = default;
     /// Append every available sample to out (non-blocking). Returns the number appended.
     virtual std::size_t take(std::vector<Received<T>>& out) noexcept = 0;
@@ -82,20 +82,30 @@ public:
 
 /// One DDS participant. Topic names and QoS profile names are the project's (qos/profiles.hpp).
 class Participant {
-public:
+  public:
     virtual ~Participant() = default;
     [[nodiscard]] virtual Vendor vendor() const noexcept = 0;
 
-    virtual std::unique_ptr<Writer<msg::AgentState>> state_writer(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::AgentState>> state_reader(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::FormationCommand>> command_writer(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::FormationCommand>> command_reader(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::RunControl>> run_writer(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::RunControl>> run_reader(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::ClockGrant>> clock_writer(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::ClockGrant>> clock_reader(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::LinkStats>> stats_writer(const std::string& topic, std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::LinkStats>> stats_reader(const std::string& topic, std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::AgentState>> state_writer(const std::string& topic,
+                                                                  std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::AgentState>> state_reader(const std::string& topic,
+                                                                  std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::FormationCommand>> command_writer(const std::string& topic,
+                                                                          std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::FormationCommand>> command_reader(const std::string& topic,
+                                                                          std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::RunControl>> run_writer(const std::string& topic,
+                                                                std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::RunControl>> run_reader(const std::string& topic,
+                                                                std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::ClockGrant>> clock_writer(const std::string& topic,
+                                                                  std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::ClockGrant>> clock_reader(const std::string& topic,
+                                                                  std::string_view qos) = 0;
+    virtual std::unique_ptr<Writer<msg::LinkStats>> stats_writer(const std::string& topic,
+                                                                 std::string_view qos) = 0;
+    virtual std::unique_ptr<Reader<msg::LinkStats>> stats_reader(const std::string& topic,
+                                                                 std::string_view qos) = 0;
 };
 
 /// Create a participant of the configured vendor. Throws RuntimeError with the vendor's reason.

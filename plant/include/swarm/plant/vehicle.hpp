@@ -29,7 +29,7 @@ struct VehicleState {
 };
 
 class Vehicle {
-public:
+  public:
     virtual ~Vehicle() = default;
     /// Advance by dt [s] under the guidance command. Never throws.
     virtual void step(const VelocityCommand& command, double dt) noexcept = 0;
@@ -52,7 +52,7 @@ public:
 /// First-order point mass of Section III: xdot = command(x), integrated with classical RK4 at a
 /// fixed step. velocity() is the RK4 mean velocity over the last step.
 class PointMass final : public Vehicle {
-public:
+  public:
     PointMass(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity);
     void step(const VelocityCommand& command, double dt) noexcept override;
     [[nodiscard]] VehicleState state() const noexcept override { return state_; }
@@ -61,7 +61,7 @@ public:
         return std::make_unique<PointMass>(*this);
     }
 
-private:
+  private:
     VehicleState state_;
 };
 

@@ -49,8 +49,8 @@ struct LinkTotals {
 };
 
 struct AnalysisResult {
-    nlohmann::json summary;        ///< what was written to summary.json
-    std::size_t states_used = 0;   ///< state samples in the frames' source (repeated steps removed)
+    nlohmann::json summary;       ///< what was written to summary.json
+    std::size_t states_used = 0;  ///< state samples in the frames' source (repeated steps removed)
     std::size_t states_skipped = 0;  ///< foreign ids, non-finite or absurd (|x| > 1e6 m) states
     std::size_t agents = 0;
     std::size_t frames = 0;

@@ -5,11 +5,10 @@
 
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "swarm/recorder/storage.hpp"
 
@@ -28,7 +27,7 @@ struct WriterSummary {
     std::uint64_t duplicates = 0;  ///< samples whose sequence number was stored before
     /// Missing ranges [from, to] (inclusive), the first kMaxListedGaps of them.
     std::vector<std::pair<std::uint64_t, std::uint64_t>> gaps;
-    std::uint64_t gap_count = 0;   ///< number of missing ranges (may exceed gaps.size())
+    std::uint64_t gap_count = 0;  ///< number of missing ranges (may exceed gaps.size())
     std::int64_t first_reception_ns = 0;
     std::int64_t last_reception_ns = 0;
 };
@@ -37,21 +36,21 @@ inline constexpr std::size_t kMaxListedGaps = 20;
 
 struct TopicSummary {
     TopicInfo info;
-    double rate_hz = 0.0;          ///< (count - 1) / (last - first) reception time [1/s]
+    double rate_hz = 0.0;  ///< (count - 1) / (last - first) reception time [1/s]
     std::size_t writers = 0;
 };
 
 struct RecordingSummary {
     std::string path;
-    std::uint64_t file_bytes = 0;        ///< main file plus any -wal file [B]
+    std::uint64_t file_bytes = 0;  ///< main file plus any -wal file [B]
     std::map<std::string, std::string> metadata;
     std::vector<TopicSummary> topics;
     std::vector<WriterSummary> writers;  ///< ordered by topic, then GUID
     std::uint64_t message_count = 0;
-    std::int64_t start_ns = 0;           ///< first reception time [ns]
-    std::int64_t end_ns = 0;             ///< last reception time [ns]
-    double duration_s = 0.0;             ///< end - start [s]
-    bool closed_cleanly = false;         ///< the recorder closed the file (not killed)
+    std::int64_t start_ns = 0;    ///< first reception time [ns]
+    std::int64_t end_ns = 0;      ///< last reception time [ns]
+    double duration_s = 0.0;      ///< end - start [s]
+    bool closed_cleanly = false;  ///< the recorder closed the file (not killed)
 };
 
 /// Reads the whole recording once (without payloads). Throws RecordingFormatError.

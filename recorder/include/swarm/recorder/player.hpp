@@ -16,7 +16,7 @@ namespace swarm::recorder {
 
 /// Time source of the player.
 class Clock {
-public:
+  public:
     virtual ~Clock() = default;
     /// Monotonic time [ns].
     virtual std::int64_t now_ns() = 0;
@@ -26,38 +26,38 @@ public:
 
 /// CLOCK_MONOTONIC (std::chrono::steady_clock).
 class SteadyClock final : public Clock {
-public:
+  public:
     std::int64_t now_ns() override;
     void sleep_until_ns(std::int64_t t_ns, std::int64_t max_ns) override;
 };
 
 /// Test clock: time advances only by sleeping (instantly) or by advance().
 class ManualClock final : public Clock {
-public:
+  public:
     explicit ManualClock(std::int64_t start_ns = 0) : now_(start_ns) {}
     std::int64_t now_ns() override { return now_; }
     void sleep_until_ns(std::int64_t t_ns, std::int64_t max_ns) override;
     void advance(std::int64_t dt_ns) { now_ += dt_ns; }
 
-private:
+  private:
     std::int64_t now_;
 };
 
 struct PlayOptions {
-    double rate = 1.0;               ///< playback speed factor (> 0): 4 = four times faster
-    std::optional<double> begin_s;   ///< start offset from the recording's first message [s]
-    std::optional<double> end_s;     ///< end offset from the recording's first message [s]
-    std::vector<std::string> topics; ///< empty = all topics
-    bool loop = false;               ///< start over at the end until stopped
+    double rate = 1.0;                ///< playback speed factor (> 0): 4 = four times faster
+    std::optional<double> begin_s;    ///< start offset from the recording's first message [s]
+    std::optional<double> end_s;      ///< end offset from the recording's first message [s]
+    std::vector<std::string> topics;  ///< empty = all topics
+    bool loop = false;                ///< start over at the end until stopped
     /// Polled between messages and while waiting; true stops the playback.
     std::function<bool()> stop;
 };
 
 struct PlayStats {
-    std::uint64_t published = 0;   ///< publish function returned true
-    std::uint64_t failed = 0;      ///< publish function returned false
-    std::uint64_t loops = 0;       ///< complete passes over the selection
-    bool stopped = false;          ///< ended by the stop function
+    std::uint64_t published = 0;  ///< publish function returned true
+    std::uint64_t failed = 0;     ///< publish function returned false
+    std::uint64_t loops = 0;      ///< complete passes over the selection
+    bool stopped = false;         ///< ended by the stop function
 };
 
 /// Returns false if the message could not be published (counted, playback continues).

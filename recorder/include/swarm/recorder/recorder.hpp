@@ -35,7 +35,7 @@ std::vector<TopicSpec> default_topics();
 std::vector<TopicSpec> select_topics(const std::vector<std::string>& names);
 
 struct RecorderOptions {
-    std::vector<std::string> topics;       ///< empty = default_topics()
+    std::vector<std::string> topics;  ///< empty = default_topics()
     /// QoS profile of the state reader; empty = "state_record" (BEST_EFFORT, matches every
     /// state writer). A lockstep run's record uses "state_lockstep" (RELIABLE): nothing lost.
     std::string state_qos;
@@ -45,12 +45,12 @@ struct RecorderOptions {
 };
 
 struct TopicCounters {
-    std::uint64_t received = 0;   ///< samples taken from the middleware
-    std::uint64_t stored = 0;     ///< samples handed to the storage
+    std::uint64_t received = 0;  ///< samples taken from the middleware
+    std::uint64_t stored = 0;    ///< samples handed to the storage
 };
 
 class Recorder {
-public:
+  public:
     /// The participant and the storage writer must outlive the recorder.
     Recorder(mw::Participant& participant, StorageWriter& storage, RecorderOptions options);
     ~Recorder();
@@ -75,7 +75,7 @@ public:
 
     struct TopicReader;  ///< implementation detail (one per recorded topic)
 
-private:
+  private:
     void storage_loop();
     void push(std::vector<SerializedMessage>&& batch, const std::string& topic);
     void write_pending();

@@ -23,25 +23,25 @@ namespace swarm::recorder {
 
 /// The parts of an agent state the metrics need.
 struct StateSample {
-    std::uint32_t id = 0;                                  ///< agent id
-    double t = 0.0;                                        ///< simulation time [s]
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();    ///< world frame [m]
-    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    ///< world frame [m/s]
+    std::uint32_t id = 0;                                ///< agent id
+    double t = 0.0;                                      ///< simulation time [s]
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world frame [m]
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< world frame [m/s]
 };
 
 struct ResampleResult {
     std::vector<guidance::Frame> frames;  ///< origin left at zero (the caller knows the scenario)
     double dt = 0.0;                      ///< grid spacing [s]
     std::size_t agents = 0;
-    std::size_t samples = 0;        ///< samples used (after removing repeated steps)
-    std::size_t interpolated = 0;   ///< agent-frame values that were interpolated, not sampled
-    double max_gap_s = 0.0;         ///< largest spacing between an agent's consecutive samples [s]
+    std::size_t samples = 0;       ///< samples used (after removing repeated steps)
+    std::size_t interpolated = 0;  ///< agent-frame values that were interpolated, not sampled
+    double max_gap_s = 0.0;        ///< largest spacing between an agent's consecutive samples [s]
 };
 
 struct ResampleOptions {
-    double dt = 0.0;      ///< grid spacing [s]; <= 0 picks the median sample spacing
-    bool align = false;   ///< grid on the multiples of dt (t_k = k dt, as `swarm sim` writes)
-    bool partial = false; ///< frames hold the agents present around t_k (see the header)
+    double dt = 0.0;         ///< grid spacing [s]; <= 0 picks the median sample spacing
+    bool align = false;      ///< grid on the multiples of dt (t_k = k dt, as `swarm sim` writes)
+    bool partial = false;    ///< frames hold the agents present around t_k (see the header)
     double max_gap_s = 0.5;  ///< partial mode: longest span interpolated across [s]
 };
 

@@ -25,26 +25,26 @@ using WriterGuid = std::array<std::uint8_t, 16>;
 
 /// One recorded sample exactly as it was on the wire.
 struct SerializedMessage {
-    std::string topic;                       ///< DDS topic name, e.g. "swarm_state"
-    std::string type;                        ///< DDS type name, e.g. "swarm::State"
-    std::vector<std::uint8_t> payload;       ///< serialized sample (XCDR1, with encapsulation)
-    WriterGuid writer_guid{};                ///< identity of the writer that sent it
-    std::uint64_t writer_seq = 0;            ///< RTPS sequence number in that writer
-    std::int64_t source_timestamp_ns = 0;    ///< writer's clock (CLOCK_REALTIME) [ns]
-    std::int64_t reception_timestamp_ns = 0; ///< recorder's clock (CLOCK_REALTIME) [ns]
+    std::string topic;                        ///< DDS topic name, e.g. "swarm_state"
+    std::string type;                         ///< DDS type name, e.g. "swarm::State"
+    std::vector<std::uint8_t> payload;        ///< serialized sample (XCDR1, with encapsulation)
+    WriterGuid writer_guid{};                 ///< identity of the writer that sent it
+    std::uint64_t writer_seq = 0;             ///< RTPS sequence number in that writer
+    std::int64_t source_timestamp_ns = 0;     ///< writer's clock (CLOCK_REALTIME) [ns]
+    std::int64_t reception_timestamp_ns = 0;  ///< recorder's clock (CLOCK_REALTIME) [ns]
 };
 
 /// A recording file that cannot be read: missing, not a database, not a swarm recording, an
 /// unsupported schema version, truncated or corrupt. The message names the file and the reason.
 /// Derives from ConfigError: it is bad input, so commands exit with code 2.
 class RecordingFormatError : public ConfigError {
-public:
+  public:
     explicit RecordingFormatError(const std::string& what) : ConfigError(what) {}
 };
 
 /// A failure while writing (disk full, permission, I/O). Exit code 1.
 class StorageWriteError : public RuntimeError {
-public:
+  public:
     explicit StorageWriteError(const std::string& what) : RuntimeError(what) {}
 };
 
@@ -62,7 +62,7 @@ struct StorageWriterOptions {
 
 /// Appends messages to a new recording. Not thread-safe: one thread writes.
 class StorageWriter {
-public:
+  public:
     virtual ~StorageWriter() = default;
     /// Insert or replace a metadata entry. Committed with the next commit.
     virtual void set_metadata(const std::string& key, const std::string& value) = 0;
@@ -82,7 +82,7 @@ public:
 struct TopicInfo {
     std::string name;
     std::string type;
-    std::string encoding;                 ///< serialization format of the payloads, e.g. "xcdr1"
+    std::string encoding;  ///< serialization format of the payloads, e.g. "xcdr1"
     std::uint64_t message_count = 0;
     std::int64_t first_reception_ns = 0;  ///< reception time of the first message [ns]
     std::int64_t last_reception_ns = 0;   ///< reception time of the last message [ns]
@@ -100,7 +100,7 @@ struct MessageFilter {
 
 /// Streams messages in reception-time order (ties in insertion order).
 class MessageCursor {
-public:
+  public:
     virtual ~MessageCursor() = default;
     /// Fill `out` with the next message. Returns false at the end. Throws RecordingFormatError if
     /// the file turns out corrupt while reading.
@@ -110,11 +110,12 @@ public:
 /// Reads a recording. Opening validates the file (a swarm recording of a supported schema
 /// version, structurally intact) and throws RecordingFormatError otherwise.
 class StorageReader {
-public:
+  public:
     virtual ~StorageReader() = default;
     [[nodiscard]] virtual std::vector<TopicInfo> topics() const = 0;
     [[nodiscard]] virtual std::map<std::string, std::string> metadata() const = 0;
-    [[nodiscard]] virtual std::unique_ptr<MessageCursor> read(const MessageFilter& filter) const = 0;
+    [[nodiscard]] virtual std::unique_ptr<MessageCursor> read(
+        const MessageFilter& filter) const = 0;
     [[nodiscard]] virtual std::uint64_t message_count() const = 0;
 };
 
@@ -134,10 +135,10 @@ std::unique_ptr<StorageReader> open_reader(const std::string& path);
 namespace meta {
 inline constexpr const char* kSchemaVersion = "swarm.schema_version";
 inline constexpr const char* kFormat = "swarm.format";
-inline constexpr const char* kClosed = "swarm.closed";           ///< "1" after a clean close
-inline constexpr const char* kCreatedNs = "swarm.created_ns";     ///< CLOCK_REALTIME [ns]
-inline constexpr const char* kClosedNs = "swarm.closed_ns";       ///< CLOCK_REALTIME [ns]
-inline constexpr const char* kScenario = "run.scenario";          ///< scenario file contents
+inline constexpr const char* kClosed = "swarm.closed";         ///< "1" after a clean close
+inline constexpr const char* kCreatedNs = "swarm.created_ns";  ///< CLOCK_REALTIME [ns]
+inline constexpr const char* kClosedNs = "swarm.closed_ns";    ///< CLOCK_REALTIME [ns]
+inline constexpr const char* kScenario = "run.scenario";       ///< scenario file contents
 inline constexpr const char* kScenarioPath = "run.scenario_path";
 /// FIELD=VALUE overrides applied to the scenario by the run, one per line (`swarm record --set`).
 inline constexpr const char* kScenarioOverrides = "run.scenario_overrides";

@@ -72,9 +72,7 @@ class Stepper {
     [[nodiscard]] virtual std::int64_t step_index() const noexcept = 0;
     [[nodiscard]] virtual std::int64_t total_steps() const noexcept = 0;
     [[nodiscard]] virtual double dt() const noexcept = 0;
-    [[nodiscard]] double time() const noexcept {
-        return static_cast<double>(step_index()) * dt();
-    }
+    [[nodiscard]] double time() const noexcept { return static_cast<double>(step_index()) * dt(); }
     [[nodiscard]] bool done() const noexcept { return step_index() >= total_steps(); }
     [[nodiscard]] virtual std::size_t size() const noexcept = 0;
     [[nodiscard]] virtual const plant::Vehicle& vehicle(std::size_t i) const = 0;

@@ -38,12 +38,13 @@ struct SupervisorOptions {
     double wait_timeout = 30.0;  ///< give up waiting for agents after this, and start [s]
     double linger = 1.0;         ///< stay this long after "stop" [s]
     // Lockstep time master -------------------------------------------------------------------
-    bool lockstep = false;         ///< be the time master (ClockGrant) instead of an epoch clock
-    double rtf = 0.0;              ///< pace grants to this real-time factor (0: as fast as possible)
-    double member_timeout = 10.0;  ///< remove a member silent this long after the others answered [s]
+    bool lockstep = false;  ///< be the time master (ClockGrant) instead of an epoch clock
+    double rtf = 0.0;       ///< pace grants to this real-time factor (0: as fast as possible)
+    double member_timeout =
+        10.0;        ///< remove a member silent this long after the others answered [s]
     int window = 0;  ///< steps granted beyond the confirmed one (1: a grant per step; 0: by size)
     double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
-    std::string result_file;       ///< lockstep result JSON (steps, members, removals, hash)
+    std::string result_file;         ///< lockstep result JSON (steps, members, removals, hash)
 };
 
 /// The FormationCommand of phase i of the scenario.
