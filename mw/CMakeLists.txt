@@ -2,7 +2,6 @@
 # headers or generated IDL code; every backend is its own static library, and src/factory.cpp is
 # the one file that knows which ones were compiled in.
 add_library(swarm_mw STATIC
-  src/codec.cpp
   src/factory.cpp
   src/vendor.cpp
 )
@@ -17,13 +16,15 @@ target_include_directories(swarm_mw_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(swarm_mw_api INTERFACE swarm::common swarm::qos)
 
 if(SWARM_WITH_FASTDDS)
+  # Serializes with the codec: no generated code (the codec test compares with fastddsgen's).
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps REQUIRED)
   add_library(swarm_mw_fastdds STATIC
-    fastdds/convert.cpp
     fastdds/participant.cpp
     fastdds/qos_map.cpp
   )
   target_include_directories(swarm_mw_fastdds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/fastdds)
-  target_link_libraries(swarm_mw_fastdds PUBLIC swarm_mw_api swarm::idl_fastdds
+  target_link_libraries(swarm_mw_fastdds PUBLIC swarm_mw_api fastrtps fastcdr
                         PRIVATE swarm::warnings swarm::sanitizers)
   target_link_libraries(swarm_mw PRIVATE swarm_mw_fastdds)
   set_property(SOURCE src/factory.cpp APPEND PROPERTY COMPILE_DEFINITIONS SWARM_HAVE_FASTDDS=1)
@@ -31,7 +32,6 @@ endif()
 
 if(SWARM_WITH_CYCLONEDDS)
   add_library(swarm_mw_cyclonedds STATIC
-    cyclonedds/convert.cpp
     cyclonedds/participant.cpp
     cyclonedds/qos_map.cpp
   )

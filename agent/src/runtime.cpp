@@ -191,12 +191,12 @@ struct Session {
         participant = mw::make_participant(pc);
         const bool lockstep = o.time == TimeMode::kLockstep;
         const char* state_qos = lockstep ? "state_lockstep" : "state";
-        state_out = participant->state_writer(std::string(mw::kStateTopic), state_qos);
-        state_in = participant->state_reader(std::string(mw::kStateTopic), state_qos);
-        commands = participant->command_reader(std::string(mw::kCommandTopic), "command");
-        run = participant->run_reader(std::string(mw::kRunTopic), "run");
-        stats_out = participant->stats_writer(std::string(mw::kLinkStatsTopic), "stats");
-        if (lockstep) grants = participant->clock_reader(std::string(mw::kClockTopic), "clock");
+        state_out = participant->writer<msg::AgentState>(std::string(mw::kStateTopic), state_qos);
+        state_in = participant->reader<msg::AgentState>(std::string(mw::kStateTopic), state_qos);
+        commands = participant->reader<msg::FormationCommand>();
+        run = participant->reader<msg::RunControl>();
+        stats_out = participant->writer<msg::LinkStats>();
+        if (lockstep) grants = participant->reader<msg::ClockGrant>();
         log->info("agent {} of {} ({}, domain {}, {}): dt {} s, sensing radius {} m, seed {}", o.id,
                   scenario.agents.count, mw::vendor_name(o.vendor), o.domain,
                   lockstep ? "lockstep" : "realtime", core.dt(), scenario.network.sensing_radius,

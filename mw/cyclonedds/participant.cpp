@@ -1,5 +1,6 @@
-// Cyclone DDS participant, typed writers and readers over the C API. Entities hold a shared_ptr
-// to the participant core, so a writer or reader outliving its Participant is still safe.
+// Cyclone DDS participant, writers and readers over the C API: typed per message (the generated
+// C type and its topic descriptor, WireOf below), found by type name from the hook. Entities hold
+// a shared_ptr to the participant core, so a writer or reader outliving its Participant is safe.
 
 #include <dds/dds.h>
 
@@ -118,36 +119,28 @@ class Core {
     std::map<std::string, std::pair<const dds_topic_descriptor_t*, dds_entity_t>> topics_;
 };
 
+// The generated C type of each message: the one line per message this backend needs.
 template <class Msg>
 struct WireOf;
-template <>
-struct WireOf<msg::AgentState> {
-    using type = swarm_State;
-    static const dds_topic_descriptor_t* desc() { return &swarm_State_desc; }
+template <class W, const dds_topic_descriptor_t* D>
+struct Wire {
+    using type = W;
+    static const dds_topic_descriptor_t* desc() { return D; }
 };
 template <>
-struct WireOf<msg::FormationCommand> {
-    using type = swarm_FormationCommand;
-    static const dds_topic_descriptor_t* desc() { return &swarm_FormationCommand_desc; }
+struct WireOf<msg::AgentState> : Wire<swarm_State, &swarm_State_desc> {};
+template <>
+struct WireOf<msg::FormationCommand> : Wire<swarm_FormationCommand, &swarm_FormationCommand_desc> {
 };
 template <>
-struct WireOf<msg::RunControl> {
-    using type = swarm_RunControl;
-    static const dds_topic_descriptor_t* desc() { return &swarm_RunControl_desc; }
-};
+struct WireOf<msg::RunControl> : Wire<swarm_RunControl, &swarm_RunControl_desc> {};
 template <>
-struct WireOf<msg::ClockGrant> {
-    using type = swarm_ClockGrant;
-    static const dds_topic_descriptor_t* desc() { return &swarm_ClockGrant_desc; }
-};
+struct WireOf<msg::ClockGrant> : Wire<swarm_ClockGrant, &swarm_ClockGrant_desc> {};
 template <>
-struct WireOf<msg::LinkStats> {
-    using type = swarm_LinkStats;
-    static const dds_topic_descriptor_t* desc() { return &swarm_LinkStats_desc; }
-};
+struct WireOf<msg::LinkStats> : Wire<swarm_LinkStats, &swarm_LinkStats_desc> {};
 
 template <class Msg>
-class CycloneWriter final : public Writer<Msg> {
+class CycloneWriter final : public mw::detail::UntypedWriter {
   public:
     CycloneWriter(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
@@ -162,9 +155,9 @@ class CycloneWriter final : public Writer<Msg> {
     CycloneWriter(const CycloneWriter&) = delete;
     CycloneWriter& operator=(const CycloneWriter&) = delete;
 
-    bool write(const Msg& sample) noexcept override {
+    bool write(const void* sample) noexcept override {
         typename WireOf<Msg>::type wire{};
-        to_wire(sample, wire);
+        to_wire(*static_cast<const Msg*>(sample), wire);
         return dds_write(writer_, &wire) == DDS_RETCODE_OK;
     }
     int matched() const noexcept override {
@@ -183,7 +176,7 @@ class CycloneWriter final : public Writer<Msg> {
 };
 
 template <class Msg>
-class CycloneReader final : public Reader<Msg> {
+class CycloneReader final : public mw::detail::UntypedReader {
   public:
     CycloneReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
@@ -209,7 +202,7 @@ class CycloneReader final : public Reader<Msg> {
     CycloneReader(const CycloneReader&) = delete;
     CycloneReader& operator=(const CycloneReader&) = delete;
 
-    std::size_t take(std::vector<Received<Msg>>& out) noexcept override {
+    std::size_t take(mw::detail::SampleSink sink) noexcept override {
         constexpr std::size_t kBatch = 64;
         std::size_t total = 0;
         try {
@@ -221,13 +214,14 @@ class CycloneReader final : public Reader<Msg> {
                 const std::int64_t now = now_ns();
                 for (dds_return_t i = 0; i < n; ++i) {
                     if (!infos[i].valid_data) continue;
-                    Received<Msg> r;
-                    from_wire(*static_cast<const typename WireOf<Msg>::type*>(samples[i]), r.data);
-                    r.info.source_timestamp_ns = infos[i].source_timestamp;
-                    r.info.reception_timestamp_ns = now;
-                    r.info.writer_guid = writer_guid(infos[i].publication_handle);
-                    r.info.writer_seq = 0;  // Cyclone 0.10 does not expose the RTPS number
-                    out.push_back(std::move(r));
+                    Msg m{};
+                    from_wire(*static_cast<const typename WireOf<Msg>::type*>(samples[i]), m);
+                    SampleInfo si;
+                    si.source_timestamp_ns = infos[i].source_timestamp;
+                    si.reception_timestamp_ns = now;
+                    si.writer_guid = writer_guid(infos[i].publication_handle);
+                    si.writer_seq = 0;  // Cyclone 0.10 does not expose the RTPS number
+                    sink.accept(sink.context, &m, si);
                     ++total;
                 }
                 dds_return_loan(reader_, samples, n);
@@ -287,6 +281,40 @@ class CycloneReader final : public Reader<Msg> {
     std::map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
 };
 
+// The typed endpoints of every message in mw::Messages, by DDS type name.
+struct Endpoints {
+    std::unique_ptr<mw::detail::UntypedWriter> (*writer)(std::shared_ptr<Core>, const std::string&,
+                                                         const qos::Profile&);
+    std::unique_ptr<mw::detail::UntypedReader> (*reader)(std::shared_ptr<Core>, const std::string&,
+                                                         const qos::Profile&);
+};
+
+const Endpoints& endpoints_of(const mw::detail::TypeSupport& ts) {
+    static const std::map<std::string_view, Endpoints> table = [] {
+        std::map<std::string_view, Endpoints> m;
+        Messages::for_each([&](auto tag) {
+            using T = typename decltype(tag)::type;
+            m.emplace(
+                Description<T>::kType,
+                Endpoints{[](std::shared_ptr<Core> c, const std::string& topic,
+                             const qos::Profile& p) -> std::unique_ptr<mw::detail::UntypedWriter> {
+                              return std::make_unique<CycloneWriter<T>>(std::move(c), topic, p);
+                          },
+                          [](std::shared_ptr<Core> c, const std::string& topic,
+                             const qos::Profile& p) -> std::unique_ptr<mw::detail::UntypedReader> {
+                              return std::make_unique<CycloneReader<T>>(std::move(c), topic, p);
+                          }});
+        });
+        return m;
+    }();
+    const auto it = table.find(ts.type_name);
+    if (it == table.end()) {
+        throw ConfigError("the Cyclone backend has no generated type for " +
+                          std::string(ts.type_name) + " (mw::Messages in messages.hpp)");
+    }
+    return it->second;
+}
+
 class CycloneParticipant final : public Participant {
   public:
     explicit CycloneParticipant(const ParticipantConfig& config)
@@ -294,21 +322,17 @@ class CycloneParticipant final : public Participant {
 
     Vendor vendor() const noexcept override { return Vendor::kCycloneDds; }
 
-#define SWARM_CYCLONE_ENDPOINTS(prefix, Msg)                                                   \
-    std::unique_ptr<Writer<Msg>> prefix##_writer(const std::string& topic, std::string_view q) \
-        override {                                                                             \
-        return std::make_unique<CycloneWriter<Msg>>(core_, topic, qos::profile(q));            \
-    }                                                                                          \
-    std::unique_ptr<Reader<Msg>> prefix##_reader(const std::string& topic, std::string_view q) \
-        override {                                                                             \
-        return std::make_unique<CycloneReader<Msg>>(core_, topic, qos::profile(q));            \
+  protected:
+    std::unique_ptr<mw::detail::UntypedWriter> open_writer(const mw::detail::TypeSupport& ts,
+                                                           const std::string& topic,
+                                                           std::string_view q) override {
+        return endpoints_of(ts).writer(core_, topic, qos::profile(q));
     }
-    SWARM_CYCLONE_ENDPOINTS(state, msg::AgentState)
-    SWARM_CYCLONE_ENDPOINTS(command, msg::FormationCommand)
-    SWARM_CYCLONE_ENDPOINTS(run, msg::RunControl)
-    SWARM_CYCLONE_ENDPOINTS(clock, msg::ClockGrant)
-    SWARM_CYCLONE_ENDPOINTS(stats, msg::LinkStats)
-#undef SWARM_CYCLONE_ENDPOINTS
+    std::unique_ptr<mw::detail::UntypedReader> open_reader(const mw::detail::TypeSupport& ts,
+                                                           const std::string& topic,
+                                                           std::string_view q) override {
+        return endpoints_of(ts).reader(core_, topic, qos::profile(q));
+    }
 
   private:
     std::shared_ptr<Core> core_;

@@ -1,8 +1,15 @@
-// Fast DDS participant, typed writers and readers. Entities hold a shared_ptr to the participant
-// core, so a writer or reader outliving its Participant object is still deleted safely.
+// Fast DDS participant, writers and readers. Samples are serialized by the project's codec
+// (codec.hpp, byte-equal to fastddsgen's code: tests/unit/mw/codec_fastdds_test.cpp) through one
+// TopicDataType for every message, so this backend has nothing per message type. Entities hold a
+// shared_ptr to the participant core, so a writer or reader outliving its Participant object is
+// still deleted safely.
 
+#include <fastrtps/utils/md5.h>
+
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -11,6 +18,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <mutex>
@@ -18,10 +26,8 @@
 #include <thread>
 
 #include "backend.hpp"
-#include "convert.hpp"
 #include "qos_map.hpp"
 #include "swarm/common/error.hpp"
-#include "swarm_idl_fastdds/swarmPubSubTypes.h"
 
 namespace swarm::mw::fastdds {
 namespace {
@@ -54,19 +60,62 @@ void load_profiles_once(const std::string& path) {
     loaded.insert(path);
 }
 
-// The generated deserialize() catches only NotEnoughMemoryException; any other fastcdr exception
-// (e.g. BadParamException for an unknown encapsulation) would escape from take_next_sample and
-// leave the sample at the head of the history, blocking the reader for good.
-template <class Generated>
-class SafePubSubType final : public Generated {
+// One message type, serialized by the codec. The payload is exactly the codec's bytes (header
+// included), as fastddsgen's serialize() writes them; the instance key is the big-endian key
+// fields, as its getKey() computes it. No type information is announced (Cyclone 0.10 rejects
+// PID_TYPE_INFORMATION). deserialize() never throws: a malformed sample is dropped.
+class CodecType final : public dds::TopicDataType {
   public:
-    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    explicit CodecType(const mw::detail::TypeSupport& ts) : ts_(ts) {
+        setName(std::string(ts.type_name).c_str());
+        m_typeSize = static_cast<std::uint32_t>(ts.max_size);
+        m_isGetKeyDefined = ts.has_key;
+        auto_fill_type_information(false);
+        auto_fill_type_object(false);
+    }
+    bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
         try {
-            return Generated::deserialize(payload, data);
+            const codec::Bytes b = ts_.encode(data);
+            if (b.size() > payload->max_size) return false;  // sized by getSerializedSizeProvider
+            std::memcpy(payload->data, b.data(), b.size());
+            payload->length = static_cast<std::uint32_t>(b.size());
+            payload->encapsulation = CDR_LE;
+            return true;
         } catch (...) {
             return false;
         }
     }
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+        return ts_.decode({payload->data, payload->length}, data);
+    }
+    std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+        return [this, data] {
+            try {
+                return static_cast<std::uint32_t>(ts_.encode(data).size());
+            } catch (...) {
+                return m_typeSize;
+            }
+        };
+    }
+    void* createData() override { return ts_.create(); }
+    void deleteData(void* data) override { ts_.destroy(data); }
+    bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+                bool force_md5) override {
+        if (!m_isGetKeyDefined) return false;
+        auto key = ts_.key_hash(data);
+        if (force_md5) {
+            MD5 md5;
+            md5.init();
+            md5.update(key.data(), static_cast<unsigned int>(ts_.key_size));
+            md5.finalize();
+            std::copy(std::begin(md5.digest), std::end(md5.digest), key.begin());
+        }
+        for (std::size_t i = 0; i < key.size(); ++i) handle->value[i] = key[i];
+        return true;
+    }
+
+  private:
+    const mw::detail::TypeSupport& ts_;
 };
 
 class Core {
@@ -101,13 +150,9 @@ class Core {
     Core(const Core&) = delete;
     Core& operator=(const Core&) = delete;
 
-    template <class PubSubType>
-    dds::Topic* topic(const std::string& name) {
+    dds::Topic* topic(const std::string& name, const mw::detail::TypeSupport& ts) {
         std::lock_guard lock(m_);
-        dds::TypeSupport type(new SafePubSubType<PubSubType>());
-        // No type information in discovery: Cyclone 0.10 rejects PID_TYPE_INFORMATION.
-        type->auto_fill_type_information(false);
-        type->auto_fill_type_object(false);
+        dds::TypeSupport type(new CodecType(ts));
         const std::string type_name = type.get_type_name();
         if (participant_->find_type(type_name).empty() &&
             type.register_type(participant_) != ReturnCode::RETCODE_OK) {
@@ -147,13 +192,12 @@ class Core {
     std::map<std::string, dds::Topic*> topics_;
 };
 
-template <class Msg, class Wire, class PubSubType>
-class FastWriter final : public Writer<Msg> {
+class FastWriter final : public mw::detail::UntypedWriter {
   public:
-    FastWriter(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+    FastWriter(std::shared_ptr<Core> core, const mw::detail::TypeSupport& ts,
+               const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
-        writer_ =
-            core_->publisher()->create_datawriter(core_->topic<PubSubType>(topic), writer_qos(p));
+        writer_ = core_->publisher()->create_datawriter(core_->topic(topic, ts), writer_qos(p));
         if (writer_ == nullptr) {
             throw RuntimeError("Fast DDS could not create a writer on " + topic + " (QoS " +
                                qos::describe(p) + ")");
@@ -163,11 +207,9 @@ class FastWriter final : public Writer<Msg> {
     FastWriter(const FastWriter&) = delete;
     FastWriter& operator=(const FastWriter&) = delete;
 
-    bool write(const Msg& sample) noexcept override {
+    bool write(const void* sample) noexcept override {
         try {
-            Wire wire;
-            to_wire(sample, wire);
-            return writer_->write(&wire);
+            return writer_->write(const_cast<void*>(sample));  // write() only reads it
         } catch (...) {
             return false;
         }
@@ -187,16 +229,17 @@ class FastWriter final : public Writer<Msg> {
     dds::DataWriter* writer_ = nullptr;
 };
 
-template <class Msg, class Wire, class PubSubType>
-class FastReader final : public Reader<Msg> {
+class FastReader final : public mw::detail::UntypedReader {
   public:
-    FastReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
+    FastReader(std::shared_ptr<Core> core, const mw::detail::TypeSupport& ts,
+               const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)),
           profile_(p.name),
           ignore_local_(p.ignore_local),
-          own_prefix_(core_->guid_prefix()) {
-        reader_ =
-            core_->subscriber()->create_datareader(core_->topic<PubSubType>(topic), reader_qos(p));
+          own_prefix_(core_->guid_prefix()),
+          ts_(ts),
+          sample_(ts.create()) {
+        reader_ = core_->subscriber()->create_datareader(core_->topic(topic, ts), reader_qos(p));
         if (reader_ == nullptr) {
             throw RuntimeError("Fast DDS could not create a reader on " + topic + " (QoS " +
                                qos::describe(p) + ")");
@@ -213,35 +256,35 @@ class FastReader final : public Reader<Msg> {
             if (dispatcher_.joinable()) dispatcher_.join();
         }
         core_->subscriber()->delete_datareader(reader_);
+        ts_.destroy(sample_);
     }
     FastReader(const FastReader&) = delete;
     FastReader& operator=(const FastReader&) = delete;
 
-    std::size_t take(std::vector<Received<Msg>>& out) noexcept override {
+    std::size_t take(mw::detail::SampleSink sink) noexcept override {
         std::size_t n = 0;
         try {
             dds::SampleInfo info;
-            // Samples that fail to deserialize (SafePubSubType) are dropped by Fast DDS; an
+            // Samples that fail to deserialize (CodecType) are dropped by Fast DDS; an
             // error return is skipped rather than ending the take, and the loop is bounded so
             // that no vendor behaviour can spin it forever.
             for (std::size_t guard = 0; guard < kMaxTakePerCall; ++guard) {
-                const ReturnCode rc = reader_->take_next_sample(&wire_, &info);
+                const ReturnCode rc = reader_->take_next_sample(sample_, &info);
                 if (rc == ReturnCode::RETCODE_NO_DATA) break;
                 if (rc != ReturnCode::RETCODE_OK) continue;
                 if (!info.valid_data) continue;  // dispose/unregister notifications
                 const auto& guid = info.sample_identity.writer_guid();
                 if (ignore_local_ && guid.guidPrefix == own_prefix_) continue;  // qos ignore_local
-                Received<Msg> r;
-                from_wire(wire_, r.data);
-                r.info.source_timestamp_ns = to_ns(info.source_timestamp);
-                r.info.reception_timestamp_ns = now_ns();
+                SampleInfo si;
+                si.source_timestamp_ns = to_ns(info.source_timestamp);
+                si.reception_timestamp_ns = now_ns();
                 std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
-                          r.info.writer_guid.begin());
+                          si.writer_guid.begin());
                 std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
-                          r.info.writer_guid.begin() + 12);
-                r.info.writer_seq =
+                          si.writer_guid.begin() + 12);
+                si.writer_seq =
                     static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
-                out.push_back(std::move(r));
+                sink.accept(sink.context, sample_, si);
                 ++n;
             }
         } catch (...) {
@@ -311,7 +354,8 @@ class FastReader final : public Reader<Msg> {
     dds::DataReader* reader_ = nullptr;
     bool ignore_local_ = false;
     eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
-    Wire wire_;
+    const mw::detail::TypeSupport& ts_;
+    void* sample_;  // a T of ts_, reused by every take
     std::function<void()> on_data_;
     Listener listener_;
     std::mutex dispatch_mu_;
@@ -328,22 +372,17 @@ class FastParticipant final : public Participant {
 
     Vendor vendor() const noexcept override { return Vendor::kFastDds; }
 
-#define SWARM_FAST_ENDPOINTS(prefix, Msg, Wire, Type)                                          \
-    std::unique_ptr<Writer<Msg>> prefix##_writer(const std::string& topic, std::string_view q) \
-        override {                                                                             \
-        return std::make_unique<FastWriter<Msg, Wire, Type>>(core_, topic, qos::profile(q));   \
-    }                                                                                          \
-    std::unique_ptr<Reader<Msg>> prefix##_reader(const std::string& topic, std::string_view q) \
-        override {                                                                             \
-        return std::make_unique<FastReader<Msg, Wire, Type>>(core_, topic, qos::profile(q));   \
+  protected:
+    std::unique_ptr<mw::detail::UntypedWriter> open_writer(const mw::detail::TypeSupport& ts,
+                                                           const std::string& topic,
+                                                           std::string_view q) override {
+        return std::make_unique<FastWriter>(core_, ts, topic, qos::profile(q));
     }
-    SWARM_FAST_ENDPOINTS(state, msg::AgentState, ::swarm::State, ::swarm::StatePubSubType)
-    SWARM_FAST_ENDPOINTS(command, msg::FormationCommand, ::swarm::FormationCommand,
-                         ::swarm::FormationCommandPubSubType)
-    SWARM_FAST_ENDPOINTS(run, msg::RunControl, ::swarm::RunControl, ::swarm::RunControlPubSubType)
-    SWARM_FAST_ENDPOINTS(clock, msg::ClockGrant, ::swarm::ClockGrant, ::swarm::ClockGrantPubSubType)
-    SWARM_FAST_ENDPOINTS(stats, msg::LinkStats, ::swarm::LinkStats, ::swarm::LinkStatsPubSubType)
-#undef SWARM_FAST_ENDPOINTS
+    std::unique_ptr<mw::detail::UntypedReader> open_reader(const mw::detail::TypeSupport& ts,
+                                                           const std::string& topic,
+                                                           std::string_view q) override {
+        return std::make_unique<FastReader>(core_, ts, topic, qos::profile(q));
+    }
 
   private:
     std::shared_ptr<Core> core_;

@@ -75,7 +75,7 @@ int run_export(const ExportOptions& o) {
         f.out << "reception_ns,source_ns,writer_guid,writer_seq,";
         recorder::detail::visit_kind(*kind, [&](auto tag) {
             using T = typename decltype(tag)::type;
-            f.out << recorder::detail::csv_header(static_cast<const T*>(nullptr)) << '\n';
+            f.out << recorder::detail::csv_header<T>() << '\n';
         });
     }
 

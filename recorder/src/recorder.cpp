@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <type_traits>
 
 #include "swarm/common/error.hpp"
 #include "typed.hpp"
@@ -12,7 +13,7 @@ using detail::Kind;
 
 std::vector<TopicSpec> default_topics() {
     std::vector<TopicSpec> v;
-    for (Kind k : detail::kAllKinds) {
+    for (Kind k = 0; k < detail::kKindCount; ++k) {
         v.push_back({std::string(detail::default_topic(k)), std::string(detail::record_qos(k))});
     }
     return v;
@@ -119,7 +120,9 @@ void Recorder::start() {
             using T = typename decltype(tag)::type;
             auto typed = std::make_unique<TypedReader<T>>();
             const std::string& qos =
-                kind == Kind::kState && !options_.state_qos.empty() ? options_.state_qos : spec.qos;
+                std::is_same_v<T, msg::AgentState> && !options_.state_qos.empty()
+                    ? options_.state_qos
+                    : spec.qos;
             typed->reader = detail::make_reader<T>(participant_, spec.name, qos);
             if (!typed->reader) {
                 throw RuntimeError("cannot create a reader for topic '" + spec.name + "'");

@@ -1,6 +1,7 @@
 #pragma once
-// Internal: the five swarm message types behind one dispatch, and the bridge to mw/codec.hpp.
-// The only place in recorder/ that knows how a message becomes bytes.
+// Internal: the swarm's message types (mw::Messages) behind one dispatch, and the bridge to
+// mw/codec.hpp. The only place in recorder/ that knows how a message becomes bytes. Nothing here
+// names a message type: a message added to mw::Messages is recorded, replayed and exported.
 
 #include <cstdint>
 #include <memory>
@@ -16,84 +17,50 @@
 
 namespace swarm::recorder::detail {
 
-enum class Kind { kState, kCommand, kRun, kClock, kStats };
+/// A message type by its position in mw::Messages.
+using Kind = std::size_t;
+inline constexpr std::size_t kKindCount = mw::Messages::size;
 
-template <class T>
-struct Tag {
-    using type = T;
-};
+using mw::Tag;
 
-/// Calls fn(Tag<T>{}) for the message type of the kind.
+/// Calls fn(Tag<T>{}) for the message type of the kind (k < kKindCount).
 template <class Fn>
 decltype(auto) visit_kind(Kind k, Fn&& fn) {
-    switch (k) {
-        case Kind::kState:
-            return fn(Tag<msg::AgentState>{});
-        case Kind::kCommand:
-            return fn(Tag<msg::FormationCommand>{});
-        case Kind::kRun:
-            return fn(Tag<msg::RunControl>{});
-        case Kind::kClock:
-            return fn(Tag<msg::ClockGrant>{});
-        case Kind::kStats:
-            break;
-    }
-    return fn(Tag<msg::LinkStats>{});
+    return mw::Messages::visit(k, fn);
 }
 
-inline constexpr Kind kAllKinds[] = {Kind::kState, Kind::kCommand, Kind::kRun, Kind::kClock,
-                                     Kind::kStats};
+template <class T>
+std::string_view topic_of() {
+    return mw::Description<T>::kTopic;
+}
 
-/// Default topic name and QoS profile of each kind.
+/// Default topic name of each kind.
 inline std::string_view default_topic(Kind k) {
-    switch (k) {
-        case Kind::kState:
-            return mw::kStateTopic;
-        case Kind::kCommand:
-            return mw::kCommandTopic;
-        case Kind::kRun:
-            return mw::kRunTopic;
-        case Kind::kClock:
-            return mw::kClockTopic;
-        case Kind::kStats:
-            break;
-    }
-    return mw::kLinkStatsTopic;
+    return visit_kind(k, [](auto tag) { return topic_of<typename decltype(tag)::type>(); });
 }
 /// QoS profile of the swarm's own writers (used by replay).
 inline std::string_view default_qos(Kind k) {
-    switch (k) {
-        case Kind::kState:
-            return "state";
-        case Kind::kCommand:
-            return "command";
-        case Kind::kRun:
-            return "run";
-        case Kind::kClock:
-            return "clock";
-        case Kind::kStats:
-            break;
-    }
-    return "stats";
+    return visit_kind(k,
+                      [](auto tag) { return mw::Description<typename decltype(tag)::type>::kQos; });
 }
-
-/// QoS profile of a recorder's reader: matches the swarm's writers, deeper history for states.
+/// QoS profile of a recorder's reader: matches the swarm's writers (deeper history for states).
 inline std::string_view record_qos(Kind k) {
-    return k == Kind::kState ? std::string_view("state_record") : default_qos(k);
+    return visit_kind(k, [](auto tag) { return mw::record_qos<typename decltype(tag)::type>(); });
 }
 
-/// The message's own per-writer sequence number, where it has one (used when the middleware
-/// does not expose the RTPS one: Cyclone 0.10).
-inline std::optional<std::uint64_t> app_sequence(const msg::AgentState& m) { return m.seq; }
-inline std::optional<std::uint64_t> app_sequence(const msg::FormationCommand& m) { return m.seq; }
-// Grants carry a horizon that advances by several steps (and repeats after a removal): no
-// per-sample number; arrivals are counted.
-inline std::optional<std::uint64_t> app_sequence(const msg::ClockGrant&) { return std::nullopt; }
-inline std::optional<std::uint64_t> app_sequence(const msg::RunControl&) { return std::nullopt; }
-inline std::optional<std::uint64_t> app_sequence(const msg::LinkStats&) { return std::nullopt; }
+/// The message's own per-writer sequence number, where its description names one (used when the
+/// middleware does not expose the RTPS one: Cyclone 0.10).
+template <class T>
+std::optional<std::uint64_t> app_sequence(const T& m) {
+    if constexpr (requires { mw::Description<T>::kSequence; }) {
+        return m.*mw::Description<T>::kSequence;
+    } else {
+        return std::nullopt;
+    }
+}
 
 inline std::optional<Kind> kind_of_topic(std::string_view topic) {
-    for (Kind k : kAllKinds) {
+    for (Kind k = 0; k < kKindCount; ++k) {
         if (default_topic(k) == topic) return k;
     }
     return std::nullopt;
@@ -106,9 +73,10 @@ std::string type_name_of() {
 }
 
 inline std::optional<Kind> kind_of_type(std::string_view type) {
-    for (Kind k : kAllKinds) {
-        const bool match = visit_kind(
-            k, [&](auto tag) { return type_name_of<typename decltype(tag)::type>() == type; });
+    for (Kind k = 0; k < kKindCount; ++k) {
+        const bool match = visit_kind(k, [&](auto tag) {
+            return mw::codec::type_name<typename decltype(tag)::type>() == type;
+        });
         if (match) return k;
     }
     return std::nullopt;
@@ -129,21 +97,13 @@ bool decode(std::span<const std::uint8_t> bytes, T& out) {
 template <class T>
 std::unique_ptr<mw::Reader<T>> make_reader(mw::Participant& p, const std::string& topic,
                                            std::string_view qos) {
-    if constexpr (std::is_same_v<T, msg::AgentState>) return p.state_reader(topic, qos);
-    if constexpr (std::is_same_v<T, msg::FormationCommand>) return p.command_reader(topic, qos);
-    if constexpr (std::is_same_v<T, msg::RunControl>) return p.run_reader(topic, qos);
-    if constexpr (std::is_same_v<T, msg::ClockGrant>) return p.clock_reader(topic, qos);
-    if constexpr (std::is_same_v<T, msg::LinkStats>) return p.stats_reader(topic, qos);
+    return p.reader<T>(topic, qos);
 }
 
 template <class T>
 std::unique_ptr<mw::Writer<T>> make_writer(mw::Participant& p, const std::string& topic,
                                            std::string_view qos) {
-    if constexpr (std::is_same_v<T, msg::AgentState>) return p.state_writer(topic, qos);
-    if constexpr (std::is_same_v<T, msg::FormationCommand>) return p.command_writer(topic, qos);
-    if constexpr (std::is_same_v<T, msg::RunControl>) return p.run_writer(topic, qos);
-    if constexpr (std::is_same_v<T, msg::ClockGrant>) return p.clock_writer(topic, qos);
-    if constexpr (std::is_same_v<T, msg::LinkStats>) return p.stats_writer(topic, qos);
+    return p.writer<T>(topic, qos);
 }
 
 }  // namespace swarm::recorder::detail

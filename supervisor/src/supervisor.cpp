@@ -61,10 +61,12 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     const double dt = 1.0 / scenario.network.state_rate_hz;
     const std::int64_t total = std::llround(scenario.time.duration / dt);
     const auto lead_steps = static_cast<std::int64_t>(std::llround(o.lead / dt));
-    auto states = participant.state_reader(std::string(mw::kStateTopic), "state_lockstep");
-    auto grants = participant.clock_writer(std::string(mw::kClockTopic), "clock");
+    auto states =
+        participant.reader<msg::AgentState>(std::string(mw::kStateTopic), "state_lockstep");
+    auto grants = participant.writer<msg::ClockGrant>();
     // Relays x_k of every member when a step stalls (see below).
-    auto relay = participant.state_writer(std::string(mw::kStateTopic), "state_lockstep");
+    auto relay =
+        participant.writer<msg::AgentState>(std::string(mw::kStateTopic), "state_lockstep");
     std::vector<mw::Received<msg::AgentState>> buf;
 
     // Membership: every agent that announced its x_0. Start once each member holds every
@@ -333,17 +335,15 @@ int run_supervisor(const SupervisorOptions& o) {
     pc.name = "supervisor";
     pc.network_config = o.network_config;
     auto participant = mw::make_participant(pc);
-    auto run_out = participant->run_writer(std::string(mw::kRunTopic), "run");
-    auto cmd_out = participant->command_writer(std::string(mw::kCommandTopic), "command");
+    auto run_out = participant->writer<msg::RunControl>();
+    auto cmd_out = participant->writer<msg::FormationCommand>();
     if (o.lockstep) {
         if (!(o.rtf >= 0.0) || !(o.member_timeout > 0.0)) {
             throw ConfigError("--rtf must be >= 0 and --member-timeout > 0 s");
         }
         return run_time_master(o, scenario, *participant, {*run_out, *cmd_out});
     }
-    auto states = o.wait_agents > 0
-                      ? participant->state_reader(std::string(mw::kStateTopic), "state")
-                      : nullptr;
+    auto states = o.wait_agents > 0 ? participant->reader<msg::AgentState>() : nullptr;
 
     if (states) {
         // The agents announce their initial state until the start, with `neighbours` = the

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
         pc.domain = domain;
         pc.name = "test_injector";
         auto p = swarm::mw::make_participant(pc);
-        auto w = p->state_writer(std::string(swarm::mw::kStateTopic), "state");
+        auto w = p->writer<swarm::msg::AgentState>();
         const double nan = std::numeric_limits<double>::quiet_NaN();
         const auto period = std::chrono::duration<double>(1.0 / rate);
         const auto t_end =

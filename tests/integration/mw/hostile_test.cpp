@@ -150,7 +150,7 @@ class Hostile : public ::testing::TestWithParam<Vendor> {};
 TEST_P(Hostile, MalformedStatesNeverCrashAndValidOnesStillArrive) {
     auto p = make_participant({GetParam(), kDomain, "hostile_reader", {}});
     const std::string topic = "hostile_state_" + std::string(vendor_name(GetParam()));
-    auto r = p->state_reader(topic, "state");
+    auto r = p->reader<msg::AgentState>(topic, "state");
     RawWriter raw(topic, codec::kStateType, true, "state");
     ASSERT_TRUE(raw.ok());
     ASSERT_TRUE(wait_match(raw, *r));
@@ -175,7 +175,7 @@ TEST_P(Hostile, MalformedStatesNeverCrashAndValidOnesStillArrive) {
 TEST_P(Hostile, HugeSequenceLengthIsDroppedWithoutCrash) {
     auto p = make_participant({GetParam(), kDomain, "hostile_clock", {}});
     const std::string topic = "hostile_clock_" + std::string(vendor_name(GetParam()));
-    auto r = p->clock_reader(topic, "clock");
+    auto r = p->reader<msg::ClockGrant>(topic, "clock");
     RawWriter raw(topic, codec::kClockType, false, "clock");
     ASSERT_TRUE(raw.ok());
     for (int i = 0; i < 500 && (raw.matched() == 0 || r->matched() == 0); ++i) {

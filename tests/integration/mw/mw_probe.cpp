@@ -52,9 +52,9 @@ bool expired(Clock::time_point t0, double seconds) {
 }
 
 int run_pub(mw::Participant& p, const Options& o) {
-    auto cw = p.command_writer(std::string(mw::kCommandTopic), "command");
-    auto rw = p.run_writer(std::string(mw::kRunTopic), "run");
-    auto sw = p.state_writer(std::string(mw::kStateTopic), "state");
+    auto cw = p.writer<msg::FormationCommand>();
+    auto rw = p.writer<msg::RunControl>();
+    auto sw = p.writer<msg::AgentState>();
     if (!cw->write(command(1)) || !cw->write(command(2)) || !rw->write({77, 1234, 60.0, 0})) {
         std::fprintf(stderr, "pub: write failed\n");
         return 1;
@@ -81,9 +81,9 @@ int run_pub(mw::Participant& p, const Options& o) {
 }
 
 int run_sub(mw::Participant& p, const Options& o) {
-    auto cr = p.command_reader(std::string(mw::kCommandTopic), "command");
-    auto rr = p.run_reader(std::string(mw::kRunTopic), "run");
-    auto sr = p.state_reader(std::string(mw::kStateTopic), "state");
+    auto cr = p.reader<msg::FormationCommand>();
+    auto rr = p.reader<msg::RunControl>();
+    auto sr = p.reader<msg::AgentState>();
     std::set<std::uint64_t> commands;
     std::set<std::uint32_t> ids;
     bool run = false;
@@ -124,8 +124,8 @@ int run_sub(mw::Participant& p, const Options& o) {
 }
 
 int run_pong(mw::Participant& p, const Options& o) {
-    auto r = p.state_reader("probe_ping", o.qos);
-    auto w = p.state_writer("probe_pong", o.qos);
+    auto r = p.reader<msg::AgentState>("probe_ping", o.qos);
+    auto w = p.writer<msg::AgentState>("probe_pong", o.qos);
     const auto t0 = Clock::now();
     std::vector<mw::Received<msg::AgentState>> got;
     bool seen = false;
@@ -142,8 +142,8 @@ int run_pong(mw::Participant& p, const Options& o) {
 }
 
 int run_ping(mw::Participant& p, const Options& o) {
-    auto w = p.state_writer("probe_ping", o.qos);
-    auto r = p.state_reader("probe_pong", o.qos);
+    auto w = p.writer<msg::AgentState>("probe_ping", o.qos);
+    auto r = p.reader<msg::AgentState>("probe_pong", o.qos);
     const auto t0 = Clock::now();
     while (w->matched() == 0 || r->matched() == 0) {
         if (expired(t0, 15.0)) {

@@ -75,16 +75,16 @@ std::vector<Received<T>> take_until(Reader<T>& r, std::size_t n,
 }
 
 TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
-    auto sw = pub_->state_writer(topic("state"), "state_lockstep");
-    auto sr = sub_->state_reader(topic("state"), "state_lockstep");
-    auto cw = pub_->command_writer(topic("command"), "command");
-    auto cr = sub_->command_reader(topic("command"), "command");
-    auto rw = pub_->run_writer(topic("run"), "run");
-    auto rr = sub_->run_reader(topic("run"), "run");
-    auto kw = pub_->clock_writer(topic("clock"), "clock");
-    auto kr = sub_->clock_reader(topic("clock"), "clock");
-    auto lw = pub_->stats_writer(topic("stats"), "stats");
-    auto lr = sub_->stats_reader(topic("stats"), "stats");
+    auto sw = pub_->writer<msg::AgentState>(topic("state"), "state_lockstep");
+    auto sr = sub_->reader<msg::AgentState>(topic("state"), "state_lockstep");
+    auto cw = pub_->writer<msg::FormationCommand>(topic("command"), "command");
+    auto cr = sub_->reader<msg::FormationCommand>(topic("command"), "command");
+    auto rw = pub_->writer<msg::RunControl>(topic("run"), "run");
+    auto rr = sub_->reader<msg::RunControl>(topic("run"), "run");
+    auto kw = pub_->writer<msg::ClockGrant>(topic("clock"), "clock");
+    auto kr = sub_->reader<msg::ClockGrant>(topic("clock"), "clock");
+    auto lw = pub_->writer<msg::LinkStats>(topic("stats"), "stats");
+    auto lr = sub_->reader<msg::LinkStats>(topic("stats"), "stats");
     ASSERT_TRUE(matched(*sw, *sr));
     ASSERT_TRUE(matched(*cw, *cr));
     ASSERT_TRUE(matched(*rw, *rr));
@@ -178,10 +178,10 @@ TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
 TEST_P(PubSub, MoreThanTenKeyedInstancesArrive) {
     constexpr std::uint32_t kAgents = 40;
     constexpr std::uint32_t kLinks = 6;  // 6 x 6 directed links keyed (receiver, sender)
-    auto sw = pub_->state_writer(topic("state"), "state");
-    auto sr = sub_->state_reader(topic("state"), "state");
-    auto lw = pub_->stats_writer(topic("stats"), "stats");
-    auto lr = sub_->stats_reader(topic("stats"), "stats");
+    auto sw = pub_->writer<msg::AgentState>(topic("state"), "state");
+    auto sr = sub_->reader<msg::AgentState>(topic("state"), "state");
+    auto lw = pub_->writer<msg::LinkStats>(topic("stats"), "stats");
+    auto lr = sub_->reader<msg::LinkStats>(topic("stats"), "stats");
     ASSERT_TRUE(matched(*sw, *sr));
     ASSERT_TRUE(matched(*lw, *lr));
     std::set<std::uint32_t> ids;
@@ -221,8 +221,8 @@ TEST_P(PubSub, MoreThanTenKeyedInstancesArrive) {
 }
 
 TEST_P(PubSub, TransientLocalCommandsReachALateJoiner) {
-    auto cw = pub_->command_writer(topic("command"), "command");
-    auto rw = pub_->run_writer(topic("run"), "run");
+    auto cw = pub_->writer<msg::FormationCommand>(topic("command"), "command");
+    auto rw = pub_->writer<msg::RunControl>(topic("run"), "run");
     for (std::uint64_t seq = 1; seq <= 3; ++seq) {
         msg::FormationCommand c;
         c.seq = seq;
@@ -232,8 +232,8 @@ TEST_P(PubSub, TransientLocalCommandsReachALateJoiner) {
     ASSERT_TRUE(rw->write({5, 123, 10.0, 0}));
     std::this_thread::sleep_for(300ms);  // the reader does not exist yet
     const auto t0 = Clock::now();
-    auto cr = sub_->command_reader(topic("command"), "command");
-    auto rr = sub_->run_reader(topic("run"), "run");
+    auto cr = sub_->reader<msg::FormationCommand>(topic("command"), "command");
+    auto rr = sub_->reader<msg::RunControl>(topic("run"), "run");
     const auto got = take_until(*cr, 3, 5s);
     const auto runs = take_until(*rr, 1, 5s);
     const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0);

@@ -65,11 +65,11 @@ int main(int argc, char** argv) {
         const std::string state_topic(mw::kStateTopic);
         std::vector<std::unique_ptr<mw::Writer<msg::AgentState>>> states;
         for (std::uint32_t i = 0; i < agents; ++i)
-            states.push_back(p->state_writer(state_topic, "state"));
-        auto command = p->command_writer(std::string(mw::kCommandTopic), "command");
-        auto run = p->run_writer(std::string(mw::kRunTopic), "run");
-        auto clock = p->clock_writer(std::string(mw::kClockTopic), "clock");
-        auto stats = p->stats_writer(std::string(mw::kLinkStatsTopic), "stats");
+            states.push_back(p->writer<msg::AgentState>(state_topic, "state"));
+        auto command = p->writer<msg::FormationCommand>();
+        auto run = p->writer<msg::RunControl>();
+        auto clock = p->writer<msg::ClockGrant>();
+        auto stats = p->writer<msg::LinkStats>();
 
         // Wait until the recorder (and anything else) matched every writer.
         const auto deadline = std::chrono::steady_clock::now() +

@@ -1,7 +1,7 @@
 swarm_unit_test(mw_codec_test SOURCES codec_test.cpp LIBS swarm::mw)
 if(SWARM_WITH_FASTDDS)
   swarm_unit_test(mw_codec_fastdds_test SOURCES codec_fastdds_test.cpp
-                  LIBS swarm::mw swarm_mw_fastdds)
+                  LIBS swarm::mw swarm_mw_fastdds swarm::idl_fastdds)
 endif()
 if(SWARM_WITH_CYCLONEDDS)
   swarm_unit_test(mw_codec_cyclone_test SOURCES codec_cyclone_test.cpp

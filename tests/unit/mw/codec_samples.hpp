@@ -2,6 +2,7 @@
 // Seeded sample messages for the codec tests (the seed is in the test name's output).
 #include <cstdint>
 #include <random>
+#include <type_traits>
 
 #include "swarm/mw/messages.hpp"
 
@@ -9,51 +10,47 @@ namespace swarm::mw::test {
 
 inline constexpr std::uint32_t kSeed = 20261214;
 
+/// Random messages: every field of the description filled from the seeded generator.
 struct Samples {
     std::mt19937_64 rng{kSeed};
-    double d() { return std::uniform_real_distribution<double>(-1e4, 1e4)(rng); }
-    std::uint32_t u32() { return static_cast<std::uint32_t>(rng()); }
-    std::uint64_t u64() { return rng(); }
-    msg::Vec3 v() { return {d(), d(), d()}; }
+    std::size_t sequence_length = 0;  ///< elements of each sequence field
 
-    msg::AgentState state() { return {u32(), u64(), u64(), d(), v(), v(), v(), v(), u32(), u32()}; }
-    msg::FormationCommand command() {
-        return {u64(), u32(), d(), d(), d(), d(), d(), d(), d(), d(), v(), d()};
+    template <class V>
+    void fill(V& v) {
+        if constexpr (std::is_floating_point_v<V>) {
+            v = std::uniform_real_distribution<V>(-1e4, 1e4)(rng);
+        } else if constexpr (std::is_integral_v<V>) {
+            v = static_cast<V>(rng());
+        } else if constexpr (requires { std::tuple_size<V>::value; }) {
+            for (auto& e : v) fill(e);
+        } else {
+            v.resize(sequence_length);
+            for (auto& e : v) fill(e);
+        }
     }
-    msg::RunControl run() {
-        return {u64(), static_cast<std::int64_t>(u64()), d(), static_cast<std::uint8_t>(u32()),
-                static_cast<std::uint8_t>(u32())};
+    template <Described T>
+    T make() {
+        T m{};
+        for_each_field<T>([&](const auto& f) { fill(f.of(m)); });
+        return m;
     }
+
+    msg::AgentState state() { return make<msg::AgentState>(); }
+    msg::FormationCommand command() { return make<msg::FormationCommand>(); }
+    msg::RunControl run() { return make<msg::RunControl>(); }
     msg::ClockGrant clock(std::size_t members) {
-        msg::ClockGrant g{u64(), d(), u64(), u64(), {}};
-        for (std::size_t i = 0; i < members; ++i) g.members.push_back(u32());
-        return g;
+        sequence_length = members;
+        return make<msg::ClockGrant>();
     }
-    msg::LinkStats stats() { return {u32(), u32(), d(), u64(), u64(), u64(), u64(), u64()}; }
+    msg::LinkStats stats() { return make<msg::LinkStats>(); }
 };
 
-inline bool operator==(const msg::AgentState& a, const msg::AgentState& b) {
-    return a.id == b.id && a.seq == b.seq && a.step == b.step && a.t == b.t &&
-           a.position == b.position && a.velocity == b.velocity && a.euler == b.euler &&
-           a.body_rates == b.body_rates && a.phase == b.phase && a.neighbours == b.neighbours;
-}
-inline bool operator==(const msg::FormationCommand& a, const msg::FormationCommand& b) {
-    return a.seq == b.seq && a.phase == b.phase && a.t_effective == b.t_effective && a.mu == b.mu &&
-           a.r == b.r && a.c_r == b.c_r && a.l_r == b.l_r && a.c_h == b.c_h && a.c_e == b.c_e &&
-           a.l_e == b.l_e && a.k == b.k && a.u_x == b.u_x;
-}
-inline bool operator==(const msg::RunControl& a, const msg::RunControl& b) {
-    return a.run_id == b.run_id && a.epoch_ns == b.epoch_ns && a.duration == b.duration &&
-           a.state == b.state && a.time_mode == b.time_mode;
-}
-inline bool operator==(const msg::ClockGrant& a, const msg::ClockGrant& b) {
-    return a.step == b.step && a.t == b.t && a.run_id == b.run_id &&
-           a.command_seq == b.command_seq && a.members == b.members;
-}
-inline bool operator==(const msg::LinkStats& a, const msg::LinkStats& b) {
-    return a.receiver == b.receiver && a.sender == b.sender && a.t == b.t &&
-           a.offered == b.offered && a.dropped == b.dropped && a.delayed == b.delayed &&
-           a.used == b.used && a.rejected == b.rejected;
+/// Field by field, over the description.
+template <Described T>
+bool operator==(const T& a, const T& b) {
+    bool eq = true;
+    for_each_field<T>([&](const auto& f) { eq = eq && f.of(a) == f.of(b); });
+    return eq;
 }
 
 }  // namespace swarm::mw::test

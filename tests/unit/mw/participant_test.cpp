@@ -28,8 +28,8 @@ TEST_P(Lifetime, EntitiesMayOutliveTheirParticipantObject) {
     ParticipantConfig cfg{GetParam(), kDomain, "lifetime", {}};
     auto p = make_participant(cfg);
     EXPECT_EQ(p->vendor(), GetParam());
-    auto w = p->state_writer("lifetime_state", "state");
-    auto r = p->state_reader("lifetime_state", "state");
+    auto w = p->writer<msg::AgentState>("lifetime_state", "state");
+    auto r = p->reader<msg::AgentState>("lifetime_state", "state");
     p.reset();
     EXPECT_TRUE(w->write(msg::AgentState{}));
     std::vector<Received<msg::AgentState>> got;
@@ -46,8 +46,8 @@ TEST_P(Lifetime, MissingNetworkConfigIsAConfigError) {
 TEST_P(Lifetime, OneTopicNameCannotCarryTwoTypes) {
     ParticipantConfig cfg{GetParam(), kDomain, "types", {}};
     auto p = make_participant(cfg);
-    auto w = p->state_writer("two_types", "state");
-    EXPECT_THROW({ (void)p->command_writer("two_types", "command"); }, ConfigError);
+    auto w = p->writer<msg::AgentState>("two_types", "state");
+    EXPECT_THROW({ (void)p->writer<msg::FormationCommand>("two_types", "command"); }, ConfigError);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothVendors, Lifetime,

@@ -27,8 +27,8 @@ TEST_P(EffectiveQos, EveryProfileOnWriterAndReaderEqualsDefinition) {
     for (const qos::Profile& profile : qos::profiles()) {
         SCOPED_TRACE(profile.name);
         const std::string topic = "qos_test_" + profile.name;
-        auto w = p->state_writer(topic, profile.name);
-        auto r = p->state_reader(topic, profile.name);
+        auto w = p->writer<msg::AgentState>(topic, profile.name);
+        auto r = p->reader<msg::AgentState>(topic, profile.name);
         const auto wq = w->effective_qos();
         const auto rq = r->effective_qos();
         ASSERT_TRUE(wq.has_value());
@@ -44,10 +44,14 @@ TEST_P(EffectiveQos, ProfileAppliesToEveryMessageType) {
     cfg.domain = kDomain;
     auto p = make_participant(cfg);
     const qos::Profile& c = qos::profile("command");
-    expect_equal(c, *p->command_writer("qos_cmd", "command")->effective_qos(), "command writer");
-    expect_equal(c, *p->run_reader("qos_run", "command")->effective_qos(), "run reader");
-    expect_equal(c, *p->clock_writer("qos_clock", "command")->effective_qos(), "clock writer");
-    expect_equal(c, *p->stats_reader("qos_stats", "command")->effective_qos(), "stats reader");
+    expect_equal(c, *p->writer<msg::FormationCommand>("qos_cmd", "command")->effective_qos(),
+                 "command writer");
+    expect_equal(c, *p->reader<msg::RunControl>("qos_run", "command")->effective_qos(),
+                 "run reader");
+    expect_equal(c, *p->writer<msg::ClockGrant>("qos_clock", "command")->effective_qos(),
+                 "clock writer");
+    expect_equal(c, *p->reader<msg::LinkStats>("qos_stats", "command")->effective_qos(),
+                 "stats reader");
 }
 
 TEST_P(EffectiveQos, UnknownProfileIsAConfigError) {
@@ -55,7 +59,7 @@ TEST_P(EffectiveQos, UnknownProfileIsAConfigError) {
     cfg.vendor = GetParam();
     cfg.domain = kDomain;
     auto p = make_participant(cfg);
-    EXPECT_THROW({ (void)p->state_writer("qos_bad", "no_such_profile"); }, ConfigError);
+    EXPECT_THROW({ (void)p->writer<msg::AgentState>("qos_bad", "no_such_profile"); }, ConfigError);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothVendors, EffectiveQos,

@@ -1,14 +1,19 @@
 #pragma once
-// Domain messages exchanged over the middleware: plain structs, no DDS types. Each backend
-// converts between these and its generated IDL types in one file per concern (idl/swarm.idl is
-// the wire definition; field order, units and frames are the same).
+// Domain messages exchanged over the middleware: plain structs, no DDS types, each followed by
+// its one description (describe.hpp: topic, type name, QoS profile, fields in wire order). The
+// codec, the vendor conversions, CSV export and the recorder's dispatch are templates over these
+// descriptions; idl/swarm.idl is the wire definition (same field order, units and frames).
+// Adding a message or a field: docs/middleware.md, "Adding a message or a field".
 //
 // World frame everywhere: x forward along the formation's travel, y left, z up [m].
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "swarm/mw/describe.hpp"
 
 namespace swarm::msg {
 
@@ -77,3 +82,107 @@ struct LinkStats {
 };
 
 }  // namespace swarm::msg
+
+namespace swarm::mw {
+
+template <>
+struct Description<msg::AgentState> {
+    using M = msg::AgentState;
+    static constexpr std::string_view kTopic = "swarm_state";
+    static constexpr std::string_view kType = "swarm::State";
+    static constexpr std::string_view kQos = "state";
+    static constexpr std::string_view kRecordQos = "state_record";
+    static constexpr auto kSequence = &M::seq;
+    static constexpr std::tuple kFields{
+        key_field("id", &M::id, "id"),
+        field("seq", &M::seq, "seq"),
+        field("step", &M::step, "step"),
+        field("t", &M::t, "t_s"),
+        field("position", &M::position, "x_m,y_m,z_m"),
+        field("velocity", &M::velocity, "vx_mps,vy_mps,vz_mps"),
+        field("euler", &M::euler, "roll_rad,pitch_rad,yaw_rad"),
+        field("body_rates", &M::body_rates, "p_radps,q_radps,r_radps"),
+        field("phase", &M::phase, "phase"),
+        field("neighbours", &M::neighbours, "neighbours"),
+    };
+};
+
+template <>
+struct Description<msg::FormationCommand> {
+    using M = msg::FormationCommand;
+    static constexpr std::string_view kTopic = "swarm_command";
+    static constexpr std::string_view kType = "swarm::FormationCommand";
+    static constexpr std::string_view kQos = "command";
+    static constexpr auto kSequence = &M::seq;
+    static constexpr std::tuple kFields{
+        field("seq", &M::seq, "seq"),
+        field("phase", &M::phase, "phase"),
+        field("t_effective", &M::t_effective, "t_effective_s"),
+        field("mu", &M::mu, "mu"),
+        field("r", &M::r, "r_m"),
+        field("c_r", &M::c_r, "c_r_m2ps"),
+        field("l_r", &M::l_r, "l_r_m"),
+        field("c_h", &M::c_h, "c_h_mps"),
+        field("c_e", &M::c_e, "c_e_m2ps"),
+        field("l_e", &M::l_e, "l_e_m2"),
+        field("k", &M::k, "k_a,k_b,k_c"),
+        field("u_x", &M::u_x, "u_x_mps"),
+    };
+};
+
+template <>
+struct Description<msg::RunControl> {
+    using M = msg::RunControl;
+    static constexpr std::string_view kTopic = "swarm_run";
+    static constexpr std::string_view kType = "swarm::RunControl";
+    static constexpr std::string_view kQos = "run";
+    // `state` is run_state in IDL (identifiers there are case-insensitive: it clashes with State).
+    static constexpr std::tuple kFields{
+        field("run_id", &M::run_id, "run_id"),          field("epoch_ns", &M::epoch_ns, "epoch_ns"),
+        field("duration", &M::duration, "duration_s"),  field("run_state", &M::state, "state"),
+        field("time_mode", &M::time_mode, "time_mode"),
+    };
+};
+
+/// CSV: members are agent ids separated by spaces in one column.
+template <>
+struct Description<msg::ClockGrant> {
+    using M = msg::ClockGrant;
+    static constexpr std::string_view kTopic = "swarm_clock";
+    static constexpr std::string_view kType = "swarm::ClockGrant";
+    static constexpr std::string_view kQos = "clock";
+    // Grants carry a horizon that advances by several steps (and repeats after a removal): no
+    // per-sample sequence number; the recorder counts arrivals.
+    static constexpr std::tuple kFields{
+        field("step", &M::step, "step"),
+        field("t", &M::t, "t_s"),
+        field("run_id", &M::run_id, "run_id"),
+        field("command_seq", &M::command_seq, "command_seq"),
+        field("members", &M::members, "members"),
+    };
+};
+
+template <>
+struct Description<msg::LinkStats> {
+    using M = msg::LinkStats;
+    static constexpr std::string_view kTopic = "swarm_link_stats";
+    static constexpr std::string_view kType = "swarm::LinkStats";
+    static constexpr std::string_view kQos = "stats";
+    static constexpr std::tuple kFields{
+        key_field("receiver", &M::receiver, "receiver"),
+        key_field("sender", &M::sender, "sender"),
+        field("t", &M::t, "t_s"),
+        field("offered", &M::offered, "offered"),
+        field("dropped", &M::dropped, "dropped"),
+        field("delayed", &M::delayed, "delayed"),
+        field("used", &M::used, "used"),
+        field("rejected", &M::rejected, "rejected"),
+    };
+};
+
+/// Every message of the swarm, in the order the recorder lists them. A new message is added here
+/// (and in the Cyclone backend's WireOf table; docs/middleware.md).
+using Messages = TypeList<msg::AgentState, msg::FormationCommand, msg::RunControl, msg::ClockGrant,
+                          msg::LinkStats>;
+
+}  // namespace swarm::mw

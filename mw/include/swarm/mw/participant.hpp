@@ -1,7 +1,8 @@
 #pragma once
 // The middleware seam: one small interface over the project's domain messages, one
 // implementation per vendor (mw/fastdds, mw/cyclonedds), chosen at run time. Nothing outside mw/
-// includes a vendor header or generated IDL code.
+// includes a vendor header or generated IDL code. writer<T>() / reader<T>() serve every described
+// message (messages.hpp) through one type-erased hook per vendor (open_writer / open_reader).
 
 #include <array>
 #include <chrono>
@@ -9,10 +10,12 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "swarm/mw/codec.hpp"
 #include "swarm/mw/messages.hpp"
 #include "swarm/qos/profiles.hpp"
 
@@ -80,42 +83,155 @@ class Reader {
     [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const { return std::nullopt; }
 };
 
-/// One DDS participant. Topic names and QoS profile names are the project's (qos/profiles.hpp).
+namespace detail {
+
+/// What a backend needs to know of a message type it is not compiled against: its description's
+/// name and the codec, behind function pointers (type_support<T>() below).
+struct TypeSupport {
+    std::string_view type_name;  ///< Description<T>::kType
+    std::size_t max_size = 0;    ///< codec::max_size<T>()
+    bool has_key = false;        ///< some field is a key_field
+    std::size_t key_size = 0;    ///< codec::key_max_size<T>()
+    codec::Bytes (*encode)(const void* sample) = nullptr;
+    bool (*decode)(std::span<const std::uint8_t> bytes, void* sample) noexcept = nullptr;
+    std::array<std::uint8_t, 16> (*key_hash)(const void* sample) = nullptr;
+    void* (*create)() = nullptr;  ///< new T{}
+    void (*destroy)(void* sample) noexcept = nullptr;
+};
+
+template <Described T>
+const TypeSupport& type_support() {
+    static const TypeSupport ts{
+        Description<T>::kType,
+        codec::max_size<T>(),
+        codec::has_key<T>(),
+        codec::key_max_size<T>(),
+        [](const void* s) { return codec::encode(*static_cast<const T*>(s)); },
+        [](std::span<const std::uint8_t> b, void* s) noexcept {
+            return codec::decode(b, *static_cast<T*>(s));
+        },
+        [](const void* s) {
+            if constexpr (codec::has_key<T>()) {
+                return codec::key_hash(*static_cast<const T*>(s));
+            } else {
+                return std::array<std::uint8_t, 16>{};
+            }
+        },
+        []() -> void* { return new T{}; },
+        [](void* s) noexcept { delete static_cast<T*>(s); },
+    };
+    return ts;
+}
+
+/// A backend's writer of one type, seen through `const void*` (a T of its TypeSupport).
+class UntypedWriter {
+  public:
+    virtual ~UntypedWriter() = default;
+    [[nodiscard]] virtual bool write(const void* sample) noexcept = 0;
+    [[nodiscard]] virtual int matched() const noexcept = 0;
+    [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const = 0;
+};
+
+/// Receives each taken sample (a T the callee may move from) with its metadata.
+struct SampleSink {
+    void* context = nullptr;
+    void (*accept)(void* context, void* sample, const SampleInfo& info) = nullptr;
+};
+
+class UntypedReader {
+  public:
+    virtual ~UntypedReader() = default;
+    virtual std::size_t take(SampleSink sink) noexcept = 0;
+    virtual bool wait(std::chrono::milliseconds timeout) noexcept = 0;
+    virtual void on_data(std::function<void()> fn) = 0;
+    [[nodiscard]] virtual int matched() const noexcept = 0;
+    [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const = 0;
+};
+
+template <class T>
+class TypedWriter final : public Writer<T> {
+  public:
+    explicit TypedWriter(std::unique_ptr<UntypedWriter> w) : w_(std::move(w)) {}
+    bool write(const T& sample) noexcept override { return w_->write(&sample); }
+    int matched() const noexcept override { return w_->matched(); }
+    std::optional<qos::Profile> effective_qos() const override { return w_->effective_qos(); }
+
+  private:
+    std::unique_ptr<UntypedWriter> w_;
+};
+
+template <class T>
+class TypedReader final : public Reader<T> {
+  public:
+    explicit TypedReader(std::unique_ptr<UntypedReader> r) : r_(std::move(r)) {}
+    std::size_t take(std::vector<Received<T>>& out) noexcept override {
+        struct Context {
+            std::vector<Received<T>>* out;
+            std::size_t n = 0;
+        } ctx{&out};
+        r_->take({&ctx, [](void* c, void* sample, const SampleInfo& info) {
+                      auto& x = *static_cast<Context*>(c);
+                      try {
+                          x.out->push_back({std::move(*static_cast<T*>(sample)), info});
+                      } catch (...) {
+                          return;  // allocation failure: the sample is lost, not the loop
+                      }
+                      ++x.n;
+                  }});
+        return ctx.n;
+    }
+    bool wait(std::chrono::milliseconds timeout) noexcept override { return r_->wait(timeout); }
+    void on_data(std::function<void()> fn) override { r_->on_data(std::move(fn)); }
+    int matched() const noexcept override { return r_->matched(); }
+    std::optional<qos::Profile> effective_qos() const override { return r_->effective_qos(); }
+
+  private:
+    std::unique_ptr<UntypedReader> r_;
+};
+
+}  // namespace detail
+
+/// One DDS participant. Topic names and QoS profile names are the project's (qos/profiles.hpp);
+/// both default to the message's description (messages.hpp).
 class Participant {
   public:
     virtual ~Participant() = default;
     [[nodiscard]] virtual Vendor vendor() const noexcept = 0;
 
-    virtual std::unique_ptr<Writer<msg::AgentState>> state_writer(const std::string& topic,
-                                                                  std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::AgentState>> state_reader(const std::string& topic,
-                                                                  std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::FormationCommand>> command_writer(const std::string& topic,
-                                                                          std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::FormationCommand>> command_reader(const std::string& topic,
-                                                                          std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::RunControl>> run_writer(const std::string& topic,
-                                                                std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::RunControl>> run_reader(const std::string& topic,
-                                                                std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::ClockGrant>> clock_writer(const std::string& topic,
-                                                                  std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::ClockGrant>> clock_reader(const std::string& topic,
-                                                                  std::string_view qos) = 0;
-    virtual std::unique_ptr<Writer<msg::LinkStats>> stats_writer(const std::string& topic,
-                                                                 std::string_view qos) = 0;
-    virtual std::unique_ptr<Reader<msg::LinkStats>> stats_reader(const std::string& topic,
-                                                                 std::string_view qos) = 0;
+    template <Described T>
+    std::unique_ptr<Writer<T>> writer(
+        const std::string& topic = std::string(Description<T>::kTopic),
+        std::string_view qos = Description<T>::kQos) {
+        return std::make_unique<detail::TypedWriter<T>>(
+            open_writer(detail::type_support<T>(), topic, qos));
+    }
+    template <Described T>
+    std::unique_ptr<Reader<T>> reader(
+        const std::string& topic = std::string(Description<T>::kTopic),
+        std::string_view qos = Description<T>::kQos) {
+        return std::make_unique<detail::TypedReader<T>>(
+            open_reader(detail::type_support<T>(), topic, qos));
+    }
+
+  protected:
+    /// The per-vendor hook: one writer / reader of the type `ts` describes. Throws
+    /// RuntimeError / ConfigError with the vendor's reason.
+    virtual std::unique_ptr<detail::UntypedWriter> open_writer(const detail::TypeSupport& ts,
+                                                               const std::string& topic,
+                                                               std::string_view qos) = 0;
+    virtual std::unique_ptr<detail::UntypedReader> open_reader(const detail::TypeSupport& ts,
+                                                               const std::string& topic,
+                                                               std::string_view qos) = 0;
 };
 
 /// Create a participant of the configured vendor. Throws RuntimeError with the vendor's reason.
 std::unique_ptr<Participant> make_participant(const ParticipantConfig& config);
 
-/// Default topic names.
-inline constexpr std::string_view kStateTopic = "swarm_state";
-inline constexpr std::string_view kCommandTopic = "swarm_command";
-inline constexpr std::string_view kRunTopic = "swarm_run";
-inline constexpr std::string_view kClockTopic = "swarm_clock";
-inline constexpr std::string_view kLinkStatsTopic = "swarm_link_stats";
+/// Default topic names (from the descriptions).
+inline constexpr std::string_view kStateTopic = Description<msg::AgentState>::kTopic;
+inline constexpr std::string_view kCommandTopic = Description<msg::FormationCommand>::kTopic;
+inline constexpr std::string_view kRunTopic = Description<msg::RunControl>::kTopic;
+inline constexpr std::string_view kClockTopic = Description<msg::ClockGrant>::kTopic;
+inline constexpr std::string_view kLinkStatsTopic = Description<msg::LinkStats>::kTopic;
 
 }  // namespace swarm::mw
