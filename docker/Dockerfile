@@ -20,7 +20,7 @@ RUN rm -rf build \
       > /stage/runtime-packages.txt
 
 # ---- runtime stage: shared libraries only (no compilers, no -dev packages) ----------------------
-FROM debian:12-slim AS runtime
+FROM debian:12 AS runtime
 COPY --from=build /stage/runtime-packages.txt /tmp/runtime-packages.txt
 # iproute2: the entrypoint reads the container's address; tini reaps and forwards signals.
 RUN apt-get update -qq \

@@ -14,13 +14,15 @@
 #                       resolve to at least this many addresses
 #   SWARM_DISCOVERY_SERVER  server: HOST:PORT of the Fast DDS Discovery Server
 #   SWARM_AGENT_ID      agent id; when unset: SWARM_AGENT_ID_BASE (default 0) + replica index - 1,
-#                       the replica index read from the container's DNS name (<project>-agent-3)
+#                       the replica index read from the container's DNS name (<project>-agent-3,
+#                       v1: <project>_agent_3), asked of the DNS server, not /etc/hosts
 #   SWARM_LOSS, SWARM_LATENCY, SWARM_JITTER   link impairments for agents: Bernoulli loss
 #                       probability, fixed latency [s], jitter scale [s] (empty: the scenario's);
 #                       passed as --set network.links.{loss,latency,jitter}=VALUE
 #   SWARM_SET           further scenario overrides "FIELD=VALUE FIELD=VALUE" (each one --set)
 #   SWARM_ARGS          extra arguments for the swarm command
-#   SWARM_OUT           recorder output directory (default /out)
+#   SWARM_OUT           recorder output directory (default /out); each run writes a new
+#                       run-<UTC time>.swrec there, and latest.swrec links to it
 #   SWARM_DRY_RUN=1     print the command instead of running it (used by the tests)
 set -euo pipefail
 
@@ -79,10 +81,13 @@ export CYCLONEDDS_URI="file://$conf_dir/cyclonedds_loopback.xml"
 
 # The replica index of a scaled service is the number at the end of the container's name, which
 # the compose network's DNS returns for the container's own address: "<project>-agent-3" (compose
-# v2) or "<project>_agent_3" (v1), possibly followed by ".<network>".
+# v2) or "<project>_agent_3" (v1), followed by ".<network>". Only DNS knows that name: /etc/hosts,
+# which `getent hosts` reads first, maps the address to the hostname (the container id).
+dns_name() { getent -s dns hosts "$addr" 2>/dev/null | awk '{ print $2; exit }'; }
 replica_index() {
-  local name
-  name="$(getent hosts "$addr" 2>/dev/null | awk '{ print $2; exit }')"
+  local name="" _
+  # The embedded DNS knows the container once it is on the network; ask a few times anyway.
+  for _ in 1 2 3 4 5; do name="$(dns_name)"; [ -z "$name" ] || break; sleep 0.2; done
   name="${name%%.*}"
   [[ "$name" =~ [-_]([0-9]+)$ ]] || return 1
   echo "${BASH_REMATCH[1]}"
@@ -98,7 +103,7 @@ case "$role" in
     id="${SWARM_AGENT_ID:-}"
     if [ -z "$id" ]; then
       idx="$(replica_index)" || die "cannot derive the agent id from this container's DNS name \
-($addr -> '$(getent hosts "$addr" | awk '{ print $2 }')'); set SWARM_AGENT_ID"
+($addr -> '$(dns_name)'); set SWARM_AGENT_ID"
       id=$(( ${SWARM_AGENT_ID_BASE:-0} + idx - 1 ))
     fi
     [[ "$id" =~ ^[0-9]+$ ]] || die "SWARM_AGENT_ID must be a non-negative integer, got '$id'"
@@ -109,9 +114,16 @@ case "$role" in
   supervisor)
     cmd=("$swarm" supervisor --scenario "$scenario" --dds "$vendor" --domain "$domain") ;;
   record)
-    mkdir -p "${SWARM_OUT:-/out}"
+    # `swarm record --out` wants a new file: one per run inside the (mounted) directory, and
+    # latest.swrec pointing at it.
+    out_dir="${SWARM_OUT:-/out}"
+    mkdir -p "$out_dir"
+    base="run-$(date -u +%Y%m%dT%H%M%SZ)" n=0
+    rec="$out_dir/$base.swrec"
+    while [ -e "$rec" ]; do n=$((n + 1)); rec="$out_dir/$base-$n.swrec"; done
+    [ "${SWARM_DRY_RUN:-0}" = 1 ] || ln -sfn "$(basename "$rec")" "$out_dir/latest.swrec"
     cmd=("$swarm" record --scenario "$scenario" --dds "$vendor" --domain "$domain"
-         --out "${SWARM_OUT:-/out}") ;;
+         --out "$rec") ;;
   discovery-server)
     # UDP only, on this container's address (no shared-memory or loopback locators).
     dds-netconfig.sh --vendor fastdds --address "$addr" --iface "$iface" --discovery serve \

@@ -35,6 +35,13 @@ for s in $scripts docker/entrypoint.sh scripts/dds-netconfig.sh; do
   bash -n "$s" || fail "'$s' has a syntax error"
 done
 
+# The root .dockerignore (the only one the legacy builder reads) keeps build trees, recordings
+# and git history out of the build context.
+[ -f .dockerignore ] || fail "no root .dockerignore: the legacy builder sends the whole checkout"
+for p in 'build\*' out results .git; do
+  grep -qxE "/?$p/?" .dockerignore || fail ".dockerignore does not exclude ${p//\\/}"
+done
+
 # Data the image ships (copied in the build stage): scenarios and the vendor XML defaults.
 for d in 'scenarios/*.yaml' 'qos/*.xml'; do
   compgen -G "$d" >/dev/null || echo "NOTE: no $d in the tree yet: an image build would stop there"

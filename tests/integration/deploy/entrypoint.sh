@@ -11,9 +11,11 @@ work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/bin"
 cat >"$work/bin/getent" <<'EOT'
 #!/bin/sh
-# Compose DNS stand-in: own address -> container name; service names -> replica addresses.
-case "$1 $2" in
-  "hosts 127.0.0.1") echo "127.0.0.1       swarm-agent-4.swarm_swarm" ;;
+# Compose DNS stand-in: own address -> container name (from DNS only: /etc/hosts, which plain
+# `getent hosts` reads first, knows only the container id); service names -> replica addresses.
+case "$*" in
+  "-s dns hosts 127.0.0.1") echo "127.0.0.1       ${NAME:-swarm-agent-4.swarm_swarm}" ;;
+  "hosts 127.0.0.1") echo "127.0.0.1       4fce54698fa5" ;;
   "ahostsv4 agent") printf '127.0.0.11 STREAM agent\n127.0.0.12 STREAM\n127.0.0.11 DGRAM\n' ;;
   "ahostsv4 supervisor") echo "127.0.0.13 STREAM supervisor" ;;
   "ahostsv4 discovery") echo "127.0.0.14 STREAM discovery" ;;
@@ -39,6 +41,17 @@ grep -q 'name="lo"' "$work/dds/cyclonedds_loopback.xml" || fail "cyclone XML not
 grep -q '<AllowMulticast>true' "$work/dds/cyclonedds_loopback.xml" || fail "multicast default"
 grep -q '<address>127.0.0.1</address>' "$work/dds/fastdds_loopback.xml" || fail "fast whitelist"
 
+# Compose v1 names replicas <project>_agent_<k>, v2 <project>-agent-<k>; both give the index.
+cmd="$(run NAME=docker_agent_12.docker_swarm)" || fail "v1 name dry run failed: $(cat "$work/err")"
+grep -q -- '--id 11 ' <<<"$cmd" || fail "v1 name docker_agent_12 did not give id 11: $cmd"
+cmd="$(run NAME=my-proj-agent-1.my-proj_swarm)" || fail "v2 name dry run failed: $(cat "$work/err")"
+grep -q -- '--id 0 ' <<<"$cmd" || fail "v2 name my-proj-agent-1 did not give id 0: $cmd"
+
+# The recorder writes a new file inside the output directory, never the directory itself.
+cmd="$(ROLE=record run SWARM_OUT="$work/rec")" || fail "record dry run failed: $(cat "$work/err")"
+grep -qE -- "--out $work/rec/run-[0-9]{8}T[0-9]{6}Z\.swrec( |\$)" <<<"$cmd" \
+  || fail "recorder not given a new file in SWARM_OUT: $cmd"
+
 # An explicit id wins.
 cmd="$(run SWARM_AGENT_ID=3)" || fail "explicit id dry run failed"
 grep -q -- '--id 3 ' <<<"$cmd" || fail "SWARM_AGENT_ID not used: $cmd"
@@ -63,7 +76,6 @@ grep -q '<address>127.0.0.14</address><port>11811</port>' "$work/dds/fastdds_loo
   || fail "server locator not resolved"
 
 # No DNS name with a replica index and no SWARM_AGENT_ID: a clear error, exit 2.
-sed -i 's/swarm-agent-4/swarm-agent/' "$work/bin/getent"
-rc=0; run >/dev/null || rc=$?
+rc=0; run NAME=swarm-agent.swarm_swarm >/dev/null || rc=$?
 [ "$rc" -eq 2 ] && grep -q 'set SWARM_AGENT_ID' "$work/err" || fail "underivable id: rc=$rc $(cat "$work/err")"
 echo "entrypoint checks passed"
