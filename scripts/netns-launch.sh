@@ -186,10 +186,13 @@ for h in $(seq 1 "$hosts"); do
 done
 
 # spawn H NAME VENDOR CMD...: run CMD on host H with its DDS environment; log to logs/hH-NAME.log
+# Entering a mount namespace resets the root to that namespace's root (setns(2)), which in a
+# chroot is the real root, not the chroot's: --root takes the holder's root (this script's, so a
+# chroot's too) and --wd, opened before entering, this script's working directory.
 spawn() {
   local h="$1" name="$2" vendor="$3"; shift 3
   local logf="$out/logs/h$h-$name.log"
-  nsenter --target "${holder_pid[$h]}" --mount --uts --net --wd="$PWD" -- \
+  nsenter --target "${holder_pid[$h]}" --mount --uts --net --root --wd="$PWD" -- \
     env SWARM_HOST="h$h" SWARM_HOST_INDEX="$h" SWARM_ADDR="$(host_addr "$h")" \
         SWARM_DDS="$vendor" \
         SWARM_DDS_CONFIG_DIR="$out/dds/h$h" \
