@@ -15,6 +15,7 @@ services:
     build:
       context: ..
       dockerfile: docker/Dockerfile
+      network: host
     command: ["discovery-server"]
     environment:
       SWARM_DISCOVERY_PORT: "11811"

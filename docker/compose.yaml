@@ -35,6 +35,9 @@ x-swarm: &swarm
   build:
     context: ..
     dockerfile: docker/Dockerfile
+    # The build's apt-get uses the host's network: works also on an engine without a default
+    # bridge or NAT (dockerd --bridge=none --ip-masq=false).
+    network: host
   networks: [swarm]
   stop_signal: SIGINT
   stop_grace_period: 10s
@@ -75,3 +78,6 @@ services:
 networks:
   swarm:
     driver: bridge
+    # No route out of the swarm's network: DDS (and anything else in the containers) reaches
+    # only the other containers on it; compose's DNS still works.
+    internal: true

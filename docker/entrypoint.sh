@@ -9,13 +9,15 @@
 #   SWARM_IFACE         interface DDS uses (default: the one of the default route, else eth0)
 #   SWARM_DISCOVERY     multicast (default) | unicast | server
 #   SWARM_PEERS         unicast: host or service names; every IPv4 address each resolves to is a
-#                       peer (a scaled compose service resolves to all its replicas)
+#                       peer (a scaled compose service resolves to all its replicas; in swarm
+#                       mode tasks.NAME does, and is asked first)
 #   SWARM_PEER_COUNT    unicast: wait (up to SWARM_PEER_WAIT s, default 20) until the peers
 #                       resolve to at least this many addresses
 #   SWARM_DISCOVERY_SERVER  server: HOST:PORT of the Fast DDS Discovery Server
 #   SWARM_AGENT_ID      agent id; when unset: SWARM_AGENT_ID_BASE (default 0) + replica index - 1,
 #                       the replica index read from the container's DNS name (<project>-agent-3,
-#                       v1: <project>_agent_3), asked of the DNS server, not /etc/hosts
+#                       v1: <project>_agent_3, swarm mode: <stack>_agent.3.<task id>), asked of
+#                       the DNS server, not /etc/hosts
 #   SWARM_LOSS, SWARM_LATENCY, SWARM_JITTER   link impairments for agents: Bernoulli loss
 #                       probability, fixed latency [s], jitter scale [s] (empty: the scenario's);
 #                       passed as --set network.links.{loss,latency,jitter}=VALUE
@@ -24,12 +26,19 @@
 #   SWARM_OUT           recorder output directory (default /out); each run writes a new
 #                       run-<UTC time>.swrec there, and latest.swrec links to it
 #   SWARM_DRY_RUN=1     print the command instead of running it (used by the tests)
+# A ROLE other than agent, supervisor, record and discovery-server runs as given, without
+# network settings (e.g. `swarm analyze /out/latest.swrec --out /out/analysis`, or bash).
 set -euo pipefail
 
 log() { echo "entrypoint: $*" >&2; }
 die() { log "$*"; exit 2; }
 
 role="${1:-agent}"; shift || true
+case "$role" in
+  agent|supervisor|record|discovery-server) ;;
+  # Anything else runs as given (swarm analyze ..., bash), without network settings.
+  *) exec "$role" "$@" ;;
+esac
 vendor="${SWARM_DDS:-cyclonedds}"
 domain="${SWARM_DOMAIN:-0}"
 scenario="${SWARM_SCENARIO:-scenarios/paper_table2_pointmass.yaml}"
@@ -45,8 +54,15 @@ fi
 addr="$(ip -4 -o addr show dev "$iface" 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }')"
 [ -n "$addr" ] || die "interface '$iface' has no IPv4 address (set SWARM_IFACE)"
 
-# resolve NAME: every IPv4 address NAME has (compose DNS returns all replicas of a service).
-resolve() { getent ahostsv4 "$1" 2>/dev/null | awk '{ print $1 }' | sort -u; }
+# resolve NAME: every IPv4 address NAME has (compose DNS returns all replicas of a service). In
+# swarm mode (docker stack deploy) NAME is the service's virtual IP and tasks.NAME its replicas:
+# DDS needs the replicas.
+resolve() {
+  local a
+  a="$(getent ahostsv4 "tasks.$1" 2>/dev/null | awk '{ print $1 }' | sort -u || true)"
+  [ -n "$a" ] || a="$(getent ahostsv4 "$1" 2>/dev/null | awk '{ print $1 }' | sort -u || true)"
+  [ -z "$a" ] || echo "$a"
+}
 
 netconf=(--address "$addr" --iface "$iface" --discovery "$discovery" --max-participants 4)
 case "$discovery" in
@@ -79,15 +95,19 @@ for v in cyclonedds fastdds; do
 done
 export CYCLONEDDS_URI="file://$conf_dir/cyclonedds_loopback.xml"
 
-# The replica index of a scaled service is the number at the end of the container's name, which
-# the compose network's DNS returns for the container's own address: "<project>-agent-3" (compose
-# v2) or "<project>_agent_3" (v1), followed by ".<network>". Only DNS knows that name: /etc/hosts,
-# which `getent hosts` reads first, maps the address to the hostname (the container id).
+# The replica index of a scaled service is in the container's name, which the network's DNS
+# returns for the container's own address: "<project>-agent-3.<network>" (compose v2),
+# "<project>_agent_3.<network>" (v1), "<stack>_agent.3.<task id>.<network>" (swarm mode, the
+# task slot). Only DNS knows that name: /etc/hosts, which `getent hosts` reads first, maps the
+# address to the hostname (the container id).
 dns_name() { getent -s dns hosts "$addr" 2>/dev/null | awk '{ print $2; exit }'; }
 replica_index() {
   local name="" _
   # The embedded DNS knows the container once it is on the network; ask a few times anyway.
   for _ in 1 2 3 4 5; do name="$(dns_name)"; [ -z "$name" ] || break; sleep 0.2; done
+  if [[ "$name" =~ ^[^.]+\.([0-9]+)\.[a-z0-9]{25}(\.|$) ]]; then
+    echo "${BASH_REMATCH[1]}"; return 0
+  fi
   name="${name%%.*}"
   [[ "$name" =~ [-_]([0-9]+)$ ]] || return 1
   echo "${BASH_REMATCH[1]}"
@@ -97,7 +117,7 @@ extra=()
 for kv in ${SWARM_SET:-}; do extra+=(--set "$kv"); done
 # SWARM_ARGS is split on whitespace on purpose: it is a list of command-line arguments.
 # shellcheck disable=SC2206
-[ -z "${SWARM_ARGS:-}" ] || extra=(${SWARM_ARGS})
+[ -z "${SWARM_ARGS:-}" ] || extra+=(${SWARM_ARGS})
 case "$role" in
   agent)
     id="${SWARM_AGENT_ID:-}"
@@ -129,8 +149,6 @@ case "$role" in
     dds-netconfig.sh --vendor fastdds --address "$addr" --iface "$iface" --discovery serve \
       --server "$addr:${SWARM_DISCOVERY_PORT:-11811}" --out "$conf_dir/fastdds_server.xml"
     cmd=(fast-discovery-server -x "$conf_dir/fastdds_server.xml"); extra=() ;;
-  # anything else: run it as given (e.g. bash), with the DDS settings written
-  *) cmd=("$role"); extra=() ;;
 esac
 cmd+=("${extra[@]}" "$@")
 log "$role on $iface $addr, dds=$vendor domain=$domain discovery=$discovery: ${cmd[*]}"

@@ -1,5 +1,6 @@
 # Deployment tests (docker/, scripts/netns-launch.sh): label `integration`, each with a TIMEOUT.
-# Scripts exit 77 to skip (no docker-compose, not root, no network namespaces); DDS domains 80-99.
+# Scripts exit 77 to skip (no docker-compose, not root, no network namespaces); DDS domains 80-99
+# (the container tests at the end: 100-119).
 set(SWARM_DEPLOY_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/deploy)
 
 function(swarm_deploy_test name timeout)
@@ -48,3 +49,48 @@ swarm_deploy_test(deploy_netns_swarm_partition 200
 # Swarm-mode placement, vendor assignment, end of run and failure propagation (stand-in swarm).
 swarm_deploy_test(deploy_netns_placement 90
   ${SWARM_DEPLOY_TESTS}/netns_placement.sh ${PROJECT_SOURCE_DIR})
+
+# netns-launch.sh inside a Debian 12 chroot: its namespace hosts see the chroot's files. Shares
+# the debootstrap tree with the container tests (RESOURCE_LOCK: one debootstrap at a time).
+swarm_deploy_test(deploy_netns_chroot 600
+  ${SWARM_DEPLOY_TESTS}/netns_chroot.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_netns_chroot PROPERTIES RESOURCE_LOCK docker-rootfs)
+
+# Containers on a real Docker engine: the tests' own dockerd (docker_engine.sh), the debian:12
+# base image made with debootstrap, the fixture image from this build's binaries
+# (docker/Dockerfile.prebuilt), then the compose files run for real. Label `docker`; serial and
+# alone on the machine (PROCESSORS 2: one swarm is 11-13 containers); they skip with the setup's
+# reason where no engine can run (not root, no docker.io, dockerd does not start). DDS domains
+# 100-119 (each compose network is its own bridge; nothing reaches the host's loopback).
+set(_docker_args ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME deploy_docker_engine
+         COMMAND bash ${SWARM_DEPLOY_TESTS}/docker_setup.sh ${_docker_args} $<TARGET_FILE_DIR:swarm> start)
+add_test(NAME deploy_docker_stop
+         COMMAND bash ${SWARM_DEPLOY_TESTS}/docker_setup.sh ${_docker_args} $<TARGET_FILE_DIR:swarm> stop)
+set_tests_properties(deploy_docker_engine PROPERTIES FIXTURES_SETUP docker TIMEOUT 900
+                     RESOURCE_LOCK docker-rootfs)
+set_tests_properties(deploy_docker_stop PROPERTIES FIXTURES_CLEANUP docker TIMEOUT 120)
+set(_compose_domain 100)
+foreach(_case cyclone12 fastdds mixed discovery kill stack)
+  add_test(NAME deploy_compose_${_case}
+           COMMAND bash ${SWARM_DEPLOY_TESTS}/compose_run.sh ${_docker_args} ${SWARM_BIN}
+                   ${_compose_domain} ${_case})
+  set_tests_properties(deploy_compose_${_case} PROPERTIES FIXTURES_REQUIRED docker TIMEOUT 300)
+  math(EXPR _compose_domain "${_compose_domain} + 1")
+endforeach()
+# The full multi-stage docker/Dockerfile (~13 min on 2 cores) and a mixed swarm on that image:
+# `slow`, not in the default test command; run it before resolving an issue that touches docker/
+# (ctest --preset all -R deploy_docker_image_full).
+add_test(NAME deploy_docker_image_full
+         COMMAND bash ${SWARM_DEPLOY_TESTS}/docker_setup.sh ${_docker_args} $<TARGET_FILE_DIR:swarm> full)
+set_tests_properties(deploy_docker_image_full PROPERTIES FIXTURES_REQUIRED docker TIMEOUT 2400)
+set_tests_properties(deploy_docker_engine deploy_docker_stop deploy_compose_cyclone12
+  deploy_compose_fastdds deploy_compose_mixed deploy_compose_discovery deploy_compose_kill
+  deploy_compose_stack
+  PROPERTIES LABELS "integration;docker")
+set_tests_properties(deploy_docker_image_full PROPERTIES LABELS "slow;docker")
+set_tests_properties(deploy_docker_engine deploy_docker_stop deploy_compose_cyclone12
+  deploy_compose_fastdds deploy_compose_mixed deploy_compose_discovery deploy_compose_kill
+  deploy_compose_stack
+  deploy_docker_image_full
+  PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK docker PROCESSORS 2)

@@ -35,6 +35,14 @@ for s in $scripts docker/entrypoint.sh scripts/dds-netconfig.sh; do
   bash -n "$s" || fail "'$s' has a syntax error"
 done
 
+# The tests' image (Dockerfile.prebuilt) is the runtime stage, with its files from a directory
+# docker/stage.sh filled instead of the build stage's /stage: the same instructions otherwise.
+runtime_stage() { sed -n '/^FROM .* AS runtime/,$p' <<<"$1" | sed -e 's|--from=build /stage/||' -e 's| /stage/| |g'; }
+pre="$(sed -e ':a' -e '/\\$/N; s/\\\n/ /; ta' docker/Dockerfile.prebuilt | grep -vE '^\s*(#|$)')"
+[ "$(runtime_stage "$instructions")" = "$(runtime_stage "$pre")" ] \
+  || fail "docker/Dockerfile.prebuilt differs from the runtime stage of $df:
+$(diff <(runtime_stage "$instructions") <(runtime_stage "$pre"))"
+
 # The root .dockerignore (the only one the legacy builder reads) keeps build trees, recordings
 # and git history out of the build context.
 [ -f .dockerignore ] || fail "no root .dockerignore: the legacy builder sends the whole checkout"

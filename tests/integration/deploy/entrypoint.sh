@@ -47,10 +47,19 @@ grep -q -- '--id 11 ' <<<"$cmd" || fail "v1 name docker_agent_12 did not give id
 cmd="$(run NAME=my-proj-agent-1.my-proj_swarm)" || fail "v2 name dry run failed: $(cat "$work/err")"
 grep -q -- '--id 0 ' <<<"$cmd" || fail "v2 name my-proj-agent-1 did not give id 0: $cmd"
 
+# Swarm mode (docker stack deploy): <stack>_<service>.<slot>.<task id>.<network>; slot 7 -> id 6.
+cmd="$(run NAME=sw_agent.7.w3zo4a2626cxquoid05rij3uz.sw_swarm)" || fail "swarm-mode name dry run failed"
+grep -q -- '--id 6 ' <<<"$cmd" || fail "swarm-mode slot 7 did not give id 6: $cmd"
+
 # The recorder writes a new file inside the output directory, never the directory itself.
 cmd="$(ROLE=record run SWARM_OUT="$work/rec")" || fail "record dry run failed: $(cat "$work/err")"
 grep -qE -- "--out $work/rec/run-[0-9]{8}T[0-9]{6}Z\.swrec( |\$)" <<<"$cmd" \
   || fail "recorder not given a new file in SWARM_OUT: $cmd"
+
+# SWARM_ARGS adds to the SWARM_SET overrides (the supervisor once lost them: 300 s, not 22 s).
+cmd="$(ROLE=supervisor run SWARM_SET="time.duration=22" SWARM_ARGS="--wait-agents 9")" \
+  || fail "supervisor dry run failed: $(cat "$work/err")"
+grep -q -- '--set time.duration=22 --wait-agents 9' <<<"$cmd" || fail "SWARM_ARGS replaced SWARM_SET: $cmd"
 
 # An explicit id wins.
 cmd="$(run SWARM_AGENT_ID=3)" || fail "explicit id dry run failed"
