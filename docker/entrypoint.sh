@@ -10,7 +10,7 @@
 #   SWARM_DISCOVERY     multicast (default) | unicast | server
 #   SWARM_PEERS         unicast: host or service names; every IPv4 address each resolves to is a
 #                       peer (a scaled compose service resolves to all its replicas; in swarm
-#                       mode tasks.NAME does, and is asked first)
+#                       mode too, with endpoint_mode dnsrr)
 #   SWARM_PEER_COUNT    unicast: wait (up to SWARM_PEER_WAIT s, default 20) until the peers
 #                       resolve to at least this many addresses
 #   SWARM_DISCOVERY_SERVER  server: HOST:PORT of the Fast DDS Discovery Server
@@ -54,15 +54,12 @@ fi
 addr="$(ip -4 -o addr show dev "$iface" 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }')"
 [ -n "$addr" ] || die "interface '$iface' has no IPv4 address (set SWARM_IFACE)"
 
-# resolve NAME: every IPv4 address NAME has (compose DNS returns all replicas of a service). In
-# swarm mode (docker stack deploy) NAME is the service's virtual IP and tasks.NAME its replicas:
-# DDS needs the replicas.
-resolve() {
-  local a
-  a="$(getent ahostsv4 "tasks.$1" 2>/dev/null | awk '{ print $1 }' | sort -u || true)"
-  [ -n "$a" ] || a="$(getent ahostsv4 "$1" 2>/dev/null | awk '{ print $1 }' | sort -u || true)"
-  [ -z "$a" ] || echo "$a"
-}
+# resolve NAME: every IPv4 address NAME has (compose DNS returns all replicas of a service; in
+# swarm mode too with endpoint_mode dnsrr, which compose.stack.yaml sets: a virtual IP would be
+# no DDS peer). Not tasks.NAME: on a compose network Docker's DNS forwards that unknown name
+# outside, and on an internal network every lookup then waited for the resolver's timeouts
+# (40 s before the entrypoint got going).
+resolve() { getent ahostsv4 "$1" 2>/dev/null | awk '{ print $1 }' | sort -u || true; }
 
 netconf=(--address "$addr" --iface "$iface" --discovery "$discovery" --max-participants 4)
 case "$discovery" in
