@@ -48,6 +48,7 @@ finish() {
     dk stack rm "$project" >/dev/null 2>&1 || true
     for _ in $(seq 1 30); do [ -z "$(dk ps -aq --filter "label=$label")" ] && break; sleep 1; done
     dk swarm leave --force >/dev/null 2>&1 || true
+    dk network rm docker_gwbridge >/dev/null 2>&1 || true   # made by swarm init, left by leave
   else
     dc down -v --remove-orphans >/dev/null 2>&1 || true
   fi

@@ -49,10 +49,15 @@ engine_start() {
   if ! engine_up; then
     # The default bridge is off (--bridge=none) and nothing touches the host's iptables: the
     # tests' networks are compose bridges, and images build with --network host.
-    dockerd --data-root "$SF_ENGINE_STATE/data" --exec-root "$SF_ENGINE_RUN/exec" \
-      --host "$DOCKER_HOST" --pidfile "$SF_ENGINE_RUN/dockerd.pid" \
-      --iptables=false --ip-masq=false --bridge=none --storage-driver overlay2 \
-      >"$SF_ENGINE_STATE/dockerd.log" 2>&1 &
+    # The daemon gets no descriptor beyond stdin/out/err: one inherited from the caller (a
+    # `flock` lock of the machine, say) would stay held until the daemon stops.
+    (
+      for fd in $(ls /proc/$BASHPID/fd); do [ "$fd" -le 2 ] || eval "exec $fd>&-"; done
+      exec dockerd --data-root "$SF_ENGINE_STATE/data" --exec-root "$SF_ENGINE_RUN/exec" \
+        --host "$DOCKER_HOST" --pidfile "$SF_ENGINE_RUN/dockerd.pid" \
+        --iptables=false --ip-masq=false --bridge=none --storage-driver overlay2 \
+        >"$SF_ENGINE_STATE/dockerd.log" 2>&1 </dev/null
+    ) &
     local i
     for i in $(seq 1 60); do engine_up && break; sleep 0.5; done
     engine_up || { tail -n 20 "$SF_ENGINE_STATE/dockerd.log"
