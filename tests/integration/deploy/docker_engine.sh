@@ -81,8 +81,9 @@ engine_attach() {
 }
 
 engine_stop() {
-  local pid i
+  local pid i dpid
   pid="$(cat "$SF_ENGINE_RUN/dockerd.pid" 2>/dev/null)" || return 0
+  dpid="$pid"
   # Containers first (the daemon would stop them too, with the default 10 s each).
   if engine_up; then
     local ids; ids="$(dk ps -q)"
@@ -99,11 +100,10 @@ engine_stop() {
     for i in $(seq 1 20); do kill -0 "$pid" 2>/dev/null || break; sleep 0.5; done
   fi
   # Mounts under the exec root (netns files, overlay mounts) go with the daemon; make sure.
-  grep -oE " $SF_ENGINE_RUN[^ ]*" /proc/mounts | sort -r | while read -r m; do
-    umount -l "$m" 2>/dev/null || true
-  done
-  grep -oE " $SF_ENGINE_STATE/data[^ ]*" /proc/mounts | sort -r | while read -r m; do
+  local m
+  for m in $(grep -oE " ($SF_ENGINE_RUN|$SF_ENGINE_STATE/data)[^ ]*" /proc/mounts | sort -r || true); do
     umount -l "$m" 2>/dev/null || true
   done
   rm -rf "$SF_ENGINE_RUN"
+  ! kill -0 "$dpid" 2>/dev/null || { echo "dockerd $dpid still runs"; return 1; }
 }
