@@ -78,6 +78,10 @@ foreach(_case cyclone12 fastdds mixed discovery kill stack)
   set_tests_properties(deploy_compose_${_case} PROPERTIES FIXTURES_REQUIRED docker TIMEOUT 300)
   math(EXPR _compose_domain "${_compose_domain} + 1")
 endforeach()
+# netns-launch.sh inside a container of the fixture image (CAP_SYS_ADMIN + CAP_NET_ADMIN).
+add_test(NAME deploy_netns_container
+         COMMAND bash ${SWARM_DEPLOY_TESTS}/netns_container.sh ${_docker_args})
+set_tests_properties(deploy_netns_container PROPERTIES FIXTURES_REQUIRED docker TIMEOUT 120)
 # The full multi-stage docker/Dockerfile (~13 min on 2 cores) and a mixed swarm on that image:
 # `slow`, not in the default test command; run it before resolving an issue that touches docker/
 # (ctest --preset all -R deploy_docker_image_full).
@@ -86,11 +90,11 @@ add_test(NAME deploy_docker_image_full
 set_tests_properties(deploy_docker_image_full PROPERTIES FIXTURES_REQUIRED docker TIMEOUT 2400)
 set_tests_properties(deploy_docker_engine deploy_docker_stop deploy_compose_cyclone12
   deploy_compose_fastdds deploy_compose_mixed deploy_compose_discovery deploy_compose_kill
-  deploy_compose_stack
+  deploy_compose_stack deploy_netns_container
   PROPERTIES LABELS "integration;docker")
 set_tests_properties(deploy_docker_image_full PROPERTIES LABELS "slow;docker")
 set_tests_properties(deploy_docker_engine deploy_docker_stop deploy_compose_cyclone12
   deploy_compose_fastdds deploy_compose_mixed deploy_compose_discovery deploy_compose_kill
-  deploy_compose_stack
+  deploy_compose_stack deploy_netns_container
   deploy_docker_image_full
   PROPERTIES SKIP_RETURN_CODE 77 RESOURCE_LOCK docker PROCESSORS 2)
