@@ -23,11 +23,11 @@ target_link_libraries(swarm_recorder PUBLIC swarm::recorder_storage swarm::mw Th
                       PRIVATE swarm::warnings swarm::sanitizers)
 
 # The analysis of a recording (`swarm analyze`, and the summary of `swarm launch`): states ->
-# frames -> sim::make_summary. No DDS: decodes with the middleware-neutral codec.
+# frames -> sim::make_summary. No DDS: decodes with swarm::codec (as `swarm export` does).
 add_library(swarm_recorder_analysis STATIC src/analysis.cpp)
 add_library(swarm::recorder_analysis ALIAS swarm_recorder_analysis)
 target_link_libraries(swarm_recorder_analysis PUBLIC swarm::recorder_storage swarm::sim
-                      PRIVATE swarm::mw swarm::warnings swarm::sanitizers)
+                      PRIVATE swarm::codec swarm::warnings swarm::sanitizers)
 
 # Middleware versions recorded in every file's metadata (config packages only, no headers).
 set(mw_versions "")
@@ -51,7 +51,7 @@ target_compile_definitions(swarm_cmd_record PRIVATE SWARM_MW_VERSIONS="${mw_vers
 swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
 swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
-                  LIBS swarm::recorder spdlog::spdlog)
+                  LIBS swarm::recorder_storage swarm::codec spdlog::spdlog)
 swarm_add_command(swarm_cmd_analyze SOURCES src/analyze_command.cpp
                   LIBS swarm::recorder_analysis spdlog::spdlog)
 

@@ -123,7 +123,7 @@ void Recorder::start() {
                 std::is_same_v<T, msg::AgentState> && !options_.state_qos.empty()
                     ? options_.state_qos
                     : spec.qos;
-            typed->reader = detail::make_reader<T>(participant_, spec.name, qos);
+            typed->reader = participant_.reader<T>(spec.name, qos);
             if (!typed->reader) {
                 throw RuntimeError("cannot create a reader for topic '" + spec.name + "'");
             }

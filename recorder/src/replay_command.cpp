@@ -122,8 +122,7 @@ int run_replay(const ReplayOptions& o) {
         writers[{w.topic, w.guid}] = recorder::detail::visit_kind(*kind, [&](auto tag) {
             using T = typename decltype(tag)::type;
             auto tw = std::make_unique<TypedReplayWriter<T>>();
-            tw->writer = recorder::detail::make_writer<T>(*participant, w.topic,
-                                                          recorder::detail::default_qos(*kind));
+            tw->writer = participant->writer<T>(w.topic);  // the swarm's own QoS for T
             return std::unique_ptr<ReplayWriter>(std::move(tw));
         });
     }

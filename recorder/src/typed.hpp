@@ -2,6 +2,7 @@
 // Internal: the swarm's message types (mw::Messages) behind one dispatch, and the bridge to
 // mw/codec.hpp. The only place in recorder/ that knows how a message becomes bytes. Nothing here
 // names a message type: a message added to mw::Messages is recorded, replayed and exported.
+// Pure (swarm::codec only): export and analysis decode recordings without any DDS vendor.
 
 #include <cstdint>
 #include <memory>
@@ -13,7 +14,6 @@
 
 #include "swarm/mw/codec.hpp"
 #include "swarm/mw/messages.hpp"
-#include "swarm/mw/participant.hpp"
 
 namespace swarm::recorder::detail {
 
@@ -91,19 +91,6 @@ std::vector<std::uint8_t> encode(const T& sample) {
 template <class T>
 bool decode(std::span<const std::uint8_t> bytes, T& out) {
     return mw::codec::decode(bytes, out);
-}
-
-// ---- typed participant access -------------------------------------------------------------
-template <class T>
-std::unique_ptr<mw::Reader<T>> make_reader(mw::Participant& p, const std::string& topic,
-                                           std::string_view qos) {
-    return p.reader<T>(topic, qos);
-}
-
-template <class T>
-std::unique_ptr<mw::Writer<T>> make_writer(mw::Participant& p, const std::string& topic,
-                                           std::string_view qos) {
-    return p.writer<T>(topic, qos);
 }
 
 }  // namespace swarm::recorder::detail

@@ -28,7 +28,7 @@ endforeach()
 # Malformed payloads from a raw Fast DDS writer: readers of both vendors survive.
 if(SWARM_WITH_FASTDDS)
   add_executable(mw_hostile_test ${mw_it_dir}/hostile_test.cpp)
-  target_link_libraries(mw_hostile_test PRIVATE swarm::mw swarm_mw_fastdds GTest::gtest
+  target_link_libraries(mw_hostile_test PRIVATE swarm::mw swarm_mw_fastdds_internal GTest::gtest
                         GTest::gtest_main swarm::warnings swarm::sanitizers)
   gtest_discover_tests(mw_hostile_test PROPERTIES LABELS integration TIMEOUT 60
                        DISCOVERY_TIMEOUT 30)

@@ -3,5 +3,5 @@ swarm_unit_test(recorder_storage_test SOURCES storage_test.cpp LIBS swarm::recor
 swarm_unit_test(recorder_info_test SOURCES info_test.cpp LIBS swarm::recorder_storage)
 swarm_unit_test(recorder_player_test SOURCES player_test.cpp LIBS swarm::recorder_storage)
 swarm_unit_test(recorder_resample_test SOURCES resample_test.cpp LIBS swarm::recorder_storage)
-swarm_unit_test(recorder_csv_test SOURCES csv_test.cpp LIBS swarm::mw)
+swarm_unit_test(recorder_csv_test SOURCES csv_test.cpp LIBS swarm::codec)
 target_include_directories(recorder_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)

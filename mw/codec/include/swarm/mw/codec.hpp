@@ -193,16 +193,24 @@ template <Described T>
     return out;
 }
 
+namespace detail {
+// Largest end offset of the fields (all, or only the key fields) serialized from offset 0.
+template <Described T>
+constexpr std::size_t fields_max_end(bool keys_only) {
+    std::size_t at = 0;
+    for_each_field<T>([&](const auto& f) {
+        using V = typename std::remove_cvref_t<decltype(f)>::Value;
+        if (!keys_only || f.key) at = max_end<V>(at);
+    });
+    return at;
+}
+}  // namespace detail
+
 /// Upper bound of encode(m).size() with sequences of at most kDefaultSequenceBound elements, header
 /// and a final alignment to 4 included: the size fastddsgen's generated type reports.
 template <Described T>
 constexpr std::size_t max_size() {
-    std::size_t at = 0;
-    for_each_field<T>([&](const auto& f) {
-        using V = typename std::remove_cvref_t<decltype(f)>::Value;
-        at = detail::max_end<V>(at);
-    });
-    return (at + 3) / 4 * 4 + detail::kHeader;
+    return (detail::fields_max_end<T>(false) + 3) / 4 * 4 + detail::kHeader;
 }
 
 template <Described T>
@@ -215,12 +223,7 @@ constexpr bool has_key() {
 /// Largest serialized size of the key fields (big-endian CDR, no header).
 template <Described T>
 constexpr std::size_t key_max_size() {
-    std::size_t at = 0;
-    for_each_field<T>([&](const auto& f) {
-        using V = typename std::remove_cvref_t<decltype(f)>::Value;
-        if (f.key) at = detail::max_end<V>(at);
-    });
-    return at;
+    return detail::fields_max_end<T>(true);
 }
 
 /// The key fields in big-endian CDR (no header), as DDS builds an instance's 16-byte key hash
