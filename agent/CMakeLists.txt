@@ -15,6 +15,7 @@ add_library(swarm_agent_core STATIC
 add_library(swarm::agent_core ALIAS swarm_agent_core)
 target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_agent_core PUBLIC swarm::guidance swarm::plant swarm::sim swarm::common
+                             swarm::codec
                       PRIVATE swarm::warnings swarm::sanitizers)
 
 add_library(swarm_agent STATIC
@@ -22,7 +23,7 @@ add_library(swarm_agent STATIC
 )
 add_library(swarm::agent ALIAS swarm_agent)
 target_link_libraries(swarm_agent PUBLIC swarm::agent_core swarm::mw
-                      PRIVATE swarm::app_api spdlog::spdlog nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json
                               swarm::warnings swarm::sanitizers)
 
 swarm_add_command(swarm_cmd_agent SOURCES src/agent_command.cpp LIBS swarm::agent spdlog::spdlog)

@@ -67,6 +67,7 @@ const swarm::app::CommandRegistrar kRegisterAgent{
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
             cli->options.time = cli->time == "lockstep" ? swarm::agent::TimeMode::kLockstep
                                                         : swarm::agent::TimeMode::kRealtime;
+            cli->options.stop = swarm::app::stop_requested;
             return swarm::agent::run_agent(cli->options);
         };
     }};

@@ -13,6 +13,41 @@
 
 namespace swarm::agent {
 
+PhaseCommand phase_command(const sim::Scenario& scenario, std::size_t i, std::uint64_t seq) {
+    const sim::Phase& ph = scenario.phases.at(i);
+    PhaseCommand c;
+    c.seq = seq;
+    c.phase = static_cast<std::uint32_t>(i);
+    c.t_effective = ph.t_start;
+    c.params = ph.params;
+    return c;
+}
+
+msg::FormationCommand to_message(const PhaseCommand& c) noexcept {
+    const guidance::PhaseParams& p = c.params;
+    return {c.seq,
+            c.phase,
+            c.t_effective,
+            p.mu,
+            p.r,
+            p.c_r,
+            p.l_r,
+            p.c_h,
+            p.c_e,
+            p.l_e,
+            {p.k.x(), p.k.y(), p.k.z()},
+            p.u_x};
+}
+
+PhaseCommand from_message(const msg::FormationCommand& m) noexcept {
+    PhaseCommand c;
+    c.seq = m.seq;
+    c.phase = m.phase;
+    c.t_effective = m.t_effective;
+    c.params = {m.mu, m.r, m.c_r, m.l_r, m.c_h, m.c_e, m.l_e, {m.k[0], m.k[1], m.k[2]}, m.u_x};
+    return c;
+}
+
 bool PhaseSchedule::add(const PhaseCommand& c) {
     if (!std::isfinite(c.t_effective) || c.t_effective < 0.0) return false;
     auto same = std::find_if(commands_.begin(), commands_.end(),

@@ -34,12 +34,7 @@ LinkTotals link_totals(const LinkFilter& filter) noexcept {
 std::vector<PhaseCommand> scenario_commands(const sim::Scenario& scenario) {
     std::vector<PhaseCommand> out;
     for (std::size_t i = 0; i < scenario.phases.size(); ++i) {
-        PhaseCommand c;
-        c.seq = i + 1;
-        c.phase = static_cast<std::uint32_t>(i);
-        c.t_effective = scenario.phases[i].t_start;
-        c.params = scenario.phases[i].params;
-        out.push_back(c);
+        out.push_back(phase_command(scenario, i, i + 1));
     }
     return out;
 }

@@ -20,8 +20,9 @@
 #include "swarm/agent/core.hpp"
 #include "swarm/agent/lockstep.hpp"
 #include "swarm/agent/time_source.hpp"
-#include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/sim/scenario.hpp"
 
 namespace swarm::agent {
@@ -29,33 +30,12 @@ namespace swarm::agent {
 namespace {
 
 std::shared_ptr<spdlog::logger> logger() {
-    static auto log = [] {
-        auto l = spdlog::get("agent");
-        if (!l) l = spdlog::stderr_color_mt("agent");
-        return l;
-    }();
+    static const auto log = swarm::named_logger("agent");
     return log;
 }
 
 Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
 msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-PhaseCommand command_from_message(const msg::FormationCommand& m) {
-    PhaseCommand c;
-    c.seq = m.seq;
-    c.phase = m.phase;
-    c.t_effective = m.t_effective;
-    c.params.mu = m.mu;
-    c.params.r = m.r;
-    c.params.c_r = m.c_r;
-    c.params.l_r = m.l_r;
-    c.params.c_h = m.c_h;
-    c.params.c_e = m.c_e;
-    c.params.l_e = m.l_e;
-    c.params.k = vec(m.k);
-    c.params.u_x = m.u_x;
-    return c;
-}
 
 /// Our own samples come back through the local reader; recognise them exactly (seq and
 /// position) so that only a foreign sample claiming our id counts as hostile.
@@ -105,13 +85,7 @@ nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps
 
 void write_counters(const std::string& file, const nlohmann::json& j) {
     if (file.empty()) return;
-    const std::string tmp = file + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) return;
-        out << j.dump(1) << '\n';
-    }
-    std::rename(tmp.c_str(), file.c_str());  // readers never see a partial file
+    (void)write_file_atomic(file, j.dump(1) + '\n');  // best effort: the next report retries
 }
 
 }  // namespace
@@ -215,7 +189,7 @@ struct Session {
         commands->take(cmds);
         for (const auto& c : cmds) {
             max_command_seq = std::max(max_command_seq, c.data.seq);
-            if (core.command(command_from_message(c.data))) {
+            if (core.command(from_message(c.data))) {
                 log->debug("command seq {}: phase {} from t = {} s", c.data.seq, c.data.phase,
                            c.data.t_effective);
             }
@@ -283,7 +257,7 @@ int guarded_loop(Session& s, Body&& body) {
     std::uint64_t loop_errors = 0;
     while (true) {
         try {
-            if (app::stop_requested()) {
+            if (s.o.stop()) {
                 s.stop_reason = "signal";
                 return kExitInterrupted;
             }

@@ -77,6 +77,8 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
             for (const auto& s : cli->kill) {
                 cli->options.kill.push_back(swarm::launch::parse_agent_event(s, "--kill"));
             }
+            cli->options.stop = swarm::app::stop_requested;
+            cli->options.command_line = swarm::app::command_line();
             return swarm::launch::run_launch(cli->options);
         };
     }};

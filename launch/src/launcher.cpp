@@ -16,9 +16,9 @@
 #include <map>
 #include <thread>
 
-#include "swarm/app/command.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/analysis.hpp"
 #include "swarm/sim/engine.hpp"
@@ -32,11 +32,7 @@ namespace swarm::launch {
 namespace {
 
 std::shared_ptr<spdlog::logger> logger() {
-    static auto log = [] {
-        auto l = spdlog::get("launch");
-        if (!l) l = spdlog::stderr_color_mt("launch");
-        return l;
-    }();
+    static const auto log = swarm::named_logger("launch");
     return log;
 }
 
@@ -278,7 +274,7 @@ int run_launch(const LaunchOptions& o) {
         const auto ready = dir / "recorder.ready";
         const auto t0 = std::chrono::steady_clock::now();
         std::error_code rec_ec;
-        while (!std::filesystem::exists(ready, rec_ec) && !app::stop_requested()) {
+        while (!std::filesystem::exists(ready, rec_ec) && !o.stop()) {
             reap(recorder);
             if (!recorder[0].running ||
                 std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60)) {
@@ -352,7 +348,7 @@ int run_launch(const LaunchOptions& o) {
         drain();
         reap(agents);
         reap(supervisor);
-        if (app::stop_requested()) {
+        if (o.stop()) {
             log->warn("interrupted: stopping every process");
             interrupted = true;
             break;
@@ -469,7 +465,7 @@ int run_launch(const LaunchOptions& o) {
     on_grid.time.dt = dt;
     sim::RunInfo info;
     info.engine = "dds-" + o.dds;
-    info.command_line = app::command_line();
+    info.command_line = o.command_line;
     info.interrupted = interrupted;
     info.wall_time_s = wall_time;
     info.extra["dds"] = {{"vendor", o.dds},

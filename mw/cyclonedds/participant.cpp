@@ -13,18 +13,13 @@
 #include "backend.hpp"
 #include "convert.hpp"
 #include "qos_map.hpp"
+#include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 
 namespace swarm::mw::cyclonedds {
 namespace {
 
 std::string error_text(dds_return_t rc) { return dds_strretcode(rc); }
-
-std::int64_t now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
 
 std::string read_file(const std::string& path) {
     std::ifstream in(path);
@@ -211,7 +206,7 @@ class CycloneReader final : public mw::detail::UntypedReader {
                 dds_sample_info_t infos[kBatch];
                 const dds_return_t n = dds_take(reader_, samples, infos, kBatch, kBatch);
                 if (n <= 0) break;
-                const std::int64_t now = now_ns();
+                const std::int64_t now = realtime_ns();
                 for (dds_return_t i = 0; i < n; ++i) {
                     if (!infos[i].valid_data) continue;
                     Msg m{};

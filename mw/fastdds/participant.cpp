@@ -27,6 +27,7 @@
 
 #include "backend.hpp"
 #include "qos_map.hpp"
+#include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 
 namespace swarm::mw::fastdds {
@@ -39,12 +40,6 @@ constexpr std::size_t kMaxTakePerCall = 1 << 16;  // samples per take() call
 
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
     return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + t.nanosec();
-}
-
-std::int64_t now_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
 }
 
 // Loads the network XML once per process and path (Fast DDS keeps profiles globally).
@@ -277,7 +272,7 @@ class FastReader final : public mw::detail::UntypedReader {
                 if (ignore_local_ && guid.guidPrefix == own_prefix_) continue;  // qos ignore_local
                 SampleInfo si;
                 si.source_timestamp_ns = to_ns(info.source_timestamp);
-                si.reception_timestamp_ns = now_ns();
+                si.reception_timestamp_ns = realtime_ns();
                 std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
                           si.writer_guid.begin());
                 std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),

@@ -11,6 +11,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/recorder/analysis.hpp"
 #include "swarm/sim/scenario.hpp"
 
@@ -28,8 +29,8 @@ struct AnalyzeOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    auto l = spdlog::get("recorder");
-    return l ? l : spdlog::stderr_color_mt("recorder");
+    static const auto log = swarm::named_logger("recorder");
+    return log;
 }
 
 int run_analyze(const AnalyzeOptions& o) {

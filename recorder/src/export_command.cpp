@@ -15,6 +15,7 @@
 #include "csv.hpp"
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "typed.hpp"
@@ -31,8 +32,8 @@ struct ExportOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    auto l = spdlog::get("recorder");
-    return l ? l : spdlog::stderr_color_mt("recorder");
+    static const auto log = swarm::named_logger("recorder");
+    return log;
 }
 
 struct TopicCsv {

@@ -16,6 +16,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/common/version.hpp"
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/recorder.hpp"
@@ -47,8 +48,8 @@ struct RecordOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    auto l = spdlog::get("recorder");
-    return l ? l : spdlog::stderr_color_mt("recorder");
+    static const auto log = swarm::named_logger("recorder");
+    return log;
 }
 
 std::string read_file(const std::string& path) {

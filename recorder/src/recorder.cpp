@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <type_traits>
 
+#include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 #include "typed.hpp"
 
@@ -41,14 +42,6 @@ std::vector<TopicSpec> select_topics(const std::vector<std::string>& names) {
     }
     return out;
 }
-
-namespace {
-std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-}  // namespace
 
 /// One topic's reader behind a type-erased poll.
 struct Recorder::TopicReader {

@@ -17,6 +17,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/player.hpp"
@@ -44,8 +45,8 @@ struct ReplayOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    auto l = spdlog::get("recorder");
-    return l ? l : spdlog::stderr_color_mt("recorder");
+    static const auto log = swarm::named_logger("recorder");
+    return log;
 }
 
 /// A DataWriter for one recorded writer, publishing decoded payloads.

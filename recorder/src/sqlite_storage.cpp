@@ -11,16 +11,12 @@
 #include <unordered_map>
 #include <utility>
 
+#include "swarm/common/clock.hpp"
+
 namespace swarm::recorder {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
 
 /// Owns the connection; shared by a reader and its cursors so a cursor never dangles.
 struct Db {

@@ -12,6 +12,7 @@
 #include "swarm/agent/network_engine.hpp"
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/output.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -29,9 +30,8 @@ struct SimOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    static auto log = [] {
-        auto l = spdlog::get("sim");
-        if (!l) l = spdlog::stderr_color_mt("sim");
+    static const auto log = [] {
+        auto l = swarm::named_logger("sim");
         l->set_pattern("%n: %v");
         return l;
     }();

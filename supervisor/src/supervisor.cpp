@@ -11,9 +11,11 @@
 #include <set>
 #include <thread>
 
-#include "swarm/app/command.hpp"
+#include "swarm/agent/core.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/sim/state_hash.hpp"
 #include "swarm/supervisor/time_master.hpp"
 
@@ -22,11 +24,7 @@ namespace swarm::supervisor {
 namespace {
 
 std::shared_ptr<spdlog::logger> logger() {
-    static auto log = [] {
-        auto l = spdlog::get("supervisor");
-        if (!l) l = spdlog::stderr_color_mt("supervisor");
-        return l;
-    }();
+    static const auto log = swarm::named_logger("supervisor");
     return log;
 }
 
@@ -43,13 +41,9 @@ struct Endpoints {
 
 void write_result(const std::string& file, const nlohmann::json& j) {
     if (file.empty()) return;
-    const std::string tmp = file + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw RuntimeError(file + ": cannot write the lockstep result");
-        out << j.dump(1) << '\n';
+    if (!write_file_atomic(file, j.dump(1) + '\n')) {
+        throw RuntimeError(file + ": cannot write the lockstep result");
     }
-    std::rename(tmp.c_str(), file.c_str());
 }
 
 /// The lockstep time master (time_master.hpp). Returns the exit code.
@@ -75,7 +69,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
     const auto t_wait = Clock::now();
     while (!announced.complete(static_cast<std::size_t>(expected))) {
-        if (app::stop_requested()) return kExitInterrupted;
+        if (o.stop()) return kExitInterrupted;
         if (Clock::now() - t_wait > std::chrono::duration<double>(o.wait_timeout)) {
             log->warn(
                 "after {} s: {} of {} agents announced, {} of them do not see every other "
@@ -164,7 +158,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     };
 
     while (static_cast<std::int64_t>(members.done()) < total) {
-        if (app::stop_requested()) {
+        if (o.stop()) {
             log->warn("interrupted at step {} (t = {:.2f} s)", members.done(),
                       static_cast<double>(members.done()) * dt);
             exit_code = kExitInterrupted;
@@ -301,21 +295,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
 
 msg::FormationCommand phase_command(const sim::Scenario& scenario, std::size_t i,
                                     std::uint64_t seq) {
-    const sim::Phase& ph = scenario.phases.at(i);
-    msg::FormationCommand c;
-    c.seq = seq;
-    c.phase = static_cast<std::uint32_t>(i);
-    c.t_effective = ph.t_start;
-    c.mu = ph.params.mu;
-    c.r = ph.params.r;
-    c.c_r = ph.params.c_r;
-    c.l_r = ph.params.l_r;
-    c.c_h = ph.params.c_h;
-    c.c_e = ph.params.c_e;
-    c.l_e = ph.params.l_e;
-    c.k = {ph.params.k.x(), ph.params.k.y(), ph.params.k.z()};
-    c.u_x = ph.params.u_x;
-    return c;
+    return agent::to_message(agent::phase_command(scenario, i, seq));
 }
 
 int run_supervisor(const SupervisorOptions& o) {
@@ -353,8 +333,7 @@ int run_supervisor(const SupervisorOptions& o) {
         Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
         std::vector<mw::Received<msg::AgentState>> buf;
         const auto t0 = std::chrono::steady_clock::now();
-        while (!announced.complete(static_cast<std::size_t>(o.wait_agents)) &&
-               !app::stop_requested()) {
+        while (!announced.complete(static_cast<std::size_t>(o.wait_agents)) && !o.stop()) {
             if (std::chrono::steady_clock::now() - t0 >
                 std::chrono::duration<double>(o.wait_timeout)) {
                 log->warn(
@@ -401,7 +380,7 @@ int run_supervisor(const SupervisorOptions& o) {
 
     int exit_code = kExitOk;
     while (true) {
-        if (app::stop_requested()) {
+        if (o.stop()) {
             log->warn("interrupted at t = {:.2f} s", sim_now());
             exit_code = kExitInterrupted;
             break;

@@ -68,6 +68,7 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             spdlog::set_level(spdlog::level::from_str(cli->log_level));
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
             cli->options.lockstep = cli->time == "lockstep";
+            cli->options.stop = swarm::app::stop_requested;
             return swarm::supervisor::run_supervisor(cli->options);
         };
     }};

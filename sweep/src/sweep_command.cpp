@@ -31,6 +31,8 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/sim/scenario.hpp"
 #include "swarm/sweep/results.hpp"
 #include "swarm/sweep/sweep.hpp"
@@ -54,9 +56,8 @@ struct Options {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    static auto log = [] {
-        auto l = spdlog::get("sweep");
-        if (!l) l = spdlog::stderr_color_mt("sweep");
+    static const auto log = [] {
+        auto l = swarm::named_logger("sweep");
         l->set_pattern("%n: %v");
         return l;
     }();
@@ -71,13 +72,9 @@ std::string read_text(const fs::path& file) {
 }
 
 void write_text(const fs::path& file, const std::string& text) {
-    const fs::path tmp = file.string() + ".tmp";
-    {
-        std::ofstream out(tmp);
-        out << text;
-        if (!out) throw swarm::RuntimeError(tmp.string() + ": write failed");
+    if (!swarm::write_file_atomic(file.string(), text)) {
+        throw swarm::RuntimeError(file.string() + ": write failed");
     }
-    fs::rename(tmp, file);
 }
 
 std::string format_duration(double s) {

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "swarm/common/clock.hpp"
 #include "swarm/mw/participant.hpp"
 
 namespace {
@@ -23,11 +24,7 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
 
-std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
+using swarm::realtime_ns;
 
 }  // namespace
 

@@ -25,6 +25,7 @@
 #include "swarm/agent/neighbours.hpp"
 #include "swarm/agent/peer_table.hpp"
 #include "swarm/guidance/params.hpp"
+#include "swarm/mw/messages.hpp"
 #include "swarm/plant/factory.hpp"
 #include "swarm/plant/vehicle.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -38,6 +39,14 @@ struct PhaseCommand {
     double t_effective = 0.0;  ///< simulation time from which the phase applies [s]
     guidance::PhaseParams params;
 };
+
+/// Phase i of the scenario as the supervisor commands it, numbered seq: the one conversion
+/// scenario -> command (the supervisor, the in-process network engine and `swarm sim` all use it).
+[[nodiscard]] PhaseCommand phase_command(const sim::Scenario& scenario, std::size_t i,
+                                         std::uint64_t seq);
+/// PhaseCommand <-> the wire message: the one place the phase parameters are copied field by field.
+[[nodiscard]] msg::FormationCommand to_message(const PhaseCommand& c) noexcept;
+[[nodiscard]] PhaseCommand from_message(const msg::FormationCommand& m) noexcept;
 
 /// The phases known from commands, on the agent's step grid.
 class PhaseSchedule {

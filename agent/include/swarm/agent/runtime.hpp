@@ -3,6 +3,7 @@
 // One process, one participant; topics and QoS profiles as in mw/participant.hpp and qos/.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ struct AgentOptions {
     /// Lockstep: the run stops with an error ("time master lost") if it makes no progress
     /// (no new grant, or a granted step's states or command missing) for this long [s].
     double master_timeout = 30.0;
+    /// Polled by the run: true ends it as interrupted (exit 130). The CLI passes its
+    /// SIGINT/SIGTERM flag; a library user or test passes its own.
+    std::function<bool()> stop = [] { return false; };
 };
 
 /// Runs the agent until RunControl stop or SIGINT/SIGTERM. Returns the exit code:

@@ -6,6 +6,7 @@
 // does; its metrics come from the same sim::make_summary as `swarm sim`).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct LaunchOptions {
     double member_timeout = 10.0;   ///< lockstep: drop a silent member after this [s]
     int window = 0;  ///< lockstep: steps granted beyond the confirmed one (0: by size)
     std::optional<double> wall_limit;  ///< stop everything after this wall time [s]
+    /// Polled by the run: true ends it as interrupted (exit 130). The CLI passes its
+    /// SIGINT/SIGTERM flag; a library user or test passes its own.
+    std::function<bool()> stop = [] { return false; };
+    std::string command_line;  ///< recorded in the launch's run info (the CLI passes its own)
 };
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.

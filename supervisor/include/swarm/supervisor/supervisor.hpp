@@ -14,6 +14,7 @@
 // confirmed (every member's state held), each step once it holds every member's state.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ struct SupervisorOptions {
     int window = 0;  ///< steps granted beyond the confirmed one (1: a grant per step; 0: by size)
     double progress_interval = 5.0;  ///< progress line every this many wall seconds (0: none)
     std::string result_file;         ///< lockstep result JSON (steps, members, removals, hash)
+    /// Polled by the run: true ends it as interrupted (exit 130). The CLI passes its
+    /// SIGINT/SIGTERM flag; a library user or test passes its own.
+    std::function<bool()> stop = [] { return false; };
 };
 
 /// The FormationCommand of phase i of the scenario.
