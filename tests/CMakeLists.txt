@@ -20,3 +20,11 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+
+# Habits: the tree stays clang-format clean (label unit, so the default and unit presets run it).
+find_program(SWARM_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(SWARM_CLANG_FORMAT)
+  add_test(NAME format.clang_format
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${SWARM_CLANG_FORMAT})
+  set_tests_properties(format.clang_format PROPERTIES LABELS unit TIMEOUT 120)
+endif()
