@@ -17,6 +17,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/log.hpp"
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/info.hpp"
 #include "swarm/recorder/player.hpp"
@@ -44,8 +45,8 @@ struct ReplayOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    auto l = spdlog::get("recorder");
-    return l ? l : spdlog::stderr_color_mt("recorder");
+    static const auto log = swarm::named_logger("recorder");
+    return log;
 }
 
 /// A DataWriter for one recorded writer, publishing decoded payloads.
@@ -122,8 +123,7 @@ int run_replay(const ReplayOptions& o) {
         writers[{w.topic, w.guid}] = recorder::detail::visit_kind(*kind, [&](auto tag) {
             using T = typename decltype(tag)::type;
             auto tw = std::make_unique<TypedReplayWriter<T>>();
-            tw->writer = recorder::detail::make_writer<T>(*participant, w.topic,
-                                                          recorder::detail::default_qos(*kind));
+            tw->writer = participant->writer<T>(w.topic);  // the swarm's own QoS for T
             return std::unique_ptr<ReplayWriter>(std::move(tw));
         });
     }
