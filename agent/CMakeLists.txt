@@ -11,6 +11,7 @@ add_library(swarm_agent_core STATIC
   src/lockstep.cpp
   src/age_stats.cpp
   src/time_source.cpp
+  src/interest.cpp
 )
 add_library(swarm::agent_core ALIAS swarm_agent_core)
 target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -53,6 +53,16 @@ void LinkFilter::advance(double now) noexcept {
     for (std::uint32_t id : table_.expire(now)) ++counters_[id].expired;
 }
 
+void LinkFilter::retain_only(std::span<const std::uint32_t> keep) noexcept {
+    std::vector<bool> kept(counters_.size(), false);
+    for (std::uint32_t id : keep) {
+        if (id < kept.size()) kept[id] = true;
+    }
+    for (std::uint32_t id = 0; id < counters_.size(); ++id) {
+        if (!kept[id] && table_.erase(id)) ++counters_[id].forgotten;
+    }
+}
+
 std::uint64_t LinkFilter::rejected_total() const noexcept {
     std::uint64_t n = unknown_sender_;
     for (const auto& c : counters_) n += c.rejected;

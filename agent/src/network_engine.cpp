@@ -11,6 +11,7 @@ LinkTotals& LinkTotals::operator+=(const LinkCounters& c) noexcept {
     used += c.used;
     rejected += c.rejected;
     expired += c.expired;
+    forgotten += c.forgotten;
     return *this;
 }
 
@@ -21,6 +22,7 @@ LinkTotals& LinkTotals::operator+=(const LinkTotals& t) noexcept {
     used += t.used;
     rejected += t.rejected;
     expired += t.expired;
+    forgotten += t.forgotten;
     return *this;
 }
 
@@ -51,7 +53,7 @@ sim::Scenario on_control_grid(const sim::Scenario& scenario) {
 }
 
 bool NetworkEngine::required(const sim::Scenario& scenario) {
-    return scenario.network.dead_reckoning ||
+    return scenario.network.dead_reckoning || scenario.network.interest.enabled ||
            !guidance::LinkModel(scenario.network.links, scenario.seed).ideal();
 }
 
@@ -69,6 +71,11 @@ NetworkEngine::NetworkEngine(const sim::Scenario& scenario)
         total_ = cores_.front()->total_steps();
     }
     sent_.resize(n);
+    if (scenario.network.interest.enabled) {
+        const InterestRule rule = interest_rule(scenario);
+        trackers_.reserve(n);
+        for (std::uint32_t i = 0; i < n; ++i) trackers_.emplace_back(i, n, rule);
+    }
 }
 
 void NetworkEngine::step() noexcept {
@@ -79,9 +86,25 @@ void NetworkEngine::step() noexcept {
         sent_[j] = cores_[j]->state();
         sent_[j].seq = static_cast<std::uint64_t>(k_) + 1;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = 0; j < n; ++j) {
-            if (j != i) (void)cores_[i]->offer(sent_[j], sent_[j].t, t);
+    if (trackers_.empty()) {
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = 0; j < n; ++j) {
+                if (j != i) (void)cores_[i]->offer(sent_[j], sent_[j].t, t);
+            }
+        }
+    } else {
+        if (k_ % trackers_.front().rule().timing.beacon_period == 0) {
+            for (auto& tracker : trackers_) {
+                for (std::size_t j = 0; j < n; ++j) {
+                    (void)tracker.beacon(static_cast<std::uint32_t>(j), k_, sent_[j].position);
+                }
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            if (trackers_[i].update(k_)) cores_[i]->retain_only(trackers_[i].ids());
+            for (std::uint32_t j : trackers_[i].ids()) {
+                (void)cores_[i]->offer(sent_[j], sent_[j].t, t);
+            }
         }
     }
     neighbour_count_ = 0;

@@ -64,6 +64,13 @@ std::optional<Reject> PeerTable::update(const PeerState& s, double now) noexcept
     return std::nullopt;
 }
 
+bool PeerTable::erase(std::uint32_t id) noexcept {
+    if (id >= slots_.size() || !slots_[id]) return false;
+    slots_[id].reset();
+    --size_;
+    return true;
+}
+
 std::vector<std::uint32_t> PeerTable::expire(double now) noexcept {
     std::vector<std::uint32_t> removed;
     for (std::uint32_t id = 0; id < slots_.size(); ++id) {

@@ -294,6 +294,32 @@ std::vector<Spec> build_specs() {
         [](Scenario& s, Phase&, const Value& x) { s.network.dead_reckoning = std::get<bool>(x); },
         [](const Scenario& s, const Phase&) -> Value { return s.network.dead_reckoning; },
         {}});
+    v.push_back(Spec{
+        "network.interest.enabled",
+        Kind::kBool,
+        "-",
+        {},
+        {},
+        "interest management: full-rate states only from agents within sensing_radius + "
+        "margin of the latest beacons (docs/middleware.md)",
+        [](Scenario& s, Phase&, const Value& x) { s.network.interest.enabled = std::get<bool>(x); },
+        [](const Scenario& s, const Phase&) -> Value { return s.network.interest.enabled; },
+        {}});
+    v.push_back(number("network.interest.margin", "m", Range{-1, 1e4},
+                       "extra distance beyond sensing_radius; -1: auto = 2 max_speed_dev "
+                       "(1/beacon_rate_hz + discovery_delay + latency + jitter)",
+                       SCN(network.interest.margin)));
+    v.back().default_override = "-1 (auto)";
+    v.push_back(number("network.interest.hysteresis", "m", nonneg,
+                       "an agent leaves the interest set beyond radius + margin + hysteresis",
+                       SCN(network.interest.hysteresis)));
+    v.push_back(number("network.interest.beacon_rate_hz", "Hz", Range{0, 1e4, true},
+                       "rate of the all-to-all beacon (position, velocity); <= state_rate_hz",
+                       SCN(network.interest.beacon_rate_hz)));
+    v.push_back(number("network.interest.discovery_delay", "s", Range{0, 60},
+                       "a beacon is used this long after its step (time to reach everyone "
+                       "and to re-subscribe)",
+                       SCN(network.interest.discovery_delay)));
     v.push_back(number("network.links.loss", "-", prob, "Bernoulli loss probability per sample",
                        SCN(network.links.loss)));
     v.push_back(Spec{
@@ -700,6 +726,19 @@ class Loader {
                 s.constraints.min_separation > 0.0 ? s.constraints.min_separation : 1.0;
         }
         s.metrics.sensing_radius = s.network.sensing_radius;
+        const auto& im = s.network.interest;
+        if (im.beacon_rate_hz > s.network.state_rate_hz) {
+            fail_at("network.interest.beacon_rate_hz",
+                    "beacon rate " + fmt_num(im.beacon_rate_hz) +
+                        " Hz exceeds network.state_rate_hz " + fmt_num(s.network.state_rate_hz) +
+                        " Hz (beacons are the low-rate channel)");
+        }
+        if (im.enabled && im.margin < 0.0 && !std::isfinite(s.constraints.max_speed_dev)) {
+            fail_at(seen_.count("network.interest.margin") ? "network.interest.margin"
+                                                           : "network.interest.enabled",
+                    "the automatic margin needs a speed bound: set constraints.max_speed_dev "
+                    "or an explicit network.interest.margin >= 0");
+        }
     }
 
     std::string source_;
@@ -898,6 +937,44 @@ std::string schema_markdown() {
                " | " + cell(f.range) + " | " + cell(f.description) + " |\n";
     }
     return out;
+}
+
+std::int64_t InterestTiming::beacon_step_for(std::int64_t k) const noexcept {
+    if (k < discovery_delay) return 0;
+    return ((k - discovery_delay) / beacon_period) * beacon_period;
+}
+
+namespace {
+// B and D of the interest timing (margin left 0).
+InterestTiming grid_timing(const NetworkConfig& n) {
+    InterestTiming t;
+    const double dt = 1.0 / n.state_rate_hz;
+    t.beacon_period =
+        std::max<std::int64_t>(1, std::llround(n.state_rate_hz / n.interest.beacon_rate_hz));
+    t.discovery_delay =
+        static_cast<std::int64_t>(std::ceil(n.interest.discovery_delay / dt - 1e-9));
+    return t;
+}
+}  // namespace
+
+double interest_auto_margin(const Scenario& scenario) {
+    const auto& n = scenario.network;
+    const double v = scenario.constraints.max_speed_dev;
+    if (!std::isfinite(v)) {
+        throw ConfigError(
+            "network.interest.margin: the automatic margin needs a finite "
+            "constraints.max_speed_dev");
+    }
+    const double lag =
+        grid_timing(n).staleness(1.0 / n.state_rate_hz) + n.links.latency + n.links.jitter;
+    return 2.0 * v * lag;
+}
+
+InterestTiming interest_timing(const Scenario& scenario) {
+    InterestTiming t = grid_timing(scenario.network);
+    const double m = scenario.network.interest.margin;
+    t.margin = m >= 0.0 ? m : interest_auto_margin(scenario);
+    return t;
 }
 
 }  // namespace swarm::sim

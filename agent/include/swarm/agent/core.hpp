@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "swarm/agent/link_filter.hpp"
@@ -97,6 +98,9 @@ class AgentCore {
 
     /// The own state now (before the first step: the initial state at t = 0), seq = 0.
     [[nodiscard]] PeerState state() const noexcept;
+
+    /// Interest management: forgets the peers not in `keep` (LinkFilter::retain_only).
+    void retain_only(std::span<const std::uint32_t> keep) noexcept { filter_.retain_only(keep); }
 
     [[nodiscard]] const LinkFilter& links() const noexcept { return filter_; }
     [[nodiscard]] std::span<const std::uint32_t> neighbour_ids() const noexcept {

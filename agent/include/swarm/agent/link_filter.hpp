@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <queue>
+#include <span>
 #include <vector>
 
 #include "swarm/agent/peer_table.hpp"
@@ -29,6 +30,9 @@ struct LinkCounters {
     std::uint64_t rejected = 0;  ///< rejected (malformed or older than the table entry)
     std::array<std::uint64_t, kRejectKinds> rejected_by{};  ///< rejected, by Reject kind
     std::uint64_t expired = 0;  ///< times this peer's entry expired (stale)
+    /// Table entries forgotten because the peer left the interest set (samples still in the
+    /// latency queue stay: they were received).
+    std::uint64_t forgotten = 0;
 };
 
 class LinkFilter {
@@ -49,6 +53,10 @@ class LinkFilter {
     /// Moves queued samples with usable time <= now into the table (in usable-time order),
     /// then expires stale entries. Call once per step before selecting neighbours.
     void advance(double now) noexcept;
+
+    /// Interest management: forgets the table entry of every peer not in `keep`; its later
+    /// samples are accepted as from a new peer.
+    void retain_only(std::span<const std::uint32_t> keep) noexcept;
 
     [[nodiscard]] const PeerTable& table() const noexcept { return table_; }
     /// Counters indexed by sender id (the own id's entry counts samples claiming our id).

@@ -12,6 +12,10 @@
 //      after t_k + L);
 //   3. every agent computes step k (AgentCore::step: release the latency queue, expire stale
 //      peers, neighbours, phase, sim::step_agent).
+// With network.interest.enabled (issue 14), before 2. every agent's beacon of a beacon step
+// (k % B == 0: its x_k) reaches every tracker, each receiver's interest set for step k is updated
+// (InterestTracker), peers that left it are forgotten (AgentCore::retain_only), and x_k of j is
+// offered to i only if j is in i's set: the same rule as a lockstep agent with interest on.
 // The phases come from the scenario as the supervisor commands them (seq = i + 1, effective at
 // t_start). With ideal links and no dead reckoning it gives the same trajectory as sim::Engine
 // (tests/unit/agent/network_engine_test.cpp), at O(N^2) cost per step instead of one kd-tree.
@@ -21,6 +25,7 @@
 #include <vector>
 
 #include "swarm/agent/core.hpp"
+#include "swarm/agent/interest.hpp"
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/scenario.hpp"
 
@@ -28,7 +33,8 @@ namespace swarm::agent {
 
 /// Totals of the link counters of every directed link.
 struct LinkTotals {
-    std::uint64_t offered = 0, dropped = 0, delayed = 0, used = 0, rejected = 0, expired = 0;
+    std::uint64_t offered = 0, dropped = 0, delayed = 0, used = 0, rejected = 0, expired = 0,
+                  forgotten = 0;
     LinkTotals& operator+=(const LinkCounters& c) noexcept;
     LinkTotals& operator+=(const LinkTotals& t) noexcept;
 };
@@ -59,9 +65,13 @@ class NetworkEngine final : public sim::Stepper {
     [[nodiscard]] LinkTotals totals() const noexcept;
     /// Sum over agents of the neighbours used in the last step.
     [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
+    /// Interest trackers, one per agent (empty if interest management is off).
+    [[nodiscard]] const std::vector<InterestTracker>& interest() const noexcept {
+        return trackers_;
+    }
 
-    /// True if `swarm sim` must use this engine for the scenario: impaired links or dead
-    /// reckoning (otherwise sim::Engine gives the same result faster).
+    /// True if `swarm sim` must use this engine for the scenario: impaired links, dead
+    /// reckoning or interest management (otherwise sim::Engine gives the same result faster).
     [[nodiscard]] static bool required(const sim::Scenario& scenario);
 
   private:
@@ -71,6 +81,7 @@ class NetworkEngine final : public sim::Stepper {
     sim::Schedule schedule_;  // formation origin for the frames, on the control grid
     std::vector<std::unique_ptr<AgentCore>> cores_;
     std::vector<PeerState> sent_;
+    std::vector<InterestTracker> trackers_;
     std::size_t neighbour_count_ = 0;
 };
 

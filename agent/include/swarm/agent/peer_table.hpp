@@ -69,6 +69,10 @@ class PeerTable {
     /// Removes every entry with now - state.t > stale_timeout. Returns the ids removed.
     std::vector<std::uint32_t> expire(double now) noexcept;
 
+    /// Removes the entry of a peer (interest management: it left the interest set). Returns
+    /// true if there was one.
+    bool erase(std::uint32_t id) noexcept;
+
     /// The entry of a peer, if present.
     [[nodiscard]] const Entry* find(std::uint32_t id) const noexcept;
     /// Entries present, in ascending id.

@@ -70,6 +70,18 @@ struct Constraints {
 };
 
 /// `network`: what each agent perceives of the others.
+/// Interest management (issue 14): an agent receives full-rate states only of the agents whose
+/// latest beacon lies within sensing_radius + margin of its own; beacons (position, velocity) go
+/// to everyone at beacon_rate_hz. docs/middleware.md "Interest management".
+struct InterestConfig {
+    bool enabled = false;
+    /// Extra distance beyond the sensing radius [m]; < 0: auto = interest_margin(scenario).
+    double margin = -1.0;
+    double hysteresis = 1.0;       ///< an agent leaves the set beyond radius + margin + this [m]
+    double beacon_rate_hz = 2.0;   ///< beacon publication rate [Hz] (<= state_rate_hz)
+    double discovery_delay = 0.2;  ///< a beacon is used this long after its step [s]
+};
+
 struct NetworkConfig {
     double sensing_radius = kInf;  ///< neighbours used by the repulsion [m]
     double state_rate_hz = 50.0;   ///< state publication rate (distributed runs) [Hz]
@@ -79,6 +91,7 @@ struct NetworkConfig {
     /// Mitigation beyond the paper: a neighbour's position is extrapolated from its last
     /// received state by its velocity times the state's age (dead reckoning).
     bool dead_reckoning = false;
+    InterestConfig interest;
 };
 
 struct Scenario {
@@ -102,6 +115,26 @@ struct Scenario {
     /// Phase windows for the metrics, clipped to the duration (phases starting later dropped).
     [[nodiscard]] std::vector<guidance::PhaseWindow> phase_windows() const;
 };
+
+/// Interest management on the control grid (dt = 1 / network.state_rate_hz).
+struct InterestTiming {
+    std::int64_t beacon_period = 1;    ///< B: beacons at steps k with k % B == 0
+    std::int64_t discovery_delay = 0;  ///< D: steps after a beacon step before it is used
+    double margin = 0.0;               ///< resolved margin [m]
+    /// The beacon step the interest set of step k is computed from: max(0, floor((k-D)/B) B).
+    [[nodiscard]] std::int64_t beacon_step_for(std::int64_t k) const noexcept;
+    /// Longest time from an agent's state to the beacon its neighbours use for it: B + D steps.
+    [[nodiscard]] double staleness(double dt) const noexcept {
+        return static_cast<double>(beacon_period + discovery_delay) * dt;
+    }
+};
+/// The automatic margin: two agents close at most at 2 constraints.max_speed_dev (the formation
+/// speed u_c is common), for as long as the interest set can lag: the beacon period, the
+/// discovery delay, the link latency and jitter: 2 v (1/beacon_rate + delay + latency + jitter).
+/// Throws ConfigError if the speed bound is not finite.
+[[nodiscard]] double interest_auto_margin(const Scenario& scenario);
+/// B, D and the margin (explicit or auto) of the scenario. Throws ConfigError.
+[[nodiscard]] InterestTiming interest_timing(const Scenario& scenario);
 
 /// Loads and validates a scenario file, applying `FIELD=VALUE` overrides (validated like the
 /// file: an override may not name an unknown field). Throws ConfigError.
