@@ -115,6 +115,46 @@ TEST(InterestTracker, RefusesHostileBeacons) {
     EXPECT_THROW(InterestTracker(2, 2, rule(1, 1, 1, 0)), ConfigError);
 }
 
+// Two agents flying head-on, each at the scenario's bound v = max_speed_dev relative to the
+// formation (closing at 2 v), beacons every B steps, used D steps late. Returns the distance at
+// the first step where they are within R of each other but not in each other's set (0: never).
+double head_on_miss(double margin, double hysteresis = 1.0) {
+    const double R = 7.0, v = 3.8, dt = 0.02;
+    InterestRule r;
+    r.timing.beacon_period = 25;
+    r.timing.discovery_delay = 10;
+    r.enter_radius = R + margin;
+    r.leave_radius = r.enter_radius + hysteresis;
+    InterestTracker a(0, 2, r), b(1, 2, r);
+    const auto x = [&](std::int64_t k, int who) {
+        const double d0 = 60.0, s = v * static_cast<double>(k) * dt;
+        return Eigen::Vector3d(who == 0 ? -d0 / 2 + s : d0 / 2 - s, 0, 0);
+    };
+    for (std::int64_t k = 0; k < 1000; ++k) {
+        if (k % r.timing.beacon_period == 0) {
+            for (auto* t : {&a, &b}) {
+                t->beacon(0, k, x(k, 0));
+                t->beacon(1, k, x(k, 1));
+            }
+        }
+        a.update(k);
+        b.update(k);
+        const double d = (x(k, 0) - x(k, 1)).norm();
+        if (d > 0.5 && d <= R && (!a.contains(1) || !b.contains(0))) return d;
+        if (d <= 0.5) break;
+    }
+    return 0.0;
+}
+
+TEST(InterestTracker, HeadOnAtTheSpeedBoundIsKnownBeforeTheRadius) {
+    // Auto margin: 2 v (B + D) dt = 2 * 3.8 * 0.7 = 5.32 m; never inside R unknown.
+    EXPECT_EQ(head_on_miss(5.32), 0.0);
+    // A margin of half that: the pair is inside R (by up to the missing 2.66 m) unknown.
+    const double miss = head_on_miss(2.66);
+    EXPECT_GT(miss, 0.0);
+    EXPECT_GT(miss, 7.0 - 2.66 - 0.2);
+}
+
 TEST(InterestEngine, SufficientMarginChangesNothing) {
     const auto off = table2();
     const auto on = table2({"network.interest.enabled=true"});
