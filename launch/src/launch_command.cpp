@@ -13,6 +13,7 @@ namespace {
 struct Cli {
     swarm::launch::LaunchOptions options;
     std::vector<std::string> late, kill;
+    std::string interest = "scenario";
 };
 
 const swarm::app::CommandRegistrar kRegisterLaunch{
@@ -27,6 +28,12 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_option("--seed", o.seed, "Run seed");
         cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
         cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
+        cmd.add_option("--interest", cli->interest,
+                       "Interest management: on | off | scenario (network.interest.enabled of "
+                       "the scenario): each agent receives full-rate states only from agents "
+                       "within sensing_radius + margin (docs/middleware.md)")
+            ->check(CLI::IsMember({"on", "off", "scenario"}))
+            ->capture_default_str();
         cmd.add_option("--out", o.out, "Output directory")->required();
         cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
         cmd.add_option("--log-level", o.log_level, "Log level of the child processes")
@@ -70,6 +77,10 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_flag("!--no-record", o.record,
                      "Do not record the run's topics (default: swarm record -> OUT/record.swrec)");
         return [cli] {
+            if (cli->interest != "scenario") {
+                cli->options.overrides.push_back(std::string("network.interest.enabled=") +
+                                                 (cli->interest == "on" ? "true" : "false"));
+            }
             for (const auto& s : cli->late) {
                 cli->options.start_late.push_back(
                     swarm::launch::parse_agent_event(s, "--start-late"));

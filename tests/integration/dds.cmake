@@ -1,5 +1,5 @@
 # Distributed swarm (agent/, supervisor/, launch/): real `swarm launch` runs over DDS on
-# loopback, one domain per test (30-37 of the agent range 30-59), asserting on recorded data.
+# loopback, one domain per test (30-40 of the agent range 30-59), asserting on recorded data.
 # Driver: tests/integration/dds/run_case.py. The three convergence runs fly the Table 2
 # point-mass scenario time-compressed 5x (60 s); the others are short and use few agents.
 find_package(Python3 COMPONENTS Interpreter)
@@ -11,7 +11,8 @@ add_executable(swarm_test_inject ${CMAKE_CURRENT_LIST_DIR}/dds/inject.cpp)
 target_link_libraries(swarm_test_inject PRIVATE swarm::mw CLI11::CLI11 swarm::warnings)
 
 set(_dds_scenario ${PROJECT_SOURCE_DIR}/scenarios/paper_table2_pointmass.yaml)
-set(_dds_cases converge_cyclonedds converge_fastdds converge_mixed late kill loss radius nan)
+set(_dds_cases converge_cyclonedds converge_fastdds converge_mixed late kill loss radius nan
+               interest_cyclonedds interest_fastdds interest_mixed)
 set(_dds_domain 30)
 foreach(case IN LISTS _dds_cases)
   add_test(NAME dds.${case}

@@ -329,6 +329,63 @@ def case_nan(a):
               "the analysis of the record counted the skipped samples")
 
 
+def case_interest(a, dds):
+    """Interest management (issue 14): 9 agents spread over a 60 m box, R = 7 m. Counted at
+    each agent's state reader (the counters' traffic section: samples taken from DDS, before
+    any agent logic): an agent receives none of the full-rate states of an agent that stays
+    beyond R + margin + hysteresis of it (writer-side filtering by partition), and an agent
+    that comes within R was received before it did (the margin covers the discovery delay)."""
+    R, n, dur = 7.0, 9, 20.0
+    out = os.path.join(a.out, "dds")
+    rc = wait(launch(a, out, ["--duration", str(dur), "--interest", "on",
+                              "--set", f"network.sensing_radius={R}",
+                              "--set", "agents.init.box_min=[-30,-30,-4]",
+                              "--set", "agents.init.box_max=[30,30,4]"], agents=n, dds=dds))
+    check(rc == 0, f"launch --dds {dds} --interest on exits 0 (got {rc})")
+    tr = [counters(out, i)["traffic"] for i in range(n)]
+    im = tr[0]["interest"]
+    check(im["enabled"], "counters report interest management on")
+    enter, leave = im["enter_radius"], im["leave_radius"]
+    # Positions from the record (the recorder reads every partition), step 0 included.
+    pos = defaultdict(dict)
+    with open(os.path.join(out, "states.csv")) as f:
+        for r in csv.DictReader(f):
+            pos[int(r["id"])][int(r["step"])] = (float(r["t"]), (float(r["x"]), float(r["y"]),
+                                                                 float(r["z"])))
+    check(sorted(pos) == list(range(n)), f"the record holds every agent ({sorted(pos)})")
+    far, approached, steps_all = 0, 0, 0
+    for i in range(n):
+        for j in range(n):
+            if i == j:
+                continue
+            common = sorted(set(pos[i]) & set(pos[j]))
+            d = [(pos[i][k][0], dist(pos[i][k][1], pos[j][k][1])) for k in common]
+            if not d:
+                continue
+            got = tr[i]["received_from"][j]
+            # Slack 0.5 m: the record misses a few states (BEST_EFFORT recorder).
+            if min(x for _, x in d) > leave + 0.5:
+                far += 1
+                check(got == 0, f"agent {i} received {got} states of agent {j}, which stayed "
+                      f"beyond {leave:.2f} m (min {min(x for _, x in d):.2f} m)")
+            elif d[0][1] > enter and min(x for _, x in d) < R:
+                approached += 1
+                t_in = next(t for t, x in d if x < R)
+                first = tr[i]["first_state_t"][j]
+                check(first is not None and first <= t_in,
+                      f"agent {i} received agent {j}'s first state at t = {first} s, before it "
+                      f"came within R at t = {t_in:.2f} s (it started {d[0][1]:.1f} m away)")
+    check(far >= 10, f"{far} directed pairs stayed far apart (the test tests something)")
+    check(approached >= 2, f"{approached} directed pairs came from beyond R + margin into R")
+    steps = counters(out, 0)["steps"]
+    for i in range(n):
+        got = tr[i]["states_received"]
+        check(got < 0.8 * (n - 1) * steps,
+              f"agent {i} received {got} states, less than 80 % of all-to-all "
+              f"({(n - 1) * steps})")
+        check(tr[i]["beacons_received"] > 0, f"agent {i} received beacons")
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--swarm", required=True)
@@ -349,6 +406,9 @@ def main():
         "loss": lambda: case_loss(a),
         "radius": lambda: case_radius(a),
         "nan": lambda: case_nan(a),
+        "interest_cyclonedds": lambda: case_interest(a, "cyclonedds"),
+        "interest_fastdds": lambda: case_interest(a, "fastdds"),
+        "interest_mixed": lambda: case_interest(a, "mixed"),
     }
     cases[a.case]()
     print(f"{a.case}: {len(FAILURES)} failure(s) in {time.time() - t0:.1f} s")
