@@ -20,6 +20,7 @@ target_link_libraries(swarm_agent_core PUBLIC swarm::guidance swarm::plant swarm
 
 add_library(swarm_agent STATIC
   src/runtime.cpp
+  src/interest_link.cpp
 )
 add_library(swarm::agent ALIAS swarm_agent)
 target_link_libraries(swarm_agent PUBLIC swarm::agent_core swarm::mw

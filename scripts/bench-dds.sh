@@ -38,12 +38,21 @@ Options:
   --scenario FILE      [default: scenarios/paper_table2_pointmass.yaml]
   --out DIR            output directory [default: build/bench-dds]
   --domain-base D      DDS domains D (cyclonedds), D+1 (fastdds), D+2 (fastdds-shm),
-                       D+3 (ddsperf) [default: 100]
+                       D+3 (ddsperf), D+4..D+6 (the same vendors with interest management)
+                       [default: 100]
   --max-fail K         consecutive failed sizes per vendor before stopping [default: 2]
   --ddsperf-duration S seconds per ddsperf measurement, 0 = skip [default: 15]
   --swarm PATH         the swarm executable [default: build/bin/swarm]
   --agent-arg ARG      extra argument for every agent, e.g. --agent-arg=--stagger-slots=1
                        (repeatable)
+  --set FIELD=VALUE    scenario override for every run (repeatable), e.g.
+                       --set network.sensing_radius=10
+  --interest MODE      off | on | both: interest management (`swarm launch --interest`): each
+                       agent receives full-rate states only from agents within
+                       sensing_radius + margin; with `both`, every size runs all-to-all and
+                       interest-managed back to back (results labelled VENDOR+im; coverage
+                       and delivery to peers are then counted over the peers each agent
+                       wanted) [default: off]
   --net MODE           loopback: the default network settings (qos/*_loopback.xml: unicast
                        on 127.0.0.1, as every run of the swarm by default) |
                        multicast-netns: every run (and ddsperf) inside a network namespace this
@@ -71,6 +80,8 @@ ddsperf_duration=15
 swarm=build/bin/swarm
 report_only=0
 agent_args=()
+set_args=()
+interest=off
 net=loopback
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -87,6 +98,9 @@ while [ $# -gt 0 ]; do
     --net) net="$2"; shift 2 ;;
     --net=*) net="${1#--net=}"; shift ;;
     --agent-arg) agent_args+=("--agent-arg=$2"); shift 2 ;;
+    --set) set_args+=(--set "$2"); shift 2 ;;
+    --set=*) set_args+=(--set "${1#--set=}"); shift ;;
+    --interest) interest="$2"; shift 2 ;;
     --agent-arg=*) agent_args+=("--agent-arg=${1#--agent-arg=}"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench-dds: unknown option $1 (see --help)" >&2; exit 2 ;;
@@ -97,6 +111,9 @@ for v in $vendors; do
     *) echo "bench-dds: --vendors: unknown vendor $v (cyclonedds fastdds fastdds-shm)" >&2; exit 2 ;;
   esac
 done
+case "$interest" in off) modes="off" ;; on) modes="on" ;; both) modes="off on" ;;
+  *) echo "bench-dds: --interest: unknown mode '$interest' (off on both)" >&2; exit 2 ;;
+esac
 case "$net" in loopback|multicast-netns) ;;
   *) echo "bench-dds: --net: unknown mode '$net' (loopback multicast-netns)" >&2; exit 2 ;;
 esac
@@ -160,10 +177,15 @@ if agents and all("timing" in a for a in agents):
     deliv, lat99, age99, agew99, late, cpu, rss, cpu_total = [], [], [], [], [], [], [], []
     vcs, ivcs = [], []
     dropped = rejected = 0
+    def wanted(a):  # (peer, step) pairs the agent wanted states for
+        tr = a.get("traffic", {})
+        if tr.get("interest", {}).get("enabled"):
+            return max(1, tr["wanted_peer_steps"])
+        return (n - 1) * max(1, int(a["steps"]))
     for a in agents:
         t = a["timing"]
         steps = max(1, int(a["steps"]))
-        deliv.append(t["samples"] / ((n - 1) * steps))
+        deliv.append(t["samples"] / wanted(a))
         lat99.append(t["publish_to_take_s"]["p99"]); age99.append(t["state_age_s"]["p99"])
         agew99.append(t["state_age_wall_s"]["p99"])
         late.append(a["late_steps"] / steps)
@@ -199,10 +221,16 @@ if agents and all("timing" in a for a in agents):
         logger_late.append((f0 - 1) / max(1, int(a["steps"])))
     # Table coverage: (peer, step) pairs with an entry in the table (agents that know each
     # other); the age histogram has one value per entry per step.
-    coverage = [a["timing"]["state_age_s"]["count"] / max(1, (n - 1) * a["timing"]["steps"])
-                for a in agents]
+    coverage = [a["timing"]["state_age_s"]["count"] / wanted(a) for a in agents]
     samples = sum(a["timing"]["samples"] for a in agents)
-    expected = sum((n - 1) * max(1, int(a["steps"])) for a in agents)
+    expected = sum(wanted(a) for a in agents)
+    tr = [a.get("traffic", {}) for a in agents]
+    rx = [x.get("states_received_per_s", float("nan")) for x in tr]
+    bx = [x.get("beacons_received", 0) / x["t"] if x.get("t") else 0.0 for x in tr]
+    r.update({"received_per_agent_s": sum(rx) / len(rx), "received_per_agent_s_max": max(rx),
+              "beacons_per_agent_s": sum(bx) / len(bx),
+              "interest_set_mean": sum(len(x.get("interest", {}).get("set", [])) for x in tr) / len(tr),
+              "interest": bool(tr and tr[0].get("interest", {}).get("enabled"))})
     r.update({
         "delivery_min": min(logger_deliv), "delivery_pooled": sum(logger_deliv) / len(agents),
         "taken_min": min(deliv), "taken_pooled": samples / expected,
@@ -236,7 +264,7 @@ if "delivery_min" in r:
           f"{100*r['delivery_min']:.2f} % | coverage min {100*r['coverage_min']:.2f} % | taken by peers min {100*r['taken_min']:.1f} % | p99 take latency {1e3*r['latency']['p99']:.1f} ms | "
           f"p99 age worst {1e3*r['age_p99_max_s']:.0f} ms (wall {1e3*r['age_wall_p99_max_s']:.0f}) "
           f"| late max {100*r['late_max']:.2f} % | CPU/agent {100*r['cpu_agent_mean']:.1f} % | "
-          f"RSS/agent {r['rss_agent_mean_mb']:.1f} MB | machine busy {100*busy:.0f} %"
+          f"RSS/agent {r['rss_agent_mean_mb']:.1f} MB | received/agent/s {r['received_per_agent_s']:.0f} | machine busy {100*busy:.0f} %"
           + (f" | {r['why']}" if fails else ""))
 else:
     print(f"{vendor} N={n}: FAIL {r['why']}")
@@ -250,7 +278,8 @@ out = sys.argv[1]
 runs = []
 for f in glob.glob(os.path.join(out, "*", "n*", "result.json")):
     runs.append(json.load(open(f)))
-order = {"cyclonedds": 0, "fastdds": 1, "fastdds-shm": 2}
+order = {"cyclonedds": 0, "cyclonedds+im": 1, "fastdds": 2, "fastdds+im": 3, "fastdds-shm": 4,
+         "fastdds-shm+im": 5}
 runs.sort(key=lambda r: (order.get(r["vendor"], 9), r["n"]))
 ms = lambda x: f"{1e3 * x:.1f}"
 lines = []
@@ -265,9 +294,10 @@ if meta:
 lines.append("| vendor | N | delivered min / mean | table coverage min | taken by peers min / pooled | p99 publish-to-take pooled (worst agent) | "
              "p99 age at use pooled (worst) | p99 wall age pooled (worst) | late steps max | "
              "CPU per agent mean (max) | RSS per agent | launcher+supervisor CPU | whole run CPU | "
-             "wakeups / preemptions per agent-s | machine busy | other processes' CPU | "
+             "wakeups / preemptions per agent-s | states received per agent-s | beacons per agent-s | "
+             "interest set mean | machine busy | other processes' CPU | "
              "load before -> after | result |")
-lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
 best = {}
 for r in runs:
     la = lambda u: u.split("load average:")[-1].split(",")[0].strip() if "load average" in u else "?"
@@ -275,7 +305,7 @@ for r in runs:
     res = "PASS" if r["pass"] else "FAIL: " + r["why"]
     if r["pass"]: best[r["vendor"]] = max(best.get(r["vendor"], 0), r["n"])
     if "delivery_min" not in r:
-        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | – | – | "
+        lines.append(f"| {r['vendor']} | {r['n']} | – | – | – | – | – | – | – | – | – | – | – | – | – | – | – | – | "
                      f"{100 * r['machine_busy']:.0f} % | {load} | {res} |")
         continue
     wall_run = r["wall_s"]
@@ -289,7 +319,10 @@ for r in runs:
         f"{100*r['late_max']:.2f} % | {100*r['cpu_agent_mean']:.1f} ({100*r['cpu_agent_max']:.1f}) % | "
         f"{r['rss_agent_mean_mb']:.1f} MB | "
         f"{100*r['cpu_launcher_supervisor_s']/wall_run:.0f} % | {100*r['swarm_cpu']:.0f} % | "
-        f"{r['vcsw_per_s']:.0f} / {r['ivcsw_per_s']:.0f} | {100*r['machine_busy']:.0f} % | "
+        f"{r['vcsw_per_s']:.0f} / {r['ivcsw_per_s']:.0f} | "
+        f"{r.get('received_per_agent_s', float('nan')):.0f} | {r.get('beacons_per_agent_s', 0):.1f} | "
+        f"{r.get('interest_set_mean', float('nan')) if r.get('interest') else '–'} | "
+        f"{100*r['machine_busy']:.0f} % | "
         f"{100*r['others_cpu']:.0f} % | "
         f"{load} | {res} |")
 lines.append("")
@@ -372,16 +405,20 @@ started=$(date -u +%Y-%m-%dT%H:%M:%S)
 log "swarm sizes [$agents], vendors [$vendors], $duration s each -> $out"
 log "machine before: $(uptime)"
 total_runs=0
-for v in $vendors; do
+for vendor in $vendors; do
+ for mode in $modes; do
+  v=$vendor
   case "$v" in cyclonedds) dom=$domain_base ;; fastdds) dom=$((domain_base + 1)) ;; *) dom=$((domain_base + 2)) ;; esac
+  imarg=(--interest off)
+  if [ "$mode" = on ]; then v="$vendor+im"; dom=$((dom + 4)); imarg=(--interest on); fi
   fails=0
   for n in $agents; do
     [ "$fails" -ge "$max_fail" ] && { log "$v: stopping after $fails consecutive failed sizes"; break; }
     d="$out/$v/n$n"
     rm -rf "$d"; mkdir -p "$d"
-    extra=("${agent_args[@]}")
-    dds=$v
-    if [ "$v" = fastdds-shm ]; then
+    extra=("${agent_args[@]}" "${set_args[@]}" "${imarg[@]}")
+    dds=$vendor
+    if [ "$vendor" = fastdds-shm ]; then
       dds=fastdds
       extra+=(--agent-arg="--network-config=$root/qos/fastdds_shm_loopback.xml")
     fi
@@ -411,6 +448,7 @@ for v in $vendors; do
     total_runs=$((total_runs + 1))
     case "$line" in *": PASS"*) fails=0 ;; *) fails=$((fails + 1)) ;; esac
   done
+ done
 done
 
 # --- ddsperf ---------------------------------------------------------------------------------

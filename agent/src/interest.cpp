@@ -57,6 +57,23 @@ const InterestTracker::Beacon* InterestTracker::at_or_before(std::uint32_t id,
     return best;
 }
 
+bool InterestTracker::judge(std::uint32_t j, const Beacon& own, std::int64_t kb) const noexcept {
+    const Beacon* b = at_or_before(j, kb);
+    if (!b) return false;
+    const double d = (b->position - own.position).norm();
+    return d <= rule_.enter_radius || (member_[j] && d <= rule_.leave_radius);
+}
+
+std::vector<std::uint32_t> InterestTracker::preview(std::int64_t kb) const {
+    std::vector<std::uint32_t> out;
+    const Beacon* own = at_or_before(self_, kb);
+    if (!own) return out;
+    for (std::uint32_t j = 0; j < beacons_.size(); ++j) {
+        if (j != self_ && judge(j, *own, kb)) out.push_back(j);
+    }
+    return out;
+}
+
 bool InterestTracker::update(std::int64_t k) {
     const std::int64_t kb = rule_.timing.beacon_step_for(k);
     if (kb == evaluated_kb_) return false;
@@ -66,12 +83,7 @@ bool InterestTracker::update(std::int64_t k) {
     bool changed = false;
     for (std::uint32_t j = 0; j < beacons_.size(); ++j) {
         if (j == self_) continue;
-        const Beacon* b = at_or_before(j, kb);
-        bool in = false;
-        if (b) {
-            const double d = (b->position - own->position).norm();
-            in = d <= rule_.enter_radius || (member_[j] && d <= rule_.leave_radius);
-        }
+        const bool in = judge(j, *own, kb);
         if (in != member_[j]) {
             member_[j] = in;
             ++changes_;
@@ -97,6 +109,14 @@ bool InterestTracker::has(std::uint32_t id, std::int64_t kb) const noexcept {
 bool InterestTracker::complete(std::int64_t kb) const noexcept {
     for (std::uint32_t j = 0; j < beacons_.size(); ++j) {
         if (!has(j, kb)) return false;
+    }
+    return true;
+}
+
+bool InterestTracker::complete(std::int64_t kb, std::span<const std::uint32_t> ids) const noexcept {
+    if (!has(self_, kb)) return false;
+    for (std::uint32_t j : ids) {
+        if (j < beacons_.size() && !has(j, kb)) return false;
     }
     return true;
 }

@@ -16,6 +16,7 @@
 #include <optional>
 #include <thread>
 
+#include "interest_link.hpp"
 #include "swarm/agent/age_stats.hpp"
 #include "swarm/agent/core.hpp"
 #include "swarm/agent/lockstep.hpp"
@@ -157,7 +158,7 @@ struct Session {
     std::shared_ptr<spdlog::logger> log = logger();
     std::unique_ptr<mw::Participant> participant;
     std::unique_ptr<mw::Writer<msg::AgentState>> state_out;
-    std::unique_ptr<mw::Reader<msg::AgentState>> state_in;
+    std::optional<InterestLink> link;  ///< the state reader(s), beacons (interest management)
     std::unique_ptr<mw::Reader<msg::FormationCommand>> commands;
     std::unique_ptr<mw::Reader<msg::RunControl>> run;
     std::unique_ptr<mw::Writer<msg::LinkStats>> stats_out;
@@ -190,9 +191,23 @@ struct Session {
         pc.network_config = o.network_config;
         participant = mw::make_participant(pc);
         const bool lockstep = o.time == TimeMode::kLockstep;
-        const char* state_qos = lockstep ? "state_lockstep" : "state";
-        state_out = participant->writer<msg::AgentState>(std::string(mw::kStateTopic), state_qos);
-        state_in = participant->reader<msg::AgentState>(std::string(mw::kStateTopic), state_qos);
+        const bool interest = scenario.network.interest.enabled;
+        // Lockstep with interest management: a reader subscribed to a new peer's partition
+        // must still get the states that peer wrote before the match (TRANSIENT_LOCAL).
+        const char* state_qos = !lockstep  ? "state"
+                                : interest ? "state_lockstep_im"
+                                           : "state_lockstep";
+        // With interest management every agent writes its states into a partition of its own
+        // and reads the partitions of the agents in its interest set (interest_link.hpp).
+        state_out = participant->writer<msg::AgentState>(
+            std::string(mw::kStateTopic), state_qos,
+            interest ? std::vector<std::string>{mw::agent_partition(o.id)}
+                     : std::vector<std::string>{});
+        link.emplace(scenario, o.id, *participant, "beacon",
+                     [this, state_qos](const std::vector<std::string>& partitions) {
+                         return participant->reader<msg::AgentState>(std::string(mw::kStateTopic),
+                                                                     state_qos, partitions);
+                     });
         commands = participant->reader<msg::FormationCommand>();
         run = participant->reader<msg::RunControl>();
         stats_out = participant->writer<msg::LinkStats>();
@@ -238,12 +253,17 @@ struct Session {
             m.rejected = c.rejected;
             (void)stats_out->write(m);
         }
-        write_counters(o.counters_file,
-                       counters_json(core, t, k, late_steps, max_neighbour_distance, timing));
+        nlohmann::json j = counters_json(core, t, k, late_steps, max_neighbour_distance, timing);
+        std::uint64_t used = 0;
+        for (const LinkCounters& c : core.links().counters()) used += c.used;
+        j["traffic"] = link->json(t, used);
+        write_counters(o.counters_file, j);
     }
 
     /// Logging and reports after step k (t = t_k) was computed.
     void after_step(const AgentStepResult& res, double t) {
+        link->note_neighbours(core.neighbour_ids());
+        link->publish_beacon(res.state);
         max_neighbour_distance = std::max(max_neighbour_distance, res.max_neighbour_distance);
         if (res.phase_changed) {
             const std::string name = res.phase < scenario.phases.size()
@@ -329,7 +349,7 @@ int realtime_loop(Session& s) {
     std::uint32_t seen_count = 0;
     const auto take_states = [&](double now) {
         s.states.clear();
-        s.state_in->take(s.states);
+        s.link->take_states(s.states, now);
         for (const auto& r : s.states) {
             if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
             if (r.data.id < seen.size() && r.data.id != o.id && !seen[r.data.id]) {
@@ -379,6 +399,7 @@ int realtime_loop(Session& s) {
                 s.stop_reason = "no start";
                 return kExitFailure;
             }
+            (void)s.link->take_beacons();
             take_states(0.0);
             // Announce the initial state so the supervisor can count the agents; not when the
             // run is already under way: a late joiner's t = 0 state would be a lie (it starts
@@ -387,8 +408,9 @@ int realtime_loop(Session& s) {
                 // `neighbours` of an announcement: the peers seen so far (the supervisor starts
                 // the clock once every agent sees every other one).
                 PeerState x0 = core.state();
-                x0.neighbours = seen_count;
+                x0.neighbours = s.link->enabled() ? s.link->start_seen() : seen_count;
                 s.publish(x0, next_seq());
+                s.link->publish_beacon(x0);
                 last_initial = now_wall;
             }
             std::this_thread::sleep_for(10ms);
@@ -421,6 +443,12 @@ int realtime_loop(Session& s) {
             return std::nullopt;
         }
         const double t = static_cast<double>(s.k) * dt;
+        (void)s.link->take_beacons();
+        if (s.link->update(s.k, core)) {
+            s.log->debug("step {}: interest set of {} agents", s.k,
+                         s.link->tracker()->ids().size());
+        }
+        s.link->housekeeping();
         take_states(t);
         if (!core.ready(s.k) && s.k % 50 == 0)
             s.log->warn("no formation command for t = {:.2f} s", t);
@@ -512,7 +540,7 @@ int lockstep_loop(Session& s) {
 
     const auto take_states = [&] {
         s.states.clear();
-        s.state_in->take(s.states);
+        s.link->take_states(s.states, clock.now());
         for (const auto& r : s.states) {
             if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
             const auto added = inbox.add(from_message(r.data));
@@ -525,14 +553,29 @@ int lockstep_loop(Session& s) {
     // Computes every step that can be computed now: granted, its command held, x_k of every
     // other member held. Under the gate, on the main loop or on the state reader's thread (the
     // last state of a step arrives there: the step runs without waking the main loop).
+    // With interest management the states needed for step k are those of the members in the
+    // interest set of step k, judged once the beacons it is judged on are held from every
+    // member (so the set is a function of the run, not of arrival times).
+    std::vector<std::uint32_t> needed;
+    const auto needed_for = [&](std::int64_t k) -> std::span<const std::uint32_t> {
+        if (!s.link->enabled()) return grant->members;
+        (void)s.link->update(k, core, /*defer=*/true);
+        const auto& ids = s.link->tracker()->ids();
+        needed.clear();
+        std::set_intersection(grant->members.begin(), grant->members.end(), ids.begin(), ids.end(),
+                              std::back_inserter(needed));
+        return needed;
+    };
     const auto pump = [&] {
         take_states();
+        (void)s.link->take_beacons();
         while (grant && s.k < total && s.k <= static_cast<std::int64_t>(grant->step) &&
-               s.max_command_seq >= grant->command_seq &&
-               inbox.complete(static_cast<std::uint64_t>(s.k), grant->members)) {
+               s.max_command_seq >= grant->command_seq && s.link->ready_for(s.k, grant->members) &&
+               inbox.complete(static_cast<std::uint64_t>(s.k), needed_for(s.k))) {
             const double t = static_cast<double>(s.k) * dt;
             clock.grant(s.k);
-            for (const PeerState& p : inbox.take(static_cast<std::uint64_t>(s.k), grant->members)) {
+            for (const PeerState& p :
+                 inbox.take(static_cast<std::uint64_t>(s.k), needed_for(s.k))) {
                 (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
             }
             const AgentStepResult res = core.step(s.k);
@@ -554,7 +597,8 @@ int lockstep_loop(Session& s) {
         }
     };
     StepGate& gate = *gate_ptr;
-    s.state_in->on_data([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
+    s.link->on_data([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
+    s.link->on_beacon([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
     struct Closer {
         StepGate& g;
         ~Closer() { g.close(); }
@@ -562,6 +606,7 @@ int lockstep_loop(Session& s) {
 
     // The main loop: control topics, the start, the horizon, stalls; under the gate.
     const auto control = [&]() -> std::optional<int> {
+        s.link->housekeeping();
         s.runs.clear();
         s.run->take(s.runs);
         for (const auto& r : s.runs) {
@@ -614,8 +659,11 @@ int lockstep_loop(Session& s) {
         if (s.k == 0 && !grant) {  // announce x_0 until the first grant
             if (now - last_initial >= announce_every) {
                 PeerState x0 = core.state();
-                x0.neighbours = static_cast<std::uint32_t>(inbox.count(0));  // peers seen
+                x0.neighbours = s.link->enabled()
+                                    ? s.link->start_seen()
+                                    : static_cast<std::uint32_t>(inbox.count(0));  // peers seen
                 s.publish(x0, 1);
+                s.link->publish_beacon(x0);
                 last_initial = now;
             }
             const double limit = run_id ? o.master_timeout : o.start_timeout;
@@ -640,7 +688,12 @@ int lockstep_loop(Session& s) {
             // master that stopped answering ends it. (Members do not relay: each stall then
             // cost N^2 sends, and under load a 60-agent swarm fed on its own relay storms.)
             const bool commands_held = s.max_command_seq >= grant->command_seq;
-            const auto missing = inbox.missing(static_cast<std::uint64_t>(s.k), grant->members);
+            // (Interest management: the set is judged only once its beacons are all held.)
+            const bool beacons_held = s.link->ready_for(s.k, grant->members);
+            const auto missing =
+                beacons_held ? inbox.missing(static_cast<std::uint64_t>(s.k), needed_for(s.k))
+                             : s.link->tracker()->missing(
+                                   s.link->tracker()->rule().timing.beacon_step_for(s.k));
             if (idle > o.master_timeout) {
                 if (!commands_held || missing.empty()) {
                     s.log->error(
@@ -649,9 +702,10 @@ int lockstep_loop(Session& s) {
                         grant->command_seq, s.k, idle);
                 } else {
                     s.log->error(
-                        "time master lost: step {} waits {:.1f} s for the state of {} "
+                        "time master lost: step {} waits {:.1f} s for the {} of {} "
                         "member(s) (first: agent {})",
-                        s.k, idle, missing.size(), missing.front());
+                        s.k, idle, beacons_held ? "state" : "beacon", missing.size(),
+                        missing.front());
                 }
                 s.stop_reason = "time master lost";
                 return kExitFailure;
@@ -666,8 +720,10 @@ int lockstep_loop(Session& s) {
                                 ? std::string()
                                 : "FormationCommand " + std::to_string(grant->command_seq) +
                                       " not received; ",
-                            missing.empty() ? std::string("every state held")
-                                            : "waiting for the state of agent(s) " + ids);
+                            missing.empty()
+                                ? std::string("every state held")
+                                : std::string("waiting for the ") +
+                                      (beacons_held ? "state" : "beacon") + " of agent(s) " + ids);
                 reported_at = s.k;
             }
         }

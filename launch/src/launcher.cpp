@@ -199,9 +199,10 @@ int run_launch(const LaunchOptions& o) {
     auto participant = mw::make_participant(pc);
     // Realtime: states counted for the progress line. Lockstep: the grants say how far the run
     // is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
-    auto states_in = lockstep ? nullptr
-                              : participant->reader<msg::AgentState>(std::string(mw::kStateTopic),
-                                                                     "state_record");
+    auto states_in = lockstep
+                         ? nullptr
+                         : participant->reader<msg::AgentState>(std::string(mw::kStateTopic),
+                                                                "state_record", mw::kAllPartitions);
     auto run_in = participant->reader<msg::RunControl>();
     // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
     auto clock_in = lockstep ? participant->reader<msg::ClockGrant>() : nullptr;

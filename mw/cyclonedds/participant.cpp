@@ -138,6 +138,27 @@ template <>
 struct WireOf<msg::ClockGrant> : Wire<swarm_ClockGrant, &swarm_ClockGrant_desc> {};
 template <>
 struct WireOf<msg::LinkStats> : Wire<swarm_LinkStats, &swarm_LinkStats_desc> {};
+template <>
+struct WireOf<msg::Beacon> : Wire<swarm_Beacon, &swarm_Beacon_desc> {};
+
+/// The entity to create an endpoint in: the participant, or for an endpoint with partitions a
+/// publisher / subscriber of its own carrying them (Cyclone 0.10 cannot change a partition in
+/// place: dds_set_qos returns UNSUPPORTED, so a new list means a new endpoint).
+template <class Create>
+dds_entity_t partitioned(dds_entity_t participant, const qos::Profile& p, Create create) {
+    if (p.partitions.empty()) return participant;
+    std::vector<const char*> names;
+    for (const auto& s : p.partitions) names.push_back(s.c_str());
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_partition(q, static_cast<uint32_t>(names.size()), names.data());
+    const dds_entity_t e = create(participant, q, nullptr);
+    dds_delete_qos(q);
+    if (e < 0) {
+        throw RuntimeError("Cyclone could not create a publisher/subscriber for partitions of " +
+                           p.name + ": " + error_text(e));
+    }
+    return e;
+}
 
 template <class Msg>
 class CycloneWriter final : public mw::detail::UntypedWriter {
@@ -145,13 +166,15 @@ class CycloneWriter final : public mw::detail::UntypedWriter {
     CycloneWriter(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
         const dds_entity_t t = core_->topic(topic, WireOf<Msg>::desc());
-        writer_ = dds_create_writer(core_->participant(), t, to_qos(p).get(), nullptr);
+        parent_ = partitioned(core_->participant(), p, dds_create_publisher);
+        writer_ = dds_create_writer(parent_, t, to_qos(p).get(), nullptr);
         if (writer_ < 0) {
+            if (parent_ != core_->participant()) dds_delete(parent_);
             throw RuntimeError("Cyclone could not create a writer on " + topic + ": " +
                                error_text(writer_) + " (QoS " + qos::describe(p) + ")");
         }
     }
-    ~CycloneWriter() override { dds_delete(writer_); }
+    ~CycloneWriter() override { dds_delete(parent_ == core_->participant() ? writer_ : parent_); }
     CycloneWriter(const CycloneWriter&) = delete;
     CycloneWriter& operator=(const CycloneWriter&) = delete;
 
@@ -172,6 +195,7 @@ class CycloneWriter final : public mw::detail::UntypedWriter {
   private:
     std::shared_ptr<Core> core_;
     std::string profile_;
+    dds_entity_t parent_ = 0;  ///< the participant, or the endpoint's own partitioned publisher
     dds_entity_t writer_ = 0;
 };
 
@@ -181,8 +205,10 @@ class CycloneReader final : public mw::detail::UntypedReader {
     CycloneReader(std::shared_ptr<Core> core, const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
         const dds_entity_t t = core_->topic(topic, WireOf<Msg>::desc());
-        reader_ = dds_create_reader(core_->participant(), t, to_qos(p).get(), nullptr);
+        parent_ = partitioned(core_->participant(), p, dds_create_subscriber);
+        reader_ = dds_create_reader(parent_, t, to_qos(p).get(), nullptr);
         if (reader_ < 0) {
+            if (parent_ != core_->participant()) dds_delete(parent_);
             throw RuntimeError("Cyclone could not create a reader on " + topic + ": " +
                                error_text(reader_) + " (QoS " + qos::describe(p) + ")");
         }
@@ -197,7 +223,8 @@ class CycloneReader final : public mw::detail::UntypedReader {
     ~CycloneReader() override {
         (void)dds_set_listener(reader_, nullptr);
         dds_delete(waitset_);
-        dds_delete(reader_);  // also deletes the read condition
+        // The reader (and its read condition), or its own subscriber with it.
+        dds_delete(parent_ == core_->participant() ? reader_ : parent_);
     }
     CycloneReader(const CycloneReader&) = delete;
     CycloneReader& operator=(const CycloneReader&) = delete;
@@ -274,6 +301,7 @@ class CycloneReader final : public mw::detail::UntypedReader {
 
     std::shared_ptr<Core> core_;
     std::string profile_;
+    dds_entity_t parent_ = 0;  ///< the participant, or the endpoint's own partitioned subscriber
     dds_entity_t reader_ = 0;
     dds_entity_t waitset_ = 0;
     dds_entity_t condition_ = 0;
@@ -325,13 +353,13 @@ class CycloneParticipant final : public Participant {
   protected:
     std::unique_ptr<mw::detail::UntypedWriter> open_writer(const mw::detail::TypeSupport& ts,
                                                            const std::string& topic,
-                                                           std::string_view q) override {
-        return endpoints_of(ts).writer(core_, topic, qos::profile(q));
+                                                           const qos::Profile& q) override {
+        return endpoints_of(ts).writer(core_, topic, q);
     }
     std::unique_ptr<mw::detail::UntypedReader> open_reader(const mw::detail::TypeSupport& ts,
                                                            const std::string& topic,
-                                                           std::string_view q) override {
-        return endpoints_of(ts).reader(core_, topic, qos::profile(q));
+                                                           const qos::Profile& q) override {
+        return endpoints_of(ts).reader(core_, topic, q);
     }
 
   private:

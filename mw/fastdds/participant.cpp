@@ -171,8 +171,40 @@ class Core {
         return t;
     }
 
-    dds::Publisher* publisher() const { return publisher_; }
-    dds::Subscriber* subscriber() const { return subscriber_; }
+    /// The shared publisher / subscriber, or for an endpoint with partitions one of its own
+    /// (released with release()). Fast DDS 2.9 can change a partition in place, but a Cyclone
+    /// writer never re-matched a Fast DDS reader that did (docs/middleware.md): endpoints are
+    /// re-created instead, on both vendors.
+    dds::Publisher* publisher(const std::vector<std::string>& partitions) {
+        if (partitions.empty()) return publisher_;
+        dds::PublisherQos q = dds::PUBLISHER_QOS_DEFAULT;
+        for (const auto& p : partitions) q.partition().push_back(p.c_str());
+        std::lock_guard lock(m_);
+        dds::Publisher* pub = participant_->create_publisher(q);
+        if (pub == nullptr) throw RuntimeError("Fast DDS could not create a partitioned publisher");
+        return pub;
+    }
+    dds::Subscriber* subscriber(const std::vector<std::string>& partitions) {
+        if (partitions.empty()) return subscriber_;
+        dds::SubscriberQos q = dds::SUBSCRIBER_QOS_DEFAULT;
+        for (const auto& p : partitions) q.partition().push_back(p.c_str());
+        std::lock_guard lock(m_);
+        dds::Subscriber* sub = participant_->create_subscriber(q);
+        if (sub == nullptr) {
+            throw RuntimeError("Fast DDS could not create a partitioned subscriber");
+        }
+        return sub;
+    }
+    void release(dds::Publisher* p) {
+        if (p == publisher_) return;
+        std::lock_guard lock(m_);
+        participant_->delete_publisher(p);
+    }
+    void release(dds::Subscriber* s) {
+        if (s == subscriber_) return;
+        std::lock_guard lock(m_);
+        participant_->delete_subscriber(s);
+    }
     [[nodiscard]] eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix() const {
         return participant_->guid().guidPrefix;
     }
@@ -197,13 +229,18 @@ class FastWriter final : public mw::detail::UntypedWriter {
     FastWriter(std::shared_ptr<Core> core, const mw::detail::TypeSupport& ts,
                const std::string& topic, const qos::Profile& p)
         : core_(std::move(core)), profile_(p.name) {
-        writer_ = core_->publisher()->create_datawriter(core_->topic(topic, ts), writer_qos(p));
+        publisher_ = core_->publisher(p.partitions);
+        writer_ = publisher_->create_datawriter(core_->topic(topic, ts), writer_qos(p));
         if (writer_ == nullptr) {
+            core_->release(publisher_);
             throw RuntimeError("Fast DDS could not create a writer on " + topic + " (QoS " +
                                qos::describe(p) + ")");
         }
     }
-    ~FastWriter() override { core_->publisher()->delete_datawriter(writer_); }
+    ~FastWriter() override {
+        publisher_->delete_datawriter(writer_);
+        core_->release(publisher_);
+    }
     FastWriter(const FastWriter&) = delete;
     FastWriter& operator=(const FastWriter&) = delete;
 
@@ -226,6 +263,7 @@ class FastWriter final : public mw::detail::UntypedWriter {
   private:
     std::shared_ptr<Core> core_;
     std::string profile_;
+    dds::Publisher* publisher_ = nullptr;  ///< shared, or the endpoint's own (partitions)
     dds::DataWriter* writer_ = nullptr;
 };
 
@@ -239,8 +277,10 @@ class FastReader final : public mw::detail::UntypedReader {
           own_prefix_(core_->guid_prefix()),
           ts_(ts),
           sample_(ts.create()) {
-        reader_ = core_->subscriber()->create_datareader(core_->topic(topic, ts), reader_qos(p));
+        subscriber_ = core_->subscriber(p.partitions);
+        reader_ = subscriber_->create_datareader(core_->topic(topic, ts), reader_qos(p));
         if (reader_ == nullptr) {
+            core_->release(subscriber_);
             throw RuntimeError("Fast DDS could not create a reader on " + topic + " (QoS " +
                                qos::describe(p) + ")");
         }
@@ -255,7 +295,8 @@ class FastReader final : public mw::detail::UntypedReader {
             dispatch_cv_.notify_one();
             if (dispatcher_.joinable()) dispatcher_.join();
         }
-        core_->subscriber()->delete_datareader(reader_);
+        subscriber_->delete_datareader(reader_);
+        core_->release(subscriber_);
         ts_.destroy(sample_);
     }
     FastReader(const FastReader&) = delete;
@@ -351,6 +392,7 @@ class FastReader final : public mw::detail::UntypedReader {
             if (owner != nullptr) owner->raise();
         }
     };
+    dds::Subscriber* subscriber_ = nullptr;  ///< shared, or the endpoint's own (partitions)
     dds::DataReader* reader_ = nullptr;
     bool ignore_local_ = false;
     eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
@@ -375,13 +417,13 @@ class FastParticipant final : public Participant {
   protected:
     std::unique_ptr<mw::detail::UntypedWriter> open_writer(const mw::detail::TypeSupport& ts,
                                                            const std::string& topic,
-                                                           std::string_view q) override {
-        return std::make_unique<FastWriter>(core_, ts, topic, qos::profile(q));
+                                                           const qos::Profile& q) override {
+        return std::make_unique<FastWriter>(core_, ts, topic, q);
     }
     std::unique_ptr<mw::detail::UntypedReader> open_reader(const mw::detail::TypeSupport& ts,
                                                            const std::string& topic,
-                                                           std::string_view q) override {
-        return std::make_unique<FastReader>(core_, ts, topic, qos::profile(q));
+                                                           const qos::Profile& q) override {
+        return std::make_unique<FastReader>(core_, ts, topic, q);
     }
 
   private:

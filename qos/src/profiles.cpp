@@ -28,12 +28,12 @@ Profile keep_last(std::string name, Reliability rel, Durability dur, std::int32_
     return p;
 }
 
-const std::array<Profile, 7>& table() {
+const std::array<Profile, 9>& table() {
     using enum Reliability;
     using enum Durability;
     // Periodic state: the latest sample per agent is all that matters; a lost one is superseded
     // 20 ms later, so no retransmission (and BEST_EFFORT keeps Fast DDS on UDP, see dds-facts).
-    static const std::array<Profile, 7> t{
+    static const std::array<Profile, 9> t{
         keep_last("state", kBestEffort, kVolatile, 1, kMaxAgents),
         // Lockstep: a fast peer may publish step k+1 before a slow reader took step k, so keep
         // several samples per instance and repair losses. Deep enough that a recorder lagging
@@ -45,6 +45,14 @@ const std::array<Profile, 7>& table() {
             p.ignore_local = true;
             return p;
         }(),
+        // Lockstep with interest management (issue 14): an agent subscribes to a peer's
+        // partition only when the peer enters its interest set; the peer may have written the
+        // states it needs just before the match, so they are kept for late-joining readers.
+        [] {
+            Profile p = keep_last("state_lockstep_im", kReliable, kTransientLocal, 64, kMaxAgents);
+            p.ignore_local = true;
+            return p;
+        }(),
         // Recorders of the state topic: matches both state writers (BEST_EFFORT reader), with a
         // deep per-instance history so that a take loop slower than 50 Hz loses nothing.
         keep_last("state_record", kBestEffort, kVolatile, 64, kMaxAgents),
@@ -53,6 +61,11 @@ const std::array<Profile, 7>& table() {
         keep_last("run", kReliable, kTransientLocal, 4, kMaxAgents),
         keep_last("clock", kReliable, kTransientLocal, 16, kMaxAgents),
         keep_last("stats", kReliable, kVolatile, 1, kMaxLinks),
+        // Interest-management beacons (issue 14): everyone's position at a low rate, to
+        // everyone. Reliable, so a lockstep agent can wait for them, and transient-local, so a
+        // late joiner knows where everybody is at once; deep enough for a lockstep member
+        // up to kMaxWindow steps behind at one beacon per step.
+        keep_last("beacon", kReliable, kTransientLocal, 64, kMaxAgents),
     };
     return t;
 }

@@ -97,7 +97,7 @@ bool decode(std::span<const std::uint8_t> bytes, T& out) {
 template <class T>
 std::unique_ptr<mw::Reader<T>> make_reader(mw::Participant& p, const std::string& topic,
                                            std::string_view qos) {
-    return p.reader<T>(topic, qos);
+    return p.reader<T>(topic, qos, mw::kAllPartitions);  // every agent's partition too
 }
 
 template <class T>

@@ -46,6 +46,58 @@ std::string plane_name(const Eigen::Vector3d& k) {
     return fmt::format("ring in the plane normal to ({:g}, {:g}, {:g})", k[0], k[1], k[2]);
 }
 
+// Share of agents spread uniformly on a sphere (or a ring) of radius rho that lie within
+// distance R of one of them: the spherical cap R^2 / (4 rho^2), the arc 2 asin(R / 2 rho) / pi.
+double share_within(double R, double rho, bool sphere) {
+    if (!(rho > 0.0) || R >= 2.0 * rho) return 1.0;
+    return sphere ? R * R / (4.0 * rho * rho) : 2.0 * std::asin(R / (2.0 * rho)) / M_PI;
+}
+
+template <class Warn>
+void print_interest(const swarm::sim::Scenario& s, Warn&& warn) {
+    using namespace swarm;
+    const auto& im = s.network.interest;
+    std::printf("\ninterest management: %s\n", im.enabled ? "on" : "off");
+    if (!im.enabled) return;
+    const sim::InterestTiming t = sim::interest_timing(s);
+    const double dt = 1.0 / s.network.state_rate_hz;
+    const double R = s.network.sensing_radius;
+    std::printf(
+        "  beacons every %lld steps (%g Hz), used %lld steps (%g s) after their step: the "
+        "interest set lags the positions by at most %g s\n",
+        static_cast<long long>(t.beacon_period), im.beacon_rate_hz,
+        static_cast<long long>(t.discovery_delay), static_cast<double>(t.discovery_delay) * dt,
+        t.staleness(dt));
+    std::printf("  margin %g m (%s), full-rate states within %s m, kept up to %s m\n", t.margin,
+                im.margin < 0.0 ? "auto: 2 max_speed_dev (lag + latency + jitter)" : "explicit",
+                num(R + t.margin).c_str(), num(R + t.margin + im.hysteresis).c_str());
+    if (!std::isfinite(R)) {
+        warn("interest management with an infinite sensing radius: every agent is of interest");
+        return;
+    }
+    if (im.margin >= 0.0 && std::isfinite(s.constraints.max_speed_dev) &&
+        t.margin < sim::interest_auto_margin(s)) {
+        warn(fmt::format(
+            "margin {:g} m < {:.4g} m: two agents closing at 2 max_speed_dev can come within "
+            "the sensing radius before each is in the other's interest set",
+            t.margin, sim::interest_auto_margin(s)));
+    }
+    const auto n = static_cast<double>(std::max(1, s.agents.count));
+    for (const auto& ph : s.phases) {
+        double rho = 0.0;
+        for (const auto& e : guidance::radial_equilibria(ph.params)) {
+            if (e.stable) rho = std::max(rho, e.radius);
+        }
+        const bool sphere = ph.params.k.norm() == 0.0;
+        std::printf(
+            "  phase %s: %d agents spread on a %s of radius %.3g m (outermost single-agent "
+            "equilibrium): about %.1f neighbours within R, %.1f within R + margin\n",
+            ph.name.c_str(), s.agents.count, sphere ? "sphere" : "ring", rho,
+            (n - 1.0) * share_within(R, rho, sphere),
+            (n - 1.0) * share_within(R + t.margin, rho, sphere));
+    }
+}
+
 int run_check(const CheckOptions& o) {
     using namespace swarm;
     if (o.schema) {
@@ -218,6 +270,7 @@ int run_check(const CheckOptions& o) {
                 "invariant and the switch may never happen (errata item 8)");
         }
     }
+    print_interest(s, warn);
     std::printf("\n%d warning%s\n", warnings, warnings == 1 ? "" : "s");
     return kExitOk;
 }

@@ -61,12 +61,22 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     const double dt = 1.0 / scenario.network.state_rate_hz;
     const std::int64_t total = std::llround(scenario.time.duration / dt);
     const auto lead_steps = static_cast<std::int64_t>(std::llround(o.lead / dt));
-    auto states =
-        participant.reader<msg::AgentState>(std::string(mw::kStateTopic), "state_lockstep");
+    // Every agent's states, whatever partition they are in (interest management).
+    auto states = participant.reader<msg::AgentState>(std::string(mw::kStateTopic),
+                                                      "state_lockstep", mw::kAllPartitions);
     auto grants = participant.writer<msg::ClockGrant>();
-    // Relays x_k of every member when a step stalls (see below).
-    auto relay =
-        participant.writer<msg::AgentState>(std::string(mw::kStateTopic), "state_lockstep");
+    // Relays x_k of every member when a step stalls (see below); with interest management into
+    // every agent's partition, so that each relayed state reaches the agents reading its sender.
+    std::vector<std::string> relay_partitions;
+    if (scenario.network.interest.enabled) {
+        for (int i = 0; i < scenario.agents.count; ++i) {
+            relay_partitions.push_back(mw::agent_partition(static_cast<std::uint32_t>(i)));
+        }
+    }
+    auto relay = participant.writer<msg::AgentState>(
+        std::string(mw::kStateTopic),
+        scenario.network.interest.enabled ? "state_lockstep_im" : "state_lockstep",
+        relay_partitions);
     std::vector<mw::Received<msg::AgentState>> buf;
 
     // Membership: every agent that announced its x_0. Start once each member holds every
@@ -343,7 +353,9 @@ int run_supervisor(const SupervisorOptions& o) {
         }
         return run_time_master(o, scenario, *participant, {*run_out, *cmd_out});
     }
-    auto states = o.wait_agents > 0 ? participant->reader<msg::AgentState>() : nullptr;
+    auto states = o.wait_agents > 0 ? participant->reader<msg::AgentState>(
+                                          std::string(mw::kStateTopic), "state", mw::kAllPartitions)
+                                    : nullptr;
 
     if (states) {
         // The agents announce their initial state until the start, with `neighbours` = the

@@ -9,6 +9,14 @@ target_link_libraries(mw_pubsub_test PRIVATE swarm::mw GTest::gtest GTest::gtest
 gtest_discover_tests(mw_pubsub_test PROPERTIES LABELS integration TIMEOUT 60
                      DISCOVERY_TIMEOUT 30)
 
+# Partitions (interest management, issue 14): exclusion, wildcard, re-created readers; every
+# vendor pair, domains 24-27.
+add_executable(mw_partition_test ${mw_it_dir}/partition_test.cpp)
+target_link_libraries(mw_partition_test PRIVATE swarm::mw GTest::gtest GTest::gtest_main
+                      swarm::warnings swarm::sanitizers)
+gtest_discover_tests(mw_partition_test PROPERTIES LABELS integration TIMEOUT 60
+                     DISCOVERY_TIMEOUT 30)
+
 # Separate processes across vendors (and a latency probe: `mw_probe ping/pong`, see
 # docs/middleware.md; a benchmark, not a test).
 add_executable(mw_probe ${mw_it_dir}/mw_probe.cpp)

@@ -12,6 +12,8 @@ Cases:
   kill                   an agent SIGKILLed mid-run is removed from membership, the rest finish
   master_lost            agents whose time master dies stop with an error, not a hang
   mode_mismatch          a lockstep agent under a realtime supervisor stops with a clear error
+  interest_<vendor>      with interest management: equal to `swarm sim` with it and, the margin
+                         being sufficient, to the run without it
 The scenario is Table 2's point-mass schedule shortened to 16 s with the B switch at 8 s, on the
 50 Hz control grid (time.dt = 0.02 s, the agents' period), so a phase command and the switch
 perturbation are part of every comparison.
@@ -104,6 +106,37 @@ def case_determinism(a, vendor):
     lockstep(a, out, vendor, 8)
     check(states(summary(out))[1] != states(summary(os.path.join(a.out, "ideal_0")))[1],
           "seed 8 differs from seed 7")
+
+
+def case_interest(a, vendor):
+    """Interest management in lockstep (issue 14), R = 7 m and the auto margin: the run equals
+    `swarm sim` with interest management on, and, the margin being sufficient, the run without
+    it (all-to-all); the agents received fewer states than all-to-all."""
+    im = ["--set", "network.sensing_radius=7", "--interest", "on"]
+    out = os.path.join(a.out, "on")
+    lockstep(a, out, vendor, 7, im, record=True)
+    on = summary(out)
+    off_out = os.path.join(a.out, "off")
+    lockstep(a, off_out, vendor, 7, ["--set", "network.sensing_radius=7"])
+    off = summary(off_out)
+    ref = sim(a, os.path.join(a.out, "sim"), 7,
+              ["--set", "network.sensing_radius=7", "--set", "network.interest.enabled=true"])
+    n_expected = 9 * (800 + 1)
+    c_on, h_on = states(on)
+    check(c_on == n_expected, f"every state hashed ({c_on} of {n_expected})")
+    check(h_on == states(ref)[1], f"lockstep with interest management equals swarm sim with it "
+          f"({h_on} == {states(ref)[1]})")
+    check(h_on == states(off)[1], f"sufficient margin: with interest management equals without "
+          f"({h_on} == {states(off)[1]})")
+    check(ref.get("engine") == "sim-network", "swarm sim used the network engine")
+    received, steps = 0, 0
+    for i in range(9):
+        with open(os.path.join(out, f"agent_{i}.counters.json")) as f:
+            c = json.load(f)
+        received += c["traffic"]["states_received"]
+        steps += c["steps"]
+    check(received < 0.9 * 8 * steps, f"{received} states received in all, fewer than "
+          f"all-to-all's {8 * steps}")
 
 
 def case_kill(a):
@@ -204,6 +237,8 @@ def main():
     os.makedirs(a.out)
     if a.case.startswith("determinism_"):
         case_determinism(a, a.case[len("determinism_"):])
+    elif a.case.startswith("interest_"):
+        case_interest(a, a.case[len("interest_"):])
     elif a.case == "kill":
         case_kill(a)
     elif a.case == "master_lost":

@@ -85,6 +85,9 @@ TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
     auto kr = sub_->reader<msg::ClockGrant>(topic("clock"), "clock");
     auto lw = pub_->writer<msg::LinkStats>(topic("stats"), "stats");
     auto lr = sub_->reader<msg::LinkStats>(topic("stats"), "stats");
+    auto bw = pub_->writer<msg::Beacon>(topic("beacon"), "beacon");
+    auto br = sub_->reader<msg::Beacon>(topic("beacon"), "beacon");
+    ASSERT_TRUE(matched(*bw, *br));
     ASSERT_TRUE(matched(*sw, *sr));
     ASSERT_TRUE(matched(*cw, *cr));
     ASSERT_TRUE(matched(*rw, *rr));
@@ -111,6 +114,15 @@ TEST_P(PubSub, EveryMessageTypeArrivesIntact) {
     ASSERT_TRUE(rw->write(run));
     ASSERT_TRUE(kw->write(g));
     ASSERT_TRUE(lw->write(l));
+    const msg::Beacon b{6, 75, 1.5, {1.0, -2.0, 3.5}, {11.3, 0.5, -0.25}};
+    ASSERT_TRUE(bw->write(b));
+    const auto gb = take_until(*br, 1);
+    ASSERT_EQ(gb.size(), 1u);
+    EXPECT_EQ(gb[0].data.id, b.id);
+    EXPECT_EQ(gb[0].data.step, b.step);
+    EXPECT_EQ(gb[0].data.t, b.t);
+    EXPECT_EQ(gb[0].data.position, b.position);
+    EXPECT_EQ(gb[0].data.velocity, b.velocity);
 
     const auto gs = take_until(*sr, 1);
     ASSERT_EQ(gs.size(), 1u);

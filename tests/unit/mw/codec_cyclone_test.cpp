@@ -103,6 +103,7 @@ TEST_F(CodecCyclone, BytesEqualCycloneSerializedPayload) {
         const msg::ClockGrant g = s.clock(static_cast<std::size_t>(2 * i + 1));
         expect_same_bytes<swarm_ClockGrant>(swarm_ClockGrant_desc, g);
         expect_same_bytes<swarm_LinkStats>(swarm_LinkStats_desc, s.stats());
+        expect_same_bytes<swarm_Beacon>(swarm_Beacon_desc, s.make<msg::Beacon>());
     }
 }
 

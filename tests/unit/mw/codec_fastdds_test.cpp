@@ -65,6 +65,13 @@ void to_generated(const msg::LinkStats& in, ::swarm::LinkStats& out) {
     out.used(in.used);
     out.rejected(in.rejected);
 }
+void to_generated(const msg::Beacon& in, ::swarm::Beacon& out) {
+    out.id(in.id);
+    out.step(in.step);
+    out.t(in.t);
+    out.position(in.position);
+    out.velocity(in.velocity);
+}
 
 template <class PubSubType, class Wire, class Msg>
 void expect_same_bytes(const Msg& m) {
@@ -111,6 +118,7 @@ TEST(CodecFastDds, BytesEqualTheGeneratedSerializer) {
         expect_same_bytes<::swarm::ClockGrantPubSubType, ::swarm::ClockGrant>(
             s.clock(static_cast<std::size_t>(3 * i)));
         expect_same_bytes<::swarm::LinkStatsPubSubType, ::swarm::LinkStats>(s.stats());
+        expect_same_bytes<::swarm::BeaconPubSubType, ::swarm::Beacon>(s.make<msg::Beacon>());
     }
 }
 

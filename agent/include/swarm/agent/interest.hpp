@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "swarm/sim/scenario.hpp"
@@ -41,6 +42,10 @@ class InterestTracker {
 
     /// Re-evaluates the set for step k (only when kb(k) moved). Returns true if it changed.
     bool update(std::int64_t k);
+    /// The set the rule would give from the beacons of step kb, from the current set (for the
+    /// hysteresis), without changing anything: what to subscribe to before it takes effect.
+    /// Empty if the own beacon of kb (or an earlier one) is missing.
+    [[nodiscard]] std::vector<std::uint32_t> preview(std::int64_t kb) const;
     /// The current set, ascending id (never contains self).
     [[nodiscard]] const std::vector<std::uint32_t>& ids() const noexcept { return ids_; }
     [[nodiscard]] bool contains(std::uint32_t id) const noexcept {
@@ -50,11 +55,15 @@ class InterestTracker {
     [[nodiscard]] std::uint64_t changes() const noexcept { return changes_; }
     /// True if the beacon of step kb of every agent is held (lockstep waits for this).
     [[nodiscard]] bool complete(std::int64_t kb) const noexcept;
+    /// True if the beacon of step kb of every one of `ids` (and of self) is held.
+    [[nodiscard]] bool complete(std::int64_t kb, std::span<const std::uint32_t> ids) const noexcept;
     /// Agents whose beacon of step kb is missing, ascending.
     [[nodiscard]] std::vector<std::uint32_t> missing(std::int64_t kb) const;
     [[nodiscard]] const InterestRule& rule() const noexcept { return rule_; }
 
-    static constexpr std::size_t kKept = 4;
+    /// Beacons kept per agent: a lockstep member runs at most kMaxWindow (48) steps ahead of
+    /// the slowest, so even at one beacon per step the beacon a slow member waits for is kept.
+    static constexpr std::size_t kKept = 64;
 
   private:
     struct Beacon {
@@ -64,6 +73,8 @@ class InterestTracker {
     /// The latest beacon of id with step <= kb, or nullptr.
     [[nodiscard]] const Beacon* at_or_before(std::uint32_t id, std::int64_t kb) const noexcept;
     [[nodiscard]] bool has(std::uint32_t id, std::int64_t kb) const noexcept;
+    /// Membership of peer j judged on the beacons of kb against the own beacon.
+    [[nodiscard]] bool judge(std::uint32_t j, const Beacon& own, std::int64_t kb) const noexcept;
 
     std::uint32_t self_;
     InterestRule rule_;

@@ -81,6 +81,16 @@ struct LinkStats {
     std::uint64_t rejected = 0;  ///< rejected as malformed/hostile
 };
 
+/// Topic "swarm_beacon" (RELIABLE, TRANSIENT_LOCAL), keyed by id: interest management (issue
+/// 14). Each agent's position at every B-th step, to every agent (docs/middleware.md).
+struct Beacon {
+    std::uint32_t id = 0;    ///< agent id (key)
+    std::uint64_t step = 0;  ///< simulation step index of the position
+    double t = 0.0;          ///< simulation time of the position [s]
+    Vec3 position{};         ///< world frame [m]
+    Vec3 velocity{};         ///< world frame [m/s]
+};
+
 }  // namespace swarm::msg
 
 namespace swarm::mw {
@@ -180,9 +190,24 @@ struct Description<msg::LinkStats> {
     };
 };
 
+template <>
+struct Description<msg::Beacon> {
+    using M = msg::Beacon;
+    static constexpr std::string_view kTopic = "swarm_beacon";
+    static constexpr std::string_view kType = "swarm::Beacon";
+    static constexpr std::string_view kQos = "beacon";
+    static constexpr std::tuple kFields{
+        key_field("id", &M::id, "id"),
+        field("step", &M::step, "step"),
+        field("t", &M::t, "t_s"),
+        field("position", &M::position, "x_m,y_m,z_m"),
+        field("velocity", &M::velocity, "vx_mps,vy_mps,vz_mps"),
+    };
+};
+
 /// Every message of the swarm, in the order the recorder lists them. A new message is added here
 /// (and in the Cyclone backend's WireOf table; docs/middleware.md).
 using Messages = TypeList<msg::AgentState, msg::FormationCommand, msg::RunControl, msg::ClockGrant,
-                          msg::LinkStats>;
+                          msg::LinkStats, msg::Beacon>;
 
 }  // namespace swarm::mw

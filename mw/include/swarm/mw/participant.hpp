@@ -198,19 +198,23 @@ class Participant {
     virtual ~Participant() = default;
     [[nodiscard]] virtual Vendor vendor() const noexcept = 0;
 
+    /// `partitions`: the DDS partitions of the endpoint (empty: the default partition); the
+    /// endpoint then has a publisher / subscriber of its own (interest management, issue 14).
     template <Described T>
     std::unique_ptr<Writer<T>> writer(
         const std::string& topic = std::string(Description<T>::kTopic),
-        std::string_view qos = Description<T>::kQos) {
+        std::string_view qos = Description<T>::kQos,
+        const std::vector<std::string>& partitions = {}) {
         return std::make_unique<detail::TypedWriter<T>>(
-            open_writer(detail::type_support<T>(), topic, qos));
+            open_writer(detail::type_support<T>(), topic, with_partitions(qos, partitions)));
     }
     template <Described T>
     std::unique_ptr<Reader<T>> reader(
         const std::string& topic = std::string(Description<T>::kTopic),
-        std::string_view qos = Description<T>::kQos) {
+        std::string_view qos = Description<T>::kQos,
+        const std::vector<std::string>& partitions = {}) {
         return std::make_unique<detail::TypedReader<T>>(
-            open_reader(detail::type_support<T>(), topic, qos));
+            open_reader(detail::type_support<T>(), topic, with_partitions(qos, partitions)));
     }
 
   protected:
@@ -218,10 +222,19 @@ class Participant {
     /// RuntimeError / ConfigError with the vendor's reason.
     virtual std::unique_ptr<detail::UntypedWriter> open_writer(const detail::TypeSupport& ts,
                                                                const std::string& topic,
-                                                               std::string_view qos) = 0;
+                                                               const qos::Profile& qos) = 0;
     virtual std::unique_ptr<detail::UntypedReader> open_reader(const detail::TypeSupport& ts,
                                                                const std::string& topic,
-                                                               std::string_view qos) = 0;
+                                                               const qos::Profile& qos) = 0;
+
+  private:
+    /// The named profile (throws ConfigError for an unknown name) with these partitions.
+    static qos::Profile with_partitions(std::string_view name,
+                                        const std::vector<std::string>& partitions) {
+        qos::Profile p = qos::profile(name);
+        p.partitions = partitions;
+        return p;
+    }
 };
 
 /// Create a participant of the configured vendor. Throws RuntimeError with the vendor's reason.
@@ -233,5 +246,13 @@ inline constexpr std::string_view kCommandTopic = Description<msg::FormationComm
 inline constexpr std::string_view kRunTopic = Description<msg::RunControl>::kTopic;
 inline constexpr std::string_view kClockTopic = Description<msg::ClockGrant>::kTopic;
 inline constexpr std::string_view kLinkStatsTopic = Description<msg::LinkStats>::kTopic;
+inline constexpr std::string_view kBeaconTopic = Description<msg::Beacon>::kTopic;
+
+/// Interest management (issue 14, docs/middleware.md): agent `id` writes its states into this
+/// partition; an agent reads the partitions of the agents in its interest set.
+inline std::string agent_partition(std::uint32_t id) { return "agent/" + std::to_string(id); }
+/// Partitions of a reader that receives every writer, partitioned or not, in every vendor pair
+/// (supervisor, recorder, monitor): "*" matches any non-empty name, "" the default partition.
+inline const std::vector<std::string> kAllPartitions{"", "*"};
 
 }  // namespace swarm::mw

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace swarm::qos {
 
@@ -48,6 +49,11 @@ struct Profile {
     /// reader's listener, and Cyclone would otherwise deliver that write to the same reader and
     /// wait for the running listener to return first: a deadlock.
     bool ignore_local = false;
+    /// DDS partitions of the endpoint's publisher / subscriber (empty: the default partition).
+    /// Not part of a named profile: set per endpoint (Participant::writer/reader, issue 14);
+    /// a reader and a writer match only if a partition of one matches one of the other
+    /// (wildcards "*" and "?" allowed; {"", "*"} matches every writer, docs/middleware.md).
+    std::vector<std::string> partitions;
 
     friend bool operator==(const Profile&, const Profile&) = default;
 };
