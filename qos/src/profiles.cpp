@@ -65,7 +65,14 @@ const std::array<Profile, 9>& table() {
         // everyone. Reliable, so a lockstep agent can wait for them, and transient-local, so a
         // late joiner knows where everybody is at once; deep enough for a lockstep member
         // up to kMaxWindow steps behind at one beacon per step.
-        keep_last("beacon", kReliable, kTransientLocal, 64, kMaxAgents),
+        // Own beacons are not delivered back (a lockstep agent writes its beacon from within
+        // its state reader's listener: Cyclone would deliver it to the own beacon reader and
+        // wait there for that reader's listener: a deadlock, seen in the first lockstep run).
+        [] {
+            Profile p = keep_last("beacon", kReliable, kTransientLocal, 64, kMaxAgents);
+            p.ignore_local = true;
+            return p;
+        }(),
     };
     return t;
 }
