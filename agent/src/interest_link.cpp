@@ -128,10 +128,14 @@ bool InterestLink::update(std::int64_t k, AgentCore& core, bool defer) {
                        std::back_inserter(both));
         want = std::move(both);
     }
-    // Re-subscribe to add a peer, or at a change of the set to drop the ones it left.
+    // Re-subscribe to add a peer; to drop the ones that left only once they are a quarter of
+    // what is wanted (each re-subscription is a new reader that every participant discovers:
+    // at 100 agents, dropping at every change was a discovery storm).
     const bool adds =
         !std::includes(subscribed_.begin(), subscribed_.end(), want.begin(), want.end());
-    if (adds || (changed && want != subscribed_)) {
+    const std::size_t extra =
+        subscribed_.size() > want.size() ? subscribed_.size() - want.size() : 0;
+    if (adds || (changed && extra >= std::max<std::size_t>(2, want.size() / 4))) {
         if (defer) {
             pending_ = std::move(want);
         } else {
@@ -180,6 +184,10 @@ void InterestLink::publish_beacon(const PeerState& s) {
     if (!tracker_) return;
     const auto k = static_cast<std::int64_t>(s.step);
     if (k % tracker_->rule().timing.beacon_period != 0) return;
+    // Once per step: the start announcements repeat x_0, the beacon (reliable, kept for late
+    // joiners) need not.
+    if (k <= last_beacon_step_) return;
+    last_beacon_step_ = k;
     (void)tracker_->beacon(self_, k, s.position);
     msg::Beacon m;
     m.id = self_;

@@ -122,6 +122,7 @@ class InterestLink {
     std::function<void()> on_data_;  ///< the neighbour set of the last step
     Traffic traffic_;
     std::uint64_t resubscriptions_ = 0;
+    std::int64_t last_beacon_step_ = -1;
 };
 
 }  // namespace swarm::agent

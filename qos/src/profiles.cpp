@@ -63,13 +63,15 @@ const std::array<Profile, 9>& table() {
         keep_last("stats", kReliable, kVolatile, 1, kMaxLinks),
         // Interest-management beacons (issue 14): everyone's position at a low rate, to
         // everyone. Reliable, so a lockstep agent can wait for them, and transient-local, so a
-        // late joiner knows where everybody is at once; deep enough for a lockstep member
-        // up to kMaxWindow steps behind at one beacon per step.
+        // late joiner knows where everybody is at once. Depth 4: a lockstep member is at most
+        // kMaxWindow (48) steps behind, 2 beacons at the default B = 25 (B >= 12 keeps it
+        // within 4); 64 made every late joiner fetch 64 x N beacons, and a 100-agent start
+        // drowned in them (285 beacons per agent-second, 42 of 100 agents announced in 100 s).
         // Own beacons are not delivered back (a lockstep agent writes its beacon from within
         // its state reader's listener: Cyclone would deliver it to the own beacon reader and
         // wait there for that reader's listener: a deadlock, seen in the first lockstep run).
         [] {
-            Profile p = keep_last("beacon", kReliable, kTransientLocal, 64, kMaxAgents);
+            Profile p = keep_last("beacon", kReliable, kTransientLocal, 4, kMaxAgents);
             p.ignore_local = true;
             return p;
         }(),
