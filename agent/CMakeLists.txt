@@ -11,6 +11,7 @@ add_library(swarm_agent_core STATIC
   src/lockstep.cpp
   src/age_stats.cpp
   src/time_source.cpp
+  src/interest.cpp
 )
 add_library(swarm::agent_core ALIAS swarm_agent_core)
 target_include_directories(swarm_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -20,6 +21,7 @@ target_link_libraries(swarm_agent_core PUBLIC swarm::guidance swarm::plant swarm
 
 add_library(swarm_agent STATIC
   src/runtime.cpp
+  src/interest_link.cpp
 )
 add_library(swarm::agent ALIAS swarm_agent)
 target_link_libraries(swarm_agent PUBLIC swarm::agent_core swarm::mw
