@@ -116,7 +116,8 @@ void Recorder::start() {
                 std::is_same_v<T, msg::AgentState> && !options_.state_qos.empty()
                     ? options_.state_qos
                     : spec.qos;
-            typed->reader = participant_.reader<T>(spec.name, qos, mw::kAllPartitions);  // every partition
+            typed->reader =
+                participant_.reader<T>(spec.name, qos, mw::kAllPartitions);  // every partition
             if (!typed->reader) {
                 throw RuntimeError("cannot create a reader for topic '" + spec.name + "'");
             }

@@ -13,25 +13,16 @@
 #include "swarm/common/error.hpp"
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/scenario.hpp"
+#include "table2_short.hpp"
 
 namespace swarm::agent {
 namespace {
 
-// Table 2's double ring -> ring switch, shortened, on the 50 Hz control grid, R = 7 m.
-sim::Scenario table2(const std::vector<std::string>& overrides = {}) {
-    const char* text = R"(
-seed: 3
-agents:
-  count: 9
-  init: {box_min: [-12, -12, -4], box_max: [12, 12, 4], velocity: [11.3, 0, 0], min_separation: 3}
-time: {dt: 0.02, duration: 8, output_interval: 0.5}
-phases:
-  - {name: A, mu: 1, r: 8, c_r: 10, l_r: 1.8, c_h: 1, c_e: 5, l_e: 9, k: [0, 0, 1], u_x: 11.3}
-  - {name: B, t_start: 4, mu: 0}
-constraints: {max_speed_dev: 3.8}
-network: {state_rate_hz: 50, sensing_radius: 7}
-)";
-    return sim::parse_scenario(text, "interest_test.yaml", overrides);
+// The network engine's scenario (table2_short.hpp) with R = 7 m and Table 2's speed bound.
+sim::Scenario table2(std::vector<std::string> overrides = {}) {
+    overrides.insert(overrides.begin(),
+                     {"constraints.max_speed_dev=3.8", "network.sensing_radius=7"});
+    return test::table2_short(overrides);
 }
 
 InterestRule rule(double enter, double leave, std::int64_t b, std::int64_t d) {
