@@ -19,14 +19,3 @@ target_link_libraries(swarm_plant PUBLIC Eigen3::Eigen swarm::common
 
 swarm_add_command(swarm_cmd_plant SOURCES cmd/plant_command.cpp
                   LIBS swarm::plant nlohmann_json::nlohmann_json)
-
-# Benchmark of one agent step per vehicle model (bench/plant_bench.cpp). Kept here until a
-# shared bench/CMakeLists.txt exists; move the target there then.
-if(SWARM_BUILD_BENCHMARKS AND NOT TARGET plant_bench)
-  find_package(benchmark QUIET)
-  if(benchmark_FOUND)
-    add_executable(plant_bench ${PROJECT_SOURCE_DIR}/bench/plant_bench.cpp)
-    target_link_libraries(plant_bench PRIVATE swarm::plant benchmark::benchmark
-                          swarm::warnings)
-  endif()
-endif()

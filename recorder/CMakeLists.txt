@@ -54,11 +54,3 @@ swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
                   LIBS swarm::recorder_storage swarm::codec spdlog::spdlog)
 swarm_add_command(swarm_cmd_analyze SOURCES src/analyze_command.cpp
                   LIBS swarm::recorder_analysis spdlog::spdlog)
-
-# Storage throughput benchmark (bench/ does not exist on main, so it lives here).
-if(SWARM_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(recorder_bench bench/recorder_bench.cpp)
-  target_link_libraries(recorder_bench PRIVATE swarm::recorder_storage benchmark::benchmark
-                        swarm::warnings swarm::sanitizers)
-endif()
