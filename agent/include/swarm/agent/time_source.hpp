@@ -1,7 +1,9 @@
 #pragma once
 // When an agent may compute a step: the "time source", kept apart from the step logic
-// (AgentCore) so that a second time mode (lockstep grants, issue 5) is another implementation
-// of this interface, not a change of the agent loop.
+// (AgentCore). Two implementations: RealtimeClock (here) and LockstepClock (lockstep.hpp, steps
+// granted by the time master). The agent's two loops (agent/src/runtime.cpp) each use their own
+// clock type directly; the interface fixes what a time mode has to answer, and the unit tests
+// hold both to it.
 
 #include <chrono>
 #include <cstdint>

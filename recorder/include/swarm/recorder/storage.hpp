@@ -128,7 +128,8 @@ std::unique_ptr<StorageWriter> open_writer(const std::string& path,
                                            const StorageWriterOptions& options = {},
                                            std::string_view format = kDefaultStorageFormat);
 
-/// Open an existing recording (format detected from the file). Throws RecordingFormatError.
+/// Open an existing recording. SQLite is the only format read back: a file that is not a swarm
+/// SQLite recording (or not of a known schema version) throws RecordingFormatError.
 std::unique_ptr<StorageReader> open_reader(const std::string& path);
 
 /// Well-known metadata keys written by the recorder.
