@@ -6,6 +6,12 @@ target_compile_options(swarm_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wdouble-promotion
   -Wimplicit-fallthrough>)
+# Warnings as errors: on in the `default` preset, i.e. in the test command and CI, so that a
+# warning cannot land; off for a plain `cmake` configure (another compiler may warn differently).
+option(SWARM_WERROR "Treat the project's compiler warnings as errors" OFF)
+if(SWARM_WERROR)
+  target_compile_options(swarm_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
 
 option(SWARM_SANITIZERS "Build with address and undefined-behaviour sanitizers" OFF)
 add_library(swarm_sanitizers INTERFACE)
