@@ -29,3 +29,8 @@ target_link_libraries(swarm_agent PUBLIC swarm::agent_core swarm::mw
                               swarm::warnings swarm::sanitizers)
 
 swarm_add_command(swarm_cmd_agent SOURCES src/agent_command.cpp LIBS swarm::agent spdlog::spdlog)
+
+# `swarm sim`: the in-process engine; with impaired links (or interest management) it runs
+# NetworkEngine, the agents' receive path, which is why it lives above agent core, not in sim/.
+swarm_add_command(swarm_cmd_sim SOURCES cmd/sim_command.cpp
+                  LIBS swarm::sim swarm::agent_core spdlog::spdlog)

@@ -12,8 +12,5 @@ target_include_directories(swarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_sim PUBLIC swarm::guidance swarm::plant nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp swarm::warnings swarm::sanitizers)
 
-# Subcommands of `swarm`.
-# `swarm sim` also runs agent::NetworkEngine (the agents' receive path) for impaired links.
-swarm_add_command(swarm_cmd_sim SOURCES src/sim_command.cpp
-                  LIBS swarm::sim swarm::agent_core spdlog::spdlog)
+# Subcommand of `swarm` (`swarm sim` lives in agent/cmd/: it runs the agents' network engine).
 swarm_add_command(swarm_cmd_check SOURCES src/check_command.cpp LIBS swarm::sim fmt::fmt)
