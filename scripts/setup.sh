@@ -13,6 +13,8 @@ PACKAGES=(
   nlohmann-json3-dev libsqlite3-dev sqlite3
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # habits checked by the tests: formatting and static analysis
+  clang-format clang-tidy
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
   # deployment checks: compose validation and network namespaces

@@ -28,3 +28,20 @@ if(SWARM_CLANG_FORMAT)
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${SWARM_CLANG_FORMAT})
   set_tests_properties(format.clang_format PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+
+# The README's layer table matches the includes (scripts/check-layers.py): cheap, label unit.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME lint.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
+                                    ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lint.layers PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
+# clang-tidy with the checks of .clang-tidy over every project source (scripts/check-tidy.sh;
+# a few minutes on 2 cores: label lint, in the default test command, not in the unit preset).
+find_program(SWARM_CLANG_TIDY NAMES clang-tidy clang-tidy-14)
+if(SWARM_CLANG_TIDY)
+  add_test(NAME lint.clang_tidy
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-tidy.sh ${PROJECT_BINARY_DIR} ${SWARM_CLANG_TIDY})
+  set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 900)
+endif()
