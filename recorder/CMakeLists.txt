@@ -10,6 +10,7 @@ add_library(swarm_recorder_storage STATIC
   src/info.cpp
   src/player.cpp
   src/resample.cpp
+  src/mcap_writer.cpp
 )
 add_library(swarm::recorder_storage ALIAS swarm_recorder_storage)
 target_include_directories(swarm_recorder_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -50,10 +51,24 @@ swarm_add_command(swarm_cmd_record SOURCES src/record_command.cpp
 target_compile_definitions(swarm_cmd_record PRIVATE SWARM_MW_VERSIONS="${mw_versions}")
 swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
+# MCAP export (writer: pure bytes, in recorder_storage; the mapping of swarm messages to JSON
+# channels and the 3D scene: swarm_recorder_mcap).
+add_library(swarm_recorder_mcap STATIC src/mcap_export.cpp)
+add_library(swarm::recorder_mcap ALIAS swarm_recorder_mcap)
+target_link_libraries(swarm_recorder_mcap PUBLIC swarm::recorder_storage
+                      PRIVATE swarm::codec swarm::warnings swarm::sanitizers)
+
 swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
-                  LIBS swarm::recorder_storage swarm::codec spdlog::spdlog)
+                  LIBS swarm::recorder_storage swarm::recorder_mcap swarm::recorder_analysis
+                       swarm::codec spdlog::spdlog)
 swarm_add_command(swarm_cmd_analyze SOURCES src/analyze_command.cpp
                   LIBS swarm::recorder_analysis spdlog::spdlog)
+
+# MCAP export throughput (scripts/bench-mcap.sh; the 1e6-message check `viewer.mcap_1e6`, slow).
+add_executable(mcap_bench bench/mcap_bench.cpp)
+target_include_directories(mcap_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mcap_bench PRIVATE swarm::recorder_mcap swarm::codec swarm::warnings
+                      swarm::sanitizers)
 
 # Storage throughput benchmark (bench/ does not exist on main, so it lives here).
 if(SWARM_BUILD_BENCHMARKS)

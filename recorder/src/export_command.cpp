@@ -1,9 +1,12 @@
 // `swarm export FILE --csv DIR [--topics ...]`: one CSV per topic (DIR/<topic>.csv), decoded to
-// named columns, rows in reception order.
+// named columns, rows in reception order. `--mcap OUT.mcap`: the recording as MCAP
+// (mcap_export.hpp), with a 3D scene whose rings come from the recording's analysis.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,7 +19,9 @@
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/common/log.hpp"
+#include "swarm/recorder/analysis.hpp"
 #include "swarm/recorder/info.hpp"
+#include "swarm/recorder/mcap_export.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "typed.hpp"
 
@@ -28,6 +33,10 @@ using recorder::detail::Kind;
 struct ExportOptions {
     std::string file;
     std::string csv_dir;
+    std::string mcap;
+    bool no_scene = false;
+    double scene_dt = 0.1;
+    std::uint64_t chunk_size = 1u << 20;
     std::vector<std::string> topics;
 };
 
@@ -43,8 +52,81 @@ struct TopicCsv {
     std::uint64_t rows = 0;
 };
 
+// The phases of the run with their expected ring radii (summary.json of `swarm analyze`), for
+// the scene's rings. Empty (with a warning) when the recording cannot be analysed (no
+// scenario stored, no states).
+std::vector<recorder::ScenePhase> scene_phases(const std::string& file) {
+    auto log = logger();
+    std::vector<recorder::ScenePhase> phases;
+    const auto tmp = std::filesystem::temp_directory_path() /
+                     ("swarm-export-" + std::to_string(::getpid()) + "-" +
+                      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+    try {
+        const auto r = recorder::analyze_recording(file, tmp);
+        const auto& s = r.summary;
+        const auto& params = s.at("parameters").at("phases");
+        const auto& windows = s.at("phases");
+        for (std::size_t i = 0; i < windows.size(); ++i) {
+            recorder::ScenePhase p;
+            p.name = windows[i].value("name", "");
+            p.t_start = windows[i].at("t_start").get<double>();
+            p.t_end = windows[i].at("t_end").get<double>();
+            if (windows[i].contains("expected_radii")) {
+                p.expected_radii = windows[i]["expected_radii"].get<std::vector<double>>();
+            }
+            if (i < params.size() && params[i].contains("k")) {
+                const auto k = params[i]["k"].get<std::vector<double>>();
+                if (k.size() == 3) p.k = {k[0], k[1], k[2]};
+            }
+            phases.push_back(std::move(p));
+        }
+    } catch (const recorder::RecordingFormatError&) {
+        std::filesystem::remove_all(tmp);
+        throw;
+    } catch (const std::exception& e) {
+        log->warn("no expected rings in the scene: the recording could not be analysed ({})",
+                  e.what());
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(tmp, ec);
+    return phases;
+}
+
+int run_mcap(const ExportOptions& o) {
+    auto log = logger();
+    auto reader = recorder::open_reader(o.file);
+    for (const auto& want : o.topics) {
+        bool found = false;
+        for (const auto& t : reader->topics()) found = found || t.name == want;
+        if (!found) throw ConfigError("--topics: '" + want + "' is not in " + o.file);
+    }
+    recorder::McapExportOptions mo;
+    mo.topics = o.topics;
+    mo.scene = !o.no_scene;
+    mo.scene_dt = o.scene_dt;
+    mo.chunk_size = o.chunk_size;
+    if (mo.scene) mo.phases = scene_phases(o.file);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = recorder::export_mcap(*reader, o.file, o.mcap, mo);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& t : r.skipped_topics) {
+        log->warn("topic '{}' is not a swarm type: skipped", t);
+    }
+    for (const auto& [name, n] : r.per_topic) log->info("{}: {} messages", name, n);
+    log->info("{}: {} messages ({} scene updates) in {} chunks, {} bytes, {:.3f} s ({:.0f} msg/s)",
+              o.mcap, r.stats.messages, r.scene_updates, r.stats.chunks, r.stats.bytes, s,
+              s > 0 ? static_cast<double>(r.stats.messages) / s : 0.0);
+    return kExitOk;
+}
+
 int run_export(const ExportOptions& o) {
     auto log = logger();
+    if (o.csv_dir.empty() && o.mcap.empty())
+        throw ConfigError("export: give --csv DIR and/or --mcap FILE");
+    if (!o.mcap.empty()) {
+        run_mcap(o);
+        if (o.csv_dir.empty()) return kExitOk;
+    }
     auto reader = recorder::open_reader(o.file);
     const auto topics = reader->topics();
     for (const auto& want : o.topics) {
@@ -117,11 +199,18 @@ int run_export(const ExportOptions& o) {
 }
 
 const app::CommandRegistrar kExport{
-    "export", "Export a recording to one CSV per topic, decoded to named columns",
+    "export", "Export a recording to one CSV per topic (--csv) and/or to MCAP (--mcap)",
     [](CLI::App& cmd) {
         auto o = std::make_shared<ExportOptions>();
         cmd.add_option("file", o->file, "Recording file")->required();
-        cmd.add_option("--csv", o->csv_dir, "Output directory (created)")->required();
+        cmd.add_option("--csv", o->csv_dir, "CSV output directory (created)");
+        cmd.add_option("--mcap", o->mcap, "MCAP output file (replaced)");
+        cmd.add_flag("--no-scene", o->no_scene, "MCAP: no /swarm/scene and formation frame");
+        cmd.add_option("--scene-dt", o->scene_dt, "MCAP: scene update interval [s sim time]")
+            ->check(CLI::Range(0.001, 10.0));
+        cmd.add_option("--chunk-size", o->chunk_size, "MCAP: chunk size [B]")
+            ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+            ->capture_default_str();
         cmd.add_option("--topics", o->topics, "Topics to export (default: all recorded)");
         return [o] { return run_export(*o); };
     }};
