@@ -17,7 +17,15 @@ PACKAGES=(
   python3 python3-numpy python3-matplotlib
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
+  # browser for the viewer test (`swarm view` pages in headless chromium)
+  chromium
 )
+# Node.js and npm (build and test time only: the MCAP reader check, three.js for `swarm view`,
+# playwright-core). Debian's packages unless a node with npm is already installed (e.g. from
+# NodeSource, whose nodejs bundles npm and conflicts with Debian's npm package).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -26,8 +34,21 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# npm packages of tools/node (package-lock.json pins them): installed by `npm ci` when missing
+# or older than the lock file.
+npm_tools() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tools/node"
+  if [ ! -f "$dir/node_modules/.package-lock.json" ] ||
+     [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+    echo "setup: npm ci in $dir"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
+  npm_tools
   exit 0
 fi
 
@@ -40,4 +61,5 @@ if [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mmin -1440 2>
   $SUDO apt-get update -qq
 fi
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_tools
 echo "setup: done"

@@ -47,7 +47,7 @@ const readable = {
 };
 
 // ---- 1. the whole stream -----------------------------------------------------------------
-const stream = new McapStreamReader({ validateCrcs: true });
+const stream = new McapStreamReader({ validateCrcs: true, includeChunks: true });
 const counts = {}; // record type -> count
 const perChannel = new Map();
 const schemas = new Map();

@@ -83,7 +83,8 @@ try {
   if (px.coloured < 50) fail(`no agent drawn (${px.coloured} coloured pixels)`);
   if (network.length) fail(`the page tried the network: ${network.join(", ")}`);
   if (errors.length) fail(`page errors: ${errors.join("; ")}`);
-  console.log(JSON.stringify({ page, shot, agents: shown, phase: phase.name, t_end: phase.t_end, ...state, ...px }));
+  console.log(JSON.stringify({ page, shot, agents: shown, phase: phase.name, t_end: phase.t_end,
+    frame: state.frame, time: state.time, label: state.label, renders: state.renders, ...px }));
 } finally {
   if (ctx) await ctx.close();
   rmSync(profile, { recursive: true, force: true });

@@ -1,0 +1,23 @@
+# The swarm in the field's own tools (issue 17): MCAP export read by the official @mcap/core
+# reader, and `swarm view` pages in headless chromium. Node, npm packages (tools/node, `npm ci`
+# by scripts/setup.sh) and chromium are test-time only. DDS domain 130 (range 130-139).
+find_package(Python3 COMPONENTS Interpreter)
+find_program(SWARM_NODE node)
+if(NOT Python3_Interpreter_FOUND OR NOT SWARM_NODE OR NOT TARGET swarm_cmd_agent)
+  message(WARNING "node or python3 not found: the MCAP and viewer tests are not registered")
+  return()
+endif()
+set(_ft ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/viewer/field_tools_it.py
+        --swarm ${SWARM_BIN} --node ${SWARM_NODE} --tools ${PROJECT_SOURCE_DIR}/tools/node
+        --source ${PROJECT_SOURCE_DIR})
+add_test(NAME viewer.mcap_export COMMAND ${_ft} mcap --domain 130
+         --work ${CMAKE_CURRENT_BINARY_DIR}/viewer/mcap)
+set_tests_properties(viewer.mcap_export PROPERTIES LABELS integration TIMEOUT 600 PROCESSORS 2)
+add_test(NAME viewer.table1_page COMMAND ${_ft} view
+         --work ${CMAKE_CURRENT_BINARY_DIR}/viewer/table1)
+set_tests_properties(viewer.table1_page PROPERTIES LABELS integration TIMEOUT 400)
+# The same reader check on an export of 1e6 messages, with the throughput (scripts/bench-mcap.sh).
+add_test(NAME viewer.mcap_1e6
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench-mcap.sh --build ${PROJECT_BINARY_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/viewer/mcap_1e6)
+set_tests_properties(viewer.mcap_1e6 PROPERTIES LABELS slow TIMEOUT 1200)
