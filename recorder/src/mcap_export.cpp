@@ -3,6 +3,7 @@
 #include "swarm/recorder/mcap_export.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -49,13 +50,23 @@ constexpr Colour kPalette[10] = {
     {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294}, {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
     {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
 
+// Scene coordinates to 1 mm (the scene is for the eye; the states keep full precision).
+void mm(std::string& s, double v) {
+    if (!std::isfinite(v)) {
+        s += "null";
+        return;
+    }
+    char buf[40];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 3);
+    s.append(buf, r.ptr);
+}
 void xyz(std::string& s, double x, double y, double z) {
     s += "{\"x\":";
-    json_number(s, x);
+    mm(s, x);
     s += ",\"y\":";
-    json_number(s, y);
+    mm(s, y);
     s += ",\"z\":";
-    json_number(s, z);
+    mm(s, z);
     s += '}';
 }
 void colour(std::string& s, const Colour& c, double a) {

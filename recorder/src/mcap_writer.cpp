@@ -13,16 +13,23 @@ namespace swarm::recorder::mcap {
 
 namespace {
 
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-    std::array<std::uint32_t, 256> t{};
+// CRC-32 tables for slicing by 8 (8 bytes per step): kCrc[0] is the byte-wise table of the
+// reflected polynomial; kCrc[k][i] is the CRC of byte i followed by k zero bytes.
+using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
+constexpr CrcTables make_crc_tables() {
+    CrcTables t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
         std::uint32_t c = i;
         for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-        t[i] = c;
+        t[0][i] = c;
+    }
+    for (std::size_t k = 1; k < 8; ++k) {
+        for (std::size_t i = 0; i < 256; ++i)
+            t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFFu];
     }
     return t;
 }
-constexpr auto kCrcTable = make_crc_table();
+constexpr CrcTables kCrc = make_crc_tables();
 
 // Little-endian appenders onto a byte buffer.
 void u8(std::vector<std::uint8_t>& b, std::uint8_t v) { b.push_back(v); }
@@ -96,7 +103,20 @@ void channel_record(std::vector<std::uint8_t>& b, std::uint16_t id, std::uint16_
 
 std::uint32_t crc32(std::span<const std::uint8_t> data, std::uint32_t crc) {
     std::uint32_t c = crc ^ 0xFFFFFFFFu;
-    for (const std::uint8_t byte : data) c = kCrcTable[(c ^ byte) & 0xFFu] ^ (c >> 8);
+    const std::uint8_t* p = data.data();
+    std::size_t n = data.size();
+    auto le32 = [](const std::uint8_t* q) {
+        return std::uint32_t{q[0]} | (std::uint32_t{q[1]} << 8) | (std::uint32_t{q[2]} << 16) |
+               (std::uint32_t{q[3]} << 24);
+    };
+    for (; n >= 8; n -= 8, p += 8) {
+        const std::uint32_t lo = c ^ le32(p);
+        const std::uint32_t hi = le32(p + 4);
+        c = kCrc[7][lo & 0xFFu] ^ kCrc[6][(lo >> 8) & 0xFFu] ^ kCrc[5][(lo >> 16) & 0xFFu] ^
+            kCrc[4][lo >> 24] ^ kCrc[3][hi & 0xFFu] ^ kCrc[2][(hi >> 8) & 0xFFu] ^
+            kCrc[1][(hi >> 16) & 0xFFu] ^ kCrc[0][hi >> 24];
+    }
+    for (; n > 0; --n, ++p) c = kCrc[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
     return c ^ 0xFFFFFFFFu;
 }
 
