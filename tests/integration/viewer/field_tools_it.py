@@ -10,7 +10,8 @@ case mcap:  a short lockstep `swarm launch` (9 agents, mixed vendors, real DDS o
             Bad input: export and view of a missing / non-recording file exit 2 naming it.
 case view:  `swarm sim scenarios/paper_table1.yaml` (Table 1, 10 agents), `swarm view` of its
             output directory, tools/node/viewer-check.mjs: headless chromium, slider to the end
-            of a phase, screenshot, canvas not blank, the page reports 10 agents.
+            of a phase, screenshot, canvas not blank, the page reports 10 agents; and the
+            same for one run directory of `swarm sweep sweeps/small_test.yaml --engine sim`.
 """
 import argparse, json, os, shutil, subprocess, sys
 
@@ -120,6 +121,15 @@ else:
             fails.append(f"slider at t = {got['time']}, expected the end of phase B (100 s)")
         if a.screenshot:
             shutil.copyfile(shot, a.screenshot)
+    # A sweep's run directory (DIR/runs/<id>) is a run directory too.
+    sweep = os.path.join(a.work, "sweep")
+    must([a.swarm, "sweep", os.path.join(a.source, "sweeps", "small_test.yaml"), "--out", sweep,
+          "--engine", "sim"], 300)
+    run_id = sorted(os.listdir(os.path.join(sweep, "runs")))[0]
+    must([a.swarm, "view", os.path.join(sweep, "runs", run_id)], 120)
+    scen = json.load(open(os.path.join(sweep, "runs", run_id, "summary.json")))
+    view_check(os.path.join(sweep, "runs", run_id, "viewer.html"), os.path.join(a.work, "sweep.png"),
+               scen["agents"], scen["phases"][0]["name"])
 
 if fails:
     for f in fails:
