@@ -15,3 +15,10 @@ target_link_libraries(plant_bench PRIVATE swarm::plant benchmark::benchmark swar
 add_executable(recorder_bench recorder_bench.cpp)
 target_link_libraries(recorder_bench PRIVATE swarm::recorder_storage benchmark::benchmark
                       swarm::warnings swarm::sanitizers)
+
+# MCAP export throughput: messages/s for 1e6 messages (scripts/bench-mcap.sh; the slow test
+# viewer.mcap_1e6). A plain program, not Google Benchmark: it writes one file and times it.
+add_executable(mcap_bench mcap_bench.cpp)
+target_include_directories(mcap_bench PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
+target_link_libraries(mcap_bench PRIVATE swarm::recorder_mcap swarm::codec swarm::warnings
+                      swarm::sanitizers)

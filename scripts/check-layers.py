@@ -8,7 +8,8 @@ file owns it). Every `#include "swarm/..."` of a tracked C++ file is resolved to
 and so to that file's layer; an include of another layer must be listed in the including layer's
 "may include" column, and every listed layer must really be included (an arrow in the table is an
 include). Prints each violation with FILE:LINE and exits 1; exits 0 when the table and the code
-agree. Usage: scripts/check-layers.py [REPO_ROOT]  (the test lint.layers).
+agree. Tests, benchmarks and idl/ are outside the layers; any other source
+must belong to a layer. Usage: scripts/check-layers.py [REPO_ROOT]  (the test lint.layers).
 """
 import fnmatch
 import re
@@ -61,6 +62,10 @@ for f in files:
 
 errors = []
 used = {}
+# Tests, benchmarks and generated DDS code may include anything; every other source has a layer.
+for f in files:
+    if layer_of(f) is None and not f.startswith(("tests/", "bench/", "idl/")):
+        errors.append(f"{f}: belongs to no layer of the README's table (add its folder to a row)")
 include_re = re.compile(r'\s*#\s*include\s+"(swarm/[^"]+)"')
 for f in files:
     owner = layer_of(f)
