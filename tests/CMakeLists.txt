@@ -1,3 +1,9 @@
+# The fuzz build (SWARM_FUZZ, preset `fuzz`) builds only the fuzz targets (tests/fuzz/).
+if(SWARM_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -17,6 +23,7 @@ foreach(dir IN LISTS unit_dirs)
     add_subdirectory(${dir})
   endif()
 endforeach()
+add_subdirectory(fuzz)  # the corpora replayed as unit tests
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/yaml.hpp"
 
 #ifndef SWARM_PLANT_AIRFRAME_DIR
 #define SWARM_PLANT_AIRFRAME_DIR "plant/airframes"
@@ -63,6 +65,7 @@ class Reader {
         const YAML::Node node = parent[key];
         if (!node) fail(parent, field, "missing (range [" + fmt(lo) + ", " + fmt(hi) + "])");
         double value = 0.0;
+        if (yaml_quoted(node)) fail(node, field, "is quoted: a string, not a number");
         try {
             value = node.as<double>();
         } catch (const YAML::Exception&) {
@@ -93,6 +96,7 @@ class Reader {
             const std::string f = field + "[" + std::to_string(i) + "]";
             if (!p.IsSequence() || p.size() != 2) fail(p, f, "must be [re, im]");
             double re = 0.0, im = 0.0;
+            if (yaml_quoted(p[0]) || yaml_quoted(p[1])) fail(p, f, "quoted: strings, not numbers");
             try {
                 re = p[0].as<double>();
                 im = p[1].as<double>();
@@ -144,8 +148,8 @@ Airframe parse_airframe(const std::string& yaml_text, const std::string& origin)
     const Reader rd(origin);
     YAML::Node root;
     try {
-        root = YAML::Load(yaml_text);
-    } catch (const YAML::ParserException& e) {
+        root = load_yaml_strict(yaml_text, origin);
+    } catch (const YAML::Exception& e) {
         throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
                           std::to_string(e.mark.column + 1) + ": YAML syntax: " + e.msg);
     }
@@ -254,11 +258,7 @@ Airframe parse_airframe(const std::string& yaml_text, const std::string& origin)
 }
 
 Airframe load_airframe(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw ConfigError(path + ": cannot open airframe file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_airframe(ss.str(), path);
+    return parse_airframe(read_config_file(path, "airframe file"), path);
 }
 
 std::string default_airframe_path() {

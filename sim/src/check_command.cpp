@@ -10,6 +10,7 @@
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/guidance/analysis.hpp"
+#include "swarm/plant/airframe.hpp"
 #include "swarm/sim/scenario.hpp"
 
 namespace {
@@ -107,6 +108,14 @@ int run_check(const CheckOptions& o) {
     if (o.scenario.empty()) throw ConfigError("check: a SCENARIO file is required (or --schema)");
     const sim::Scenario s = sim::load_scenario(o.scenario, o.overrides);
     const auto n = static_cast<std::size_t>(s.agents.count);
+    // The airframe is part of the scenario: a bad one is a bad scenario (exit 2), found here
+    // rather than when a run starts.
+    if (s.vehicle.model != "pointmass" || !s.vehicle.airframe.empty()) {
+        const std::string file =
+            s.vehicle.airframe.empty() ? plant::default_airframe_path() : s.vehicle.airframe;
+        const auto af = plant::load_airframe(file);
+        std::printf("airframe %s (%s)\n", af.name.c_str(), file.c_str());
+    }
     int warnings = 0;
     auto warn = [&](const std::string& text) {
         std::printf("  WARN %s\n", text.c_str());

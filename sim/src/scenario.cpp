@@ -16,6 +16,8 @@
 #include <variant>
 
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/yaml.hpp"
 
 namespace swarm::sim {
 
@@ -211,7 +213,7 @@ std::vector<Spec> build_specs() {
     v.push_back(number("vehicle.trim_speed", "m/s", Range{0, 1e3, true},
                        "trim speed V_trim of the 6-DOF models", SCN(vehicle.trim_speed)));
     // time --------------------------------------------------------------------------------
-    v.push_back(number("time.dt", "s", Range{0, 1, true},
+    v.push_back(number("time.dt", "s", Range{1e-6, 1},
                        "fixed integration step (RK4 "
                        "for the point mass)",
                        SCN(time.dt)));
@@ -445,6 +447,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     return prev[b.size()];
 }
 
+// Steps of one run at most (duration / dt): bounds the in-process engine's and the agents' loops.
+constexpr double kMaxSteps = 1e8;
+
 // The parser: walks the YAML tree against the schema.
 class Loader {
   public:
@@ -604,6 +609,10 @@ class Loader {
             }
             case Kind::kInteger: {
                 if (!node.IsScalar()) fail(path, node, "expected an integer");
+                if (yaml_quoted(node)) {
+                    fail(path, node,
+                         "value \"" + node.Scalar() + "\" is quoted: a string, not an integer");
+                }
                 const std::string& t = node.Scalar();
                 char* end = nullptr;
                 errno = 0;
@@ -616,7 +625,8 @@ class Loader {
             }
             case Kind::kBool: {
                 bool b = false;
-                if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) {
+                if (!node.IsScalar() || yaml_quoted(node) ||
+                    !YAML::convert<bool>::decode(node, b)) {
                     fail(path, node,
                          "value '" + (node.IsScalar() ? node.Scalar() : "") +
                              "' is not a boolean (true/false)");
@@ -665,6 +675,9 @@ class Loader {
 
     double scalar_number(const std::string& path, const YAML::Node& node) const {
         if (!node.IsScalar()) fail(path, node, "expected a number");
+        if (yaml_quoted(node)) {
+            fail(path, node, "value \"" + node.Scalar() + "\" is quoted: a string, not a number");
+        }
         std::string t = node.Scalar();
         std::string lower = t;
         std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -720,6 +733,11 @@ class Loader {
         }
         if (s.time.dt > s.time.duration) {
             fail_at("time.dt", "dt exceeds the duration");
+        }
+        if (s.time.duration / s.time.dt > kMaxSteps) {
+            fail_at(seen_.count("time.dt") ? "time.dt" : "time.duration",
+                    "duration " + fmt_num(s.time.duration) + " s / dt " + fmt_num(s.time.dt) +
+                        " s is more than " + fmt_num(kMaxSteps) + " steps");
         }
         if (s.metrics.safety_distance < 0.0) {
             s.metrics.safety_distance =
@@ -839,7 +857,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
                         const std::filesystem::path& base_dir) {
     YAML::Node root;
     try {
-        root = YAML::Load(yaml_text);
+        root = load_yaml_strict(yaml_text, source_name);
     } catch (const YAML::Exception& e) {
         throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) +
                           ": YAML syntax error: " + e.msg);
@@ -853,11 +871,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source_
 
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides) {
-    std::ifstream in(file);
-    if (!in) throw ConfigError(file.string() + ": cannot open scenario file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    Scenario s = parse_scenario(ss.str(), file.string(), overrides,
+    Scenario s = parse_scenario(read_config_file(file, "scenario file"), file.string(), overrides,
                                 file.has_parent_path() ? file.parent_path() : ".");
     s.source = file;
     return s;

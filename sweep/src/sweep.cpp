@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
+#include "swarm/common/yaml.hpp"
 #include "swarm/sim/scenario.hpp"
 
 namespace swarm::sweep {
@@ -158,8 +160,8 @@ class Parser {
     SweepSpec parse(const std::string& text, const std::filesystem::path& base_dir) const {
         YAML::Node root;
         try {
-            root = YAML::Load(text);
-        } catch (const YAML::ParserException& e) {
+            root = load_yaml_strict(text, source_);
+        } catch (const YAML::Exception& e) {
             throw ConfigError(source_ + ":" + std::to_string(e.mark.line + 1) +
                               ": YAML syntax error: " + e.msg);
         }
@@ -346,21 +348,18 @@ SweepSpec parse_sweep(const std::string& yaml_text, const std::string& source_na
 }
 
 SweepSpec load_sweep(const std::filesystem::path& file) {
-    std::ifstream in(file);
-    if (!in) throw ConfigError(file.string() + ": cannot open the sweep file");
-    std::stringstream text;
-    text << in.rdbuf();
-    SweepSpec s = parse_sweep(text.str(), file.string(), file.parent_path());
+    SweepSpec s =
+        parse_sweep(read_config_file(file, "sweep file"), file.string(), file.parent_path());
     s.source = file;
-    std::ifstream sc(s.scenario);
-    if (!sc) {
-        throw ConfigError(file.string() + ": field 'scenario': cannot open " + s.scenario.string());
+    std::string scenario_text;
+    try {
+        scenario_text = read_config_file(s.scenario, "scenario file");
+    } catch (const ConfigError& e) {
+        throw ConfigError(file.string() + ": field 'scenario': " + e.what());
     }
-    std::stringstream scenario_text;
-    scenario_text << sc.rdbuf();
     std::map<std::string, std::string> defaults;
     for (const auto& f : sim::scenario_schema()) defaults[f.path] = f.default_value;
-    resolve_base_values(s, scenario_text.str(), defaults);
+    resolve_base_values(s, scenario_text, defaults);
     return s;
 }
 
