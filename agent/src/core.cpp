@@ -13,6 +13,41 @@
 
 namespace swarm::agent {
 
+namespace {
+Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+PeerState from_message(const msg::AgentState& m) noexcept {
+    PeerState s;
+    s.id = m.id;
+    s.seq = m.seq;
+    s.step = m.step;
+    s.t = m.t;
+    s.position = vec(m.position);
+    s.velocity = vec(m.velocity);
+    s.euler = vec(m.euler);
+    s.body_rates = vec(m.body_rates);
+    s.phase = m.phase;
+    s.neighbours = m.neighbours;
+    return s;
+}
+
+msg::AgentState to_message(const PeerState& s) noexcept {
+    msg::AgentState m;
+    m.id = s.id;
+    m.seq = s.seq;
+    m.step = s.step;
+    m.t = s.t;
+    m.position = arr(s.position);
+    m.velocity = arr(s.velocity);
+    m.euler = arr(s.euler);
+    m.body_rates = arr(s.body_rates);
+    m.phase = s.phase;
+    m.neighbours = s.neighbours;
+    return m;
+}
+
 PhaseCommand phase_command(const sim::Scenario& scenario, std::size_t i, std::uint64_t seq) {
     const sim::Phase& ph = scenario.phases.at(i);
     PhaseCommand c;
@@ -95,6 +130,10 @@ PeerTableConfig peer_table_config(const sim::Scenario& scenario, std::uint32_t i
     c.self_id = id;
     c.agent_count = static_cast<std::uint32_t>(std::max(0, scenario.agents.count));
     c.stale_timeout = scenario.network.stale_timeout;
+    // Lockstep members run at most the window (<= 48 steps) ahead of the slowest; a realtime
+    // agent's step time trails the wall clock by its lateness.
+    const double rate = scenario.network.state_rate_hz;
+    if (rate > 0.0 && std::isfinite(rate)) c.max_future = std::max(2.0, 64.0 / rate);
     return c;
 }
 

@@ -19,6 +19,8 @@ std::string_view reject_name(Reject r) noexcept {
             return "out_of_bounds";
         case Reject::kOlder:
             return "older";
+        case Reject::kFuture:
+            return "future";
     }
     return "?";
 }
@@ -45,6 +47,9 @@ PeerTable::PeerTable(const PeerTableConfig& config) : config_(config) {
                           std::to_string(config_.agent_count - 1) +
                           "] (agents.count = " + std::to_string(config_.agent_count) + ")");
     }
+    if (!(config_.max_future >= 0.0)) {
+        throw ConfigError("peer table: max_future must be >= 0 s");
+    }
     if (!(config_.stale_timeout >= 0.0)) {
         throw ConfigError("network.stale_timeout = " + std::to_string(config_.stale_timeout) +
                           ": must be >= 0 s");
@@ -54,6 +59,7 @@ PeerTable::PeerTable(const PeerTableConfig& config) : config_(config) {
 
 std::optional<Reject> PeerTable::update(const PeerState& s, double now) noexcept {
     if (auto r = validate_peer_state(s, config_)) return r;
+    if (s.t > now + config_.max_future) return Reject::kFuture;
     std::optional<Entry>& slot = slots_[s.id];
     if (slot) {
         if (s.seq <= slot->state.seq || s.t < slot->state.t) return Reject::kOlder;

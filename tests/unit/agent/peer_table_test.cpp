@@ -104,6 +104,25 @@ TEST(PeerTable, StaleEntriesExpireAndTheRestartedPeerIsAcceptedAgain) {
     EXPECT_FALSE(table.update(sample(3, 0, 1.9), 1.9));
 }
 
+// Probe finding 2: one sample at t = 1e7 held agent 3's slot for the rest of the run (every real
+// sample was "older", and now - t > stale_timeout never held). A sample from the future is
+// rejected, and the real samples keep coming in.
+TEST(PeerTable, ASampleFromTheFutureDoesNotFreezeThePeer) {
+    PeerTable table(config());
+    ASSERT_FALSE(table.update(sample(3, 1, 1.00), 1.00));
+    EXPECT_EQ(table.update(sample(3, 2, 1e7), 1.02), Reject::kFuture);
+    for (std::uint64_t k = 3; k < 100; ++k) {
+        const double t = 1.0 + 0.02 * static_cast<double>(k);
+        EXPECT_FALSE(table.update(sample(3, k, t), t)) << "real sample " << k;
+    }
+    EXPECT_EQ(table.find(3)->state.seq, 99u);
+    // Within max_future (a lockstep peer a window ahead) is accepted.
+    const double lead = table.config().max_future;
+    EXPECT_FALSE(table.update(sample(4, 1, 10.0 + 0.9 * lead), 10.0));
+    EXPECT_EQ(table.update(sample(1, 1, 10.0 + 1.1 * lead), 10.0), Reject::kFuture);
+    EXPECT_EQ(reject_name(Reject::kFuture), "future");
+}
+
 TEST(PeerTable, EntriesAreInAscendingId) {
     PeerTable table(config());
     for (std::uint32_t id : {4u, 0u, 3u, 1u}) ASSERT_FALSE(table.update(sample(id, 1, 0.0), 0.0));

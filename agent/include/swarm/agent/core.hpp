@@ -48,6 +48,9 @@ struct PhaseCommand {
 /// PhaseCommand <-> the wire message: the one place the phase parameters are copied field by field.
 [[nodiscard]] msg::FormationCommand to_message(const PhaseCommand& c) noexcept;
 [[nodiscard]] PhaseCommand from_message(const msg::FormationCommand& m) noexcept;
+/// PeerState <-> the wire message.
+[[nodiscard]] PeerState from_message(const msg::AgentState& m) noexcept;
+[[nodiscard]] msg::AgentState to_message(const PeerState& s) noexcept;
 
 /// The phases known from commands, on the agent's step grid.
 class PhaseSchedule {

@@ -6,6 +6,8 @@
 //    id, a non-finite field, or a position/velocity beyond the configured bounds is rejected.
 //  - An entry is never overwritten by an older sample: a sample whose seq is not greater than
 //    the entry's seq, or whose time t is smaller than the entry's t, is rejected.
+//  - A sample whose time t is more than max_future ahead of the local time is rejected: its t
+//    could otherwise hold the entry (every real sample "older") and never expire.
 //  - An entry expires when its state time t is more than stale_timeout behind the local time.
 //    After expiry any sample of that peer is accepted again (a restarted peer with seq 0).
 
@@ -37,8 +39,9 @@ enum class Reject {
     kNonFinite,    ///< NaN or inf in t, position, velocity, attitude or rates
     kOutOfBounds,  ///< |position| or |velocity| beyond the bounds, or t < 0
     kOlder,        ///< seq or t not newer than the table entry (duplicate, reordered, replayed)
+    kFuture,       ///< t more than max_future ahead of the local time
 };
-inline constexpr int kRejectKinds = 5;
+inline constexpr int kRejectKinds = 6;
 [[nodiscard]] std::string_view reject_name(Reject r) noexcept;
 
 struct PeerTableConfig {
@@ -47,6 +50,9 @@ struct PeerTableConfig {
     double stale_timeout = 0.5;     ///< entry lifetime after its state time [s] (>= 0)
     double max_position = 1e6;      ///< bound on |position| [m]
     double max_velocity = 1e3;      ///< bound on |velocity| [m/s]
+    /// Largest lead of a sample's t over the local time [s]: peers step ahead by at most the
+    /// lockstep window, and realtime clocks agree to well under a second.
+    double max_future = 2.0;
 };
 
 /// Checks the fields of a sample against the configuration (not against the table).

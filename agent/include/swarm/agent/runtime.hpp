@@ -55,8 +55,4 @@ struct AgentOptions {
 /// Throws ConfigError on a bad scenario or id, RuntimeError if the middleware fails to start.
 int run_agent(const AgentOptions& options);
 
-/// Conversions between the wire messages and the agent's structs.
-[[nodiscard]] PeerState from_message(const msg::AgentState& m) noexcept;
-[[nodiscard]] msg::AgentState to_message(const PeerState& s) noexcept;
-
 }  // namespace swarm::agent
