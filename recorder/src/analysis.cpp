@@ -74,12 +74,31 @@ nlohmann::json state_hash_json(
     return {{"count", h.count()}, {"hash", h.hex()}};
 }
 
-bool plausible(const msg::AgentState& s, std::uint32_t agents) {
+/// The span of simulation time a state of this run can have [s]: from the epoch (t = 0, a
+/// little before for clock offsets) to the duration plus the stop's grace. A state outside it
+/// (t = 1e7 from a bit flip or a hostile writer) is not of this run, and would otherwise make
+/// the frame grid span / dt long.
+struct TimeSpan {
+    double lo = 0.0;
+    double hi = 0.0;
+};
+TimeSpan plausible_span(const sim::Scenario& scenario) {
+    const double d = scenario.time.duration;
+    return {-1.0, d + std::max(10.0, 0.1 * d)};
+}
+
+bool plausible(const msg::AgentState& s, std::uint32_t agents, const TimeSpan& span) {
     const auto& p = s.position;
     const auto& v = s.velocity;
-    return s.id < agents && std::isfinite(s.t) && std::isfinite(p[0] + p[1] + p[2]) &&
-           std::isfinite(v[0] + v[1] + v[2]) &&
+    return s.id < agents && std::isfinite(s.t) && s.t >= span.lo && s.t <= span.hi &&
+           std::isfinite(p[0] + p[1] + p[2]) && std::isfinite(v[0] + v[1] + v[2]) &&
            std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) <= 1e6;
+}
+
+std::string fmt_span(const TimeSpan& s) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g, %g", s.lo, s.hi);
+    return buf;
 }
 
 struct Used {
@@ -135,6 +154,7 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
     const sim::Scenario scenario =
         o.scenario ? *o.scenario : recorded_scenario(file, md, result.warnings);
     const auto n_agents = static_cast<std::uint32_t>(scenario.agents.count);
+    const TimeSpan span = plausible_span(scenario);
 
     // One pass over the states and the link statistics, in reception order.
     std::vector<StateSample> samples;
@@ -159,7 +179,7 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
             if (m.type != mw::codec::kStateType || !detail::decode(m.payload, s)) {
                 throw undecodable(mw::codec::kStateType);
             }
-            if (!plausible(s, n_agents)) {
+            if (!plausible(s, n_agents, span)) {
                 ++result.states_skipped;
                 continue;
             }
@@ -176,16 +196,18 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
         }
     }
     if (samples.empty()) {
-        throw ConfigError("recording '" + file + "' has no usable samples on '" + o.state_topic +
-                          "'" +
-                          (result.states_skipped ? " (" + std::to_string(result.states_skipped) +
-                                                       " skipped: foreign ids or non-finite states)"
-                                                 : std::string()));
+        throw ConfigError(
+            "recording '" + file + "' has no usable samples on '" + o.state_topic + "'" +
+            (result.states_skipped ? " (" + std::to_string(result.states_skipped) +
+                                         " skipped: foreign ids, non-finite states or t outside [" +
+                                         fmt_span(span) + "] s)"
+                                   : std::string()));
     }
     if (result.states_skipped) {
         result.warnings.push_back(std::to_string(result.states_skipped) +
                                   " state samples skipped (ids outside the scenario's " +
-                                  std::to_string(n_agents) + " agents, or non-finite)");
+                                  std::to_string(n_agents) + " agents, non-finite, or t outside [" +
+                                  fmt_span(span) + "] s)");
     }
 
     ResampleOptions ro;

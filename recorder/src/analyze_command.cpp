@@ -35,8 +35,11 @@ std::shared_ptr<spdlog::logger> logger() {
 
 int run_analyze(const AnalyzeOptions& o) {
     auto log = logger();
-    if (o.dt < 0.0) throw ConfigError("--dt must be >= 0 s (0 = the scenario's output_interval)");
-    if (!(o.max_gap > 0.0)) throw ConfigError("--max-gap must be > 0 s");
+    if (!(o.dt >= 0.0 && o.dt <= 1e4)) {
+        throw ConfigError("--dt must be in [0, 1e4] s (0 = the scenario's output_interval)");
+    }
+    if (!(o.max_gap > 0.0 && o.max_gap <= 1e6))
+        throw ConfigError("--max-gap must be in (0, 1e6] s");
     recorder::AnalysisOptions ao;
     if (!o.scenario.empty()) ao.scenario = sim::load_scenario(o.scenario);
     ao.frame_dt = o.dt;

@@ -16,6 +16,20 @@
 
 namespace swarm::recorder::detail {
 
+/// A file name stem for a topic name read from a recording: the name is data, not a path, so
+/// every character but [A-Za-z0-9_-] becomes '_' ('/' and '.' included: "../../x" cannot leave
+/// the output directory, "/etc/x" cannot be absolute), at most 100 characters, never empty.
+inline std::string csv_file_stem(const std::string& topic) {
+    std::string out;
+    for (const char c : topic) {
+        if (out.size() >= 100) break;
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                        (c >= '0' && c <= '9') || c == '_' || c == '-';
+        out += ok ? c : '_';
+    }
+    return out.empty() ? std::string("_") : out;
+}
+
 template <class V>
 void csv_value(std::string& s, const V& v) {
     if constexpr (std::is_floating_point_v<V>) {

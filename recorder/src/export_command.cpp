@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,7 @@ int run_export(const ExportOptions& o) {
     if (ec) throw RuntimeError("--csv '" + o.csv_dir + "': cannot create: " + ec.message());
 
     std::map<std::string, TopicCsv> files;
+    std::set<std::string> stems;
     for (const auto& t : topics) {
         if (!o.topics.empty() &&
             std::find(o.topics.begin(), o.topics.end(), t.name) == o.topics.end()) {
@@ -70,7 +72,13 @@ int run_export(const ExportOptions& o) {
         }
         TopicCsv& f = files[t.name];
         f.kind = kind;
-        f.path = (std::filesystem::path(o.csv_dir) / (t.name + ".csv")).string();
+        // The file name comes from the topic name in the file: sanitised, and distinct per topic.
+        std::string stem = recorder::detail::csv_file_stem(t.name);
+        for (int i = 2; !stems.insert(stem).second; ++i) {
+            stem = recorder::detail::csv_file_stem(t.name) + "_" + std::to_string(i);
+        }
+        if (stem != t.name) log->warn("topic '{}' is exported as {}.csv", t.name, stem);
+        f.path = (std::filesystem::path(o.csv_dir) / (stem + ".csv")).string();
         f.out.open(f.path, std::ios::binary | std::ios::trunc);
         if (!f.out) throw RuntimeError("cannot write '" + f.path + "'");
         f.out << "reception_ns,source_ns,writer_guid,writer_seq,";

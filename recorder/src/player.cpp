@@ -25,9 +25,11 @@ void ManualClock::sleep_until_ns(std::int64_t t_ns, std::int64_t max_ns) {
 }
 
 void validate(const PlayOptions& o) {
-    if (!(o.rate > 0.0) || !std::isfinite(o.rate)) {
-        throw ConfigError("--rate must be a finite number > 0 (got " + std::to_string(o.rate) +
-                          ")");
+    // Bounded both ways: at 1e-300 every delay (offset / rate) overflows the clock and all
+    // messages go out at once.
+    if (!(o.rate >= kMinRate && o.rate <= kMaxRate)) {
+        throw ConfigError("--rate " + std::to_string(o.rate) + ": must be in [" +
+                          std::to_string(kMinRate) + ", " + std::to_string(kMaxRate) + "]");
     }
     if (o.begin_s && (*o.begin_s < 0.0 || !std::isfinite(*o.begin_s))) {
         throw ConfigError("--begin must be >= 0 s (got " + std::to_string(*o.begin_s) + ")");

@@ -16,6 +16,7 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
 #include "swarm/common/log.hpp"
 #include "swarm/common/version.hpp"
 #include "swarm/mw/participant.hpp"
@@ -53,11 +54,7 @@ std::shared_ptr<spdlog::logger> logger() {
 }
 
 std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw swarm::ConfigError("--scenario '" + path + "': cannot be read");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return swarm::read_config_file(path, "--scenario file");
 }
 
 int run_record(const RecordOptions& o) {
@@ -116,9 +113,19 @@ int run_record(const RecordOptions& o) {
     while (!app::stop_requested()) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         const auto now = std::chrono::steady_clock::now();
+        // A storage error (disk full) ends the recording now: what was committed stays
+        // readable, and whoever runs us (a launcher) sees the exit code at once instead of a
+        // recorder that runs on without storing anything.
+        if (!rec.storage_error().empty()) {
+            reason = "storage error";
+            break;
+        }
         if (!ready && rec.matched(mw::kStateTopic) >= o.ready_writers) {
             // Tells a launcher that the first states of a run will not be missed.
-            std::ofstream(o.ready_file) << rec.matched(mw::kStateTopic) << '\n';
+            if (!write_file_atomic(o.ready_file,
+                                   std::to_string(rec.matched(mw::kStateTopic)) + '\n')) {
+                throw RuntimeError("--ready-file " + o.ready_file + ": cannot be written");
+            }
             log->info("ready: {} state writers matched", rec.matched(mw::kStateTopic));
             ready = true;
         }

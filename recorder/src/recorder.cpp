@@ -199,6 +199,11 @@ void Recorder::stop() {
     if (!storage_error_.empty()) throw StorageWriteError(storage_error_);
 }
 
+std::string Recorder::storage_error() const {
+    std::lock_guard lock(mutex_);
+    return storage_error_;
+}
+
 std::map<std::string, TopicCounters> Recorder::counters() const {
     std::lock_guard lock(mutex_);
     return counters_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "swarm/common/error.hpp"
@@ -62,11 +63,23 @@ ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions&
     }
     out.dt = dt;
 
-    std::int64_t k_first = 0;
-    std::int64_t k_last = static_cast<std::int64_t>(std::floor((t_end - t_begin) / dt + 1e-6));
+    // The grid's size is checked in double before any integer conversion or allocation: a
+    // span of 1e7 s or a dt of 1e-9 s must be an error, not an overflow or std::bad_alloc.
+    const double k_first_d = o.align ? std::ceil(t_begin / dt - 1e-6) : 0.0;
+    const double k_last_d =
+        o.align ? std::floor(t_end / dt + 1e-6) : std::floor((t_end - t_begin) / dt + 1e-6);
+    const double values = (k_last_d - k_first_d + 1.0) * static_cast<double>(out.agents);
+    if (!std::isfinite(values) || values > kMaxGridValues) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "the frame grid [%g, %g] s at dt = %g s for %zu agents is %.3g agent-frames, "
+                      "more than the limit of %.3g (a larger dt, or states with absurd times)",
+                      t_begin, t_end, dt, out.agents, values, kMaxGridValues);
+        throw ConfigError(buf);
+    }
+    const auto k_first = static_cast<std::int64_t>(k_first_d);
+    const auto k_last = static_cast<std::int64_t>(k_last_d);
     if (o.align) {
-        k_first = static_cast<std::int64_t>(std::ceil(t_begin / dt - 1e-6));
-        k_last = static_cast<std::int64_t>(std::floor(t_end / dt + 1e-6));
         if (k_last < k_first) {
             throw ConfigError("the agents' common time span is shorter than one grid step");
         }

@@ -134,6 +134,27 @@ class SqliteWriter final : public StorageWriter {
                 fs::remove(path + suffix, ec);
             }
         }
+        try {
+            create();
+        } catch (...) {
+            // A file we created but could not initialise (disk full, read-only directory)
+            // would block the retry ("already exists"): remove it, it holds nothing.
+            ins_msg_ = {};
+            ins_topic_ = {};
+            ins_type_ = {};
+            ins_writer_ = {};
+            ins_meta_ = {};
+            if (db_.handle) sqlite3_close_v2(db_.handle);
+            db_.handle = nullptr;
+            for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+                fs::remove(path + suffix, ec);
+            }
+            throw;
+        }
+    }
+
+    void create() {
+        const std::string& path = db_.path;
         const int rc = sqlite3_open_v2(
             path.c_str(), &db_.handle,
             SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
@@ -591,9 +612,19 @@ class SqliteReader final : public StorageReader {
         auto catalog = std::make_shared<Catalog>();
         {
             Stmt st = prepare(
-                "SELECT t.id, t.name, ty.name FROM topics t JOIN types ty ON ty.id = t.type_id");
+                "SELECT t.id, t.name, ty.name, ty.encoding FROM topics t JOIN types ty ON ty.id "
+                "= t.type_id");
             int rc;
+            const std::string expected = StorageWriterOptions{}.payload_encoding;
             while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
+                // Every payload decoder here reads XCDR1; another encoding would decode as
+                // garbage (or not at all), so it is a format error naming the topic.
+                const std::string encoding = column_text(st.get(), 3);
+                if (encoding != expected) {
+                    throw RecordingFormatError(
+                        "recording '" + db_->path + "': topic '" + column_text(st.get(), 1) +
+                        "' has payload encoding '" + encoding + "', expected '" + expected + "'");
+                }
                 catalog->topics[sqlite3_column_int64(st.get(), 0)] =
                     TopicRow{column_text(st.get(), 1), column_text(st.get(), 2)};
             }

@@ -63,7 +63,11 @@ struct PlayStats {
 /// Returns false if the message could not be published (counted, playback continues).
 using PublishFn = std::function<bool(const SerializedMessage&)>;
 
-/// Validate options (rate > 0 and finite, begin <= end, begin/end >= 0); throws ConfigError.
+inline constexpr double kMinRate = 1e-3;  ///< slowest playback (1000 x slower)
+inline constexpr double kMaxRate = 1e6;   ///< fastest playback
+
+/// Validate options (rate in [kMinRate, kMaxRate], begin <= end, begin/end >= 0); throws
+/// ConfigError.
 void validate(const PlayOptions& options);
 
 /// Play the recording. Message i is published at

@@ -66,6 +66,8 @@ class Recorder {
 
     /// True once a RunControl sample with state == 1 (stop) was received.
     [[nodiscard]] bool run_stop_seen() const noexcept { return run_stop_.load(); }
+    /// The storage error that stopped the recording (disk full, ...), empty while all is well.
+    [[nodiscard]] std::string storage_error() const;
     /// Samples received per topic so far.
     [[nodiscard]] std::map<std::string, TopicCounters> counters() const;
     /// Sum of matched writers over the topics' readers.

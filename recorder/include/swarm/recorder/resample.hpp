@@ -21,6 +21,9 @@
 
 namespace swarm::recorder {
 
+/// Largest frame grid resample() builds [agent-frames]: 300 s of 3000 agents at 0.02 s is 4.5e7.
+inline constexpr double kMaxGridValues = 1e8;
+
 /// The parts of an agent state the metrics need.
 struct StateSample {
     std::uint32_t id = 0;                                ///< agent id
@@ -45,7 +48,8 @@ struct ResampleOptions {
     double max_gap_s = 0.5;  ///< partial mode: longest span interpolated across [s]
 };
 
-/// @throws ConfigError if there are no samples, or (not partial) the agents' spans do not overlap.
+/// @throws ConfigError if there are no samples, (not partial) the agents' spans do not overlap,
+///         or the grid would exceed kMaxGridValues agent-frames.
 ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions& options);
 
 /// @param dt grid spacing [s]; <= 0 picks the median sample spacing.
