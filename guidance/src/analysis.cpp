@@ -268,7 +268,10 @@ std::vector<double> concentric_ring_radii(const PhaseParams& p, std::span<const 
                     if (b != a) f += ring_on_ring_repulsion(ra, radius[b], counts[b], p);
                 return f;
             };
-            const double next = balance_from(p, d0[a], extra);
+            // The first pass scans from the equilibrium d0; later passes from the previous
+            // pass's root, which moves little: a few millimetre steps instead of the whole scan
+            // (200 passes x up to 1e5 steps of a 720-point quadrature took minutes at 50 agents).
+            const double next = balance_from(p, it == 0 ? d0[a] : radius[a] - p.r, extra);
             if (!std::isfinite(next)) {
                 radius[a] = kNaN;
                 return radius;
