@@ -151,5 +151,34 @@ TEST(Resample, RejectsEmptyAndDisjointInput) {
     EXPECT_THROW(resample(v), ConfigError);
 }
 
+// Probe finding 1: one state at t = 1e7 (or a dt of 1e-6 s) made the grid span / dt frames long:
+// std::bad_alloc, or a hang. The grid's size is bounded before anything is allocated.
+TEST(Resample, AnAbsurdGridIsAnErrorNotAnAllocation) {
+    std::vector<StateSample> v;
+    for (int k = 0; k <= 10; ++k) {
+        v.push_back({0, 0.1 * k, {}, {}});
+        v.push_back({1, 0.1 * k, {}, {}});
+    }
+    v.push_back({1, 1e7, {}, {}});
+    ResampleOptions o;
+    o.dt = 0.1;
+    o.partial = true;  // the union of the spans: [0, 1e7]
+    try {
+        (void)resample(v, o);
+        FAIL() << "a grid of 1e8 frames was built";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("agent-frames, more than the limit"),
+                  std::string::npos)
+            << e.what();
+    }
+    v.pop_back();
+    o.dt = 1e-9;
+    EXPECT_THROW((void)resample(v, o), ConfigError);
+    v.push_back({0, -1e300, {}, {}});
+    o.dt = 0.1;
+    o.align = true;
+    EXPECT_THROW((void)resample(v, o), ConfigError);  // no integer overflow either
+}
+
 }  // namespace
 }  // namespace swarm::recorder

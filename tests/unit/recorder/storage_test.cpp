@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -218,6 +221,54 @@ TEST(SqliteStorage, ClearErrorsForMissingEmptyAndForeignFiles) {
         SQLITE_OK);
     sqlite3_close(db);
     expect_format_error(other, "not a swarm recording");
+}
+
+// Probe finding 7: a `swarm record` that failed on a full disk left a 0-byte file, and the retry
+// failed with "already exists". A file size limit stands in for the full disk.
+TEST(SqliteStorage, AWriterThatCannotCreateItsFileLeavesNothingBehind) {
+    ScratchDir dir("full");
+    const std::string path = dir.file("a.swrec");
+    rlimit old{};
+    ::getrlimit(RLIMIT_FSIZE, &old);
+    auto* old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit tiny = old;
+    tiny.rlim_cur = 1024;  // smaller than the first page of the schema
+    ::setrlimit(RLIMIT_FSIZE, &tiny);
+    bool threw = false;
+    try {
+        (void)open_writer(path);
+    } catch (const StorageWriteError& e) {
+        threw = true;
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    std::signal(SIGXFSZ, old_handler);
+    EXPECT_TRUE(threw);
+    for (const char* suffix : {"", "-wal", "-shm"}) {
+        EXPECT_FALSE(std::filesystem::exists(path + suffix)) << path << suffix;
+    }
+    auto w = open_writer(path);  // the retry is not blocked
+    w->close();
+    EXPECT_EQ(open_reader(path)->message_count(), 0U);
+}
+
+// Probe finding 8: the types' `encoding` column was never read; a payload in another encoding
+// would be decoded as XCDR1.
+TEST(SqliteStorage, AnUnknownPayloadEncodingIsAFormatError) {
+    ScratchDir dir("encoding");
+    const std::string path = dir.file("a.swrec");
+    {
+        auto w = open_writer(path);
+        auto m = make_message("swarm_state", 1, 1, 1000);
+        w->write(std::span(&m, 1));
+        w->close();
+    }
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE types SET encoding = 'json'", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+    expect_format_error(path, "topic 'swarm_state' has payload encoding 'json', expected 'xcdr1'");
 }
 
 TEST(SqliteStorage, ClearErrorForNewerSchemaVersion) {
