@@ -35,9 +35,6 @@ std::shared_ptr<spdlog::logger> logger() {
     return log;
 }
 
-Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
-msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 /// Our own samples come back through the local reader; recognise them exactly (seq and
 /// position) so that only a foreign sample claiming our id counts as hostile.
 class OwnEcho {
@@ -84,42 +81,16 @@ nlohmann::json counters_json(const AgentCore& core, double t, std::int64_t steps
             {"timing", timing.to_json()}};  // benchmark instrumentation (age_stats.hpp)
 }
 
-void write_counters(const std::string& file, const nlohmann::json& j) {
-    if (file.empty()) return;
-    (void)write_file_atomic(file, j.dump(1) + '\n');  // best effort: the next report retries
+/// Writes the counters file (atomically: the previous report stays if this one fails). Returns
+/// the error, empty on success.
+std::string write_counters(const std::string& file, const nlohmann::json& j) {
+    if (file.empty()) return {};
+    std::string error;
+    if (!write_file_atomic(file, j.dump(1) + '\n', &error)) return error;
+    return {};
 }
 
 }  // namespace
-
-PeerState from_message(const msg::AgentState& m) noexcept {
-    PeerState s;
-    s.id = m.id;
-    s.seq = m.seq;
-    s.step = m.step;
-    s.t = m.t;
-    s.position = vec(m.position);
-    s.velocity = vec(m.velocity);
-    s.euler = vec(m.euler);
-    s.body_rates = vec(m.body_rates);
-    s.phase = m.phase;
-    s.neighbours = m.neighbours;
-    return s;
-}
-
-msg::AgentState to_message(const PeerState& s) noexcept {
-    msg::AgentState m;
-    m.id = s.id;
-    m.seq = s.seq;
-    m.step = s.step;
-    m.t = s.t;
-    m.position = arr(s.position);
-    m.velocity = arr(s.velocity);
-    m.euler = arr(s.euler);
-    m.body_rates = arr(s.body_rates);
-    m.phase = s.phase;
-    m.neighbours = s.neighbours;
-    return m;
-}
 
 namespace {
 
@@ -144,6 +115,8 @@ struct Session {
     std::uint64_t late_steps = 0;
     std::uint64_t max_command_seq = 0;
     double max_neighbour_distance = 0.0;
+    std::uint64_t counter_write_failures = 0;  ///< counters file writes that failed
+    std::string last_counter_error;
     std::uint64_t rejected_reported = 0;
     double next_reject_warning = 0.0;
     double next_stats;
@@ -211,7 +184,10 @@ struct Session {
         }
     }
 
-    void report(double t) {
+    /// Publishes the link statistics and writes the counters file; false if the file could not
+    /// be written (a periodic report warns and the next one retries, the final one fails the
+    /// run: a run whose counters are lost must not look complete).
+    bool report(double t) {
         const auto& counters = core.links().counters();
         for (std::uint32_t j = 0; j < counters.size(); ++j) {
             const LinkCounters& c = counters[j];
@@ -231,7 +207,11 @@ struct Session {
         std::uint64_t used = 0;
         for (const LinkCounters& c : core.links().counters()) used += c.used;
         j["traffic"] = link->json(t, used);
-        write_counters(o.counters_file, j);
+        const std::string error = write_counters(o.counters_file, j);
+        if (error.empty()) return true;
+        if (++counter_write_failures <= 3) log->warn("cannot write the counters: {}", error);
+        last_counter_error = error;
+        return false;
     }
 
     /// Logging and reports after step k (t = t_k) was computed.
@@ -253,11 +233,11 @@ struct Session {
         if (o.time == TimeMode::kLockstep) {
             const auto now = std::chrono::steady_clock::now();
             if (now - last_report_wall >= std::chrono::duration<double>(o.stats_interval)) {
-                report(t);
+                (void)report(t);
                 last_report_wall = now;
             }
         } else if (t >= next_stats) {
-            report(t);
+            (void)report(t);
             next_stats += o.stats_interval;
         }
         const std::uint64_t rejected = core.links().rejected_total();
@@ -374,7 +354,7 @@ int realtime_loop(Session& s) {
                 return kExitFailure;
             }
             (void)s.link->take_beacons();
-            take_states(0.0);
+            take_states(clock ? std::max(0.0, clock->now()) : 0.0);
             // Announce the initial state so the supervisor can count the agents; not when the
             // run is already under way: a late joiner's t = 0 state would be a lie (it starts
             // where the formation is now, start_at below).
@@ -729,10 +709,14 @@ int run_agent(const AgentOptions& o) {
     if (o.duration) overrides.push_back("time.duration=" + std::to_string(*o.duration));
     if (o.seed) overrides.push_back("seed=" + std::to_string(*o.seed));
     Session s(o, sim::load_scenario(o.scenario, overrides));
-    const int exit_code = o.time == TimeMode::kLockstep ? lockstep_loop(s) : realtime_loop(s);
+    int exit_code = o.time == TimeMode::kLockstep ? lockstep_loop(s) : realtime_loop(s);
 
     const double t_end = static_cast<double>(s.k) * s.core.dt();
-    s.report(t_end);
+    if (!s.report(t_end)) {
+        s.log->error("the final counters could not be written to {}: {}", o.counters_file,
+                     s.last_counter_error);
+        if (exit_code == kExitOk) exit_code = kExitFailure;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reliable LinkStats delivery
     s.log->info("stopped ({}) at t = {:.2f} s after {} steps, {} late; rejected {} samples",
                 s.stop_reason, t_end, s.k, s.late_steps, s.core.links().rejected_total());

@@ -1,6 +1,9 @@
 #include "swarm/app/command.hpp"
 
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <string>
 
 namespace swarm::app {
 
@@ -15,6 +18,24 @@ std::vector<CommandSpec>& command_registry() {
 
 CommandRegistrar::CommandRegistrar(std::string name, std::string description, SetupFn setup) {
     command_registry().push_back({std::move(name), std::move(description), std::move(setup)});
+}
+
+CLI::Validator finite_range(double lo, double hi, bool lo_open) {
+    const std::string desc =
+        std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, lo_open, desc](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
+                return "value " + text + " is not a finite number";
+            }
+            if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+                return "value " + text + " out of range " + desc;
+            }
+            return std::string();
+        },
+        "FINITE in " + desc);
 }
 
 bool stop_requested() noexcept { return g_stop.load(std::memory_order_relaxed); }

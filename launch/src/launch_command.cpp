@@ -40,8 +40,10 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
             ->capture_default_str();
         cmd.add_option("--start-delay", o.start_delay,
                        "Epoch this long after every agent announced itself [s]")
+            ->check(swarm::app::finite_range(0.0, 3600.0))
             ->capture_default_str();
         cmd.add_option("--grace", o.grace, "SIGKILL children this long after SIGTERM [s]")
+            ->check(swarm::app::finite_range(0.0, 600.0))
             ->capture_default_str();
         cmd.add_option("--start-late", cli->late, "ID=T: start agent ID at simulation time T");
         cmd.add_option("--kill", cli->kill, "ID=T: SIGKILL agent ID at simulation time T");
@@ -55,12 +57,12 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_option("--rtf", o.rtf,
                        "Lockstep: pace the run to this real-time factor (default 0: as fast as "
                        "possible)")
-            ->check(CLI::NonNegativeNumber)
+            ->check(swarm::app::finite_range(0.0, 1e6))
             ->capture_default_str();
         cmd.add_option("--member-timeout", o.member_timeout,
                        "Lockstep: remove an agent whose state is missing this long after the "
                        "others' arrived [s]")
-            ->check(CLI::PositiveNumber)
+            ->check(swarm::app::finite_range(0.0, 3600.0, true))
             ->capture_default_str();
         cmd.add_option("--window", o.window,
                        "Lockstep: agents may run this many steps ahead of the step the time "
@@ -72,7 +74,7 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
                        "Stop every process after this wall time [s] (default: realtime "
                        "duration + 120 s; lockstep 4 x duration + 300 s, or duration / rtf + "
                        "120 s)")
-            ->check(CLI::PositiveNumber);
+            ->check(swarm::app::finite_range(0.0, 1e7, true));
         cmd.add_flag("!--no-progress", o.progress, "No progress lines");
         cmd.add_flag("!--no-record", o.record,
                      "Do not record the run's topics (default: swarm record -> OUT/record.swrec)");

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
@@ -16,6 +15,7 @@
 #include <map>
 #include <thread>
 
+#include "swarm/common/child.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/common/log.hpp"
@@ -24,8 +24,6 @@
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/output.hpp"
 #include "swarm/sim/scenario.hpp"
-
-extern char** environ;
 
 namespace swarm::launch {
 
@@ -51,28 +49,10 @@ struct Child {
     bool expected_kill = false;
 };
 
-/// Spawns argv with stdout and stderr appended to log_file, in its own process group (so a
-/// terminal's Ctrl-C reaches only the launcher, which forwards it in order).
+/// Spawns argv with stdout and stderr appended to log_file; it dies with the launcher, even a
+/// SIGKILLed one (common/child.hpp).
 pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log_file) {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_file.c_str(),
-                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    pid_t pid = -1;
-    const int rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    posix_spawnattr_destroy(&attr);
-    if (rc != 0) throw RuntimeError("cannot start " + argv[0] + ": " + std::strerror(rc));
-    return pid;
+    return spawn_child(argv, log_file, /*append=*/true);
 }
 
 void reap(std::vector<Child>& children) {
@@ -345,10 +325,22 @@ int run_launch(const LaunchOptions& o) {
         }
     };
 
+    bool recorder_died = false;
     while (true) {
         drain();
         reap(agents);
         reap(supervisor);
+        reap(recorder);
+        // The run is recorded or it is nothing: summary.json comes from the record. A recorder
+        // that exits during the run (disk full, killed) ends it now, with its name, instead of
+        // a run that goes on unrecorded to the end.
+        if (!recorder.empty() && !recorder[0].running) {
+            log->error(
+                "the recorder exited during the run (exit {}): stopping every process, see {}",
+                recorder[0].exit_code, (dir / "recorder.log").string());
+            recorder_died = true;
+            break;
+        }
         if (o.stop()) {
             log->warn("interrupted: stopping every process");
             interrupted = true;
@@ -415,7 +407,8 @@ int run_launch(const LaunchOptions& o) {
         }
         std::this_thread::sleep_for(20ms);
     }
-    if (interrupted || timed_out || any_running(agents) || any_running(supervisor)) {
+    if (interrupted || timed_out || recorder_died || any_running(agents) ||
+        any_running(supervisor)) {
         stop_all(supervisor, o.grace);
         stop_all(agents, o.grace);
     }
@@ -428,7 +421,7 @@ int run_launch(const LaunchOptions& o) {
     const double wall_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-    bool failed = timed_out;
+    bool failed = timed_out || recorder_died;
     nlohmann::json exits = nlohmann::json::object();
     nlohmann::json killed = nlohmann::json::array();
     for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -438,7 +431,8 @@ int run_launch(const LaunchOptions& o) {
             killed.push_back(i);
             continue;
         }
-        const bool ok = c.exit_code == 0 || (interrupted && c.exit_code == kExitInterrupted);
+        const bool ok =
+            c.exit_code == 0 || ((interrupted || recorder_died) && c.exit_code == kExitInterrupted);
         if (!ok) {
             failed = true;
             log->error("{} failed (exit {}), see {}", c.name, c.exit_code,
@@ -446,7 +440,7 @@ int run_launch(const LaunchOptions& o) {
         }
     }
     if (!(supervisor[0].exit_code == 0 ||
-          (interrupted && supervisor[0].exit_code == kExitInterrupted))) {
+          ((interrupted || recorder_died) && supervisor[0].exit_code == kExitInterrupted))) {
         failed = true;
         log->error("supervisor failed (exit {}), see {}", supervisor[0].exit_code,
                    (dir / "supervisor.log").string());

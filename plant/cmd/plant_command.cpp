@@ -196,7 +196,7 @@ const swarm::app::CommandRegistrar kRegistrar{
                        "ultrastick25e.yaml)")
             ->required();
         cmd.add_option("--speed", opts->speed, "Trim speed [m/s] (default: the file's trim.speed)")
-            ->check(CLI::Range(1.0, 200.0));
+            ->check(swarm::app::finite_range(1.0, 200.0));
         cmd.add_flag("--json", opts->json, "Print JSON instead of text");
         return [opts] { return run(*opts); };
     }};

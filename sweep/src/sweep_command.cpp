@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "swarm/app/command.hpp"
+#include "swarm/common/child.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/common/file.hpp"
 #include "swarm/common/log.hpp"
@@ -98,38 +99,10 @@ struct Job {
     Clock::time_point signal_time;
 };
 
-// Spawns argv with stdout+stderr to log, in its own process group, killed if we die (so a
-// SIGKILLed sweep leaves no orphan runs writing into run directories).
+// Spawns argv with stdout+stderr to log (truncated), in its own process group, killed if we die
+// (so a SIGKILLed sweep leaves no orphan runs writing into run directories; common/child.hpp).
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    const std::string log_path = log.string();
-    const pid_t parent = getpid();
-    const pid_t pid = fork();
-    if (pid < 0) throw swarm::RuntimeError("fork failed");
-    if (pid == 0) {
-        // Child: async-signal-safe calls only.
-        setpgid(0, 0);
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (getppid() != parent) _exit(127);
-        const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            dup2(fd, STDOUT_FILENO);
-            dup2(fd, STDERR_FILENO);
-            close(fd);
-        }
-        const int null_fd = open("/dev/null", O_RDONLY);
-        if (null_fd >= 0) {
-            dup2(null_fd, STDIN_FILENO);
-            close(null_fd);
-        }
-        signal(SIGINT, SIG_DFL);
-        signal(SIGTERM, SIG_DFL);
-        execv(args[0], args.data());
-        _exit(127);
-    }
-    return pid;
+    return swarm::spawn_child(argv, log, /*append=*/false);
 }
 
 class Progress {

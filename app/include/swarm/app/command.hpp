@@ -37,6 +37,10 @@ struct CommandRegistrar {
     CommandRegistrar(std::string name, std::string description, SetupFn setup);
 };
 
+/// A check for a numeric option: a finite number in [lo, hi] (CLI::Range lets NaN through, and
+/// CLI::NonNegativeNumber "nan" and "inf"). `lo_open` excludes lo itself (a value > lo).
+CLI::Validator finite_range(double lo, double hi, bool lo_open = false);
+
 /// True once SIGINT or SIGTERM arrived. Long-running commands poll it and stop cleanly.
 bool stop_requested() noexcept;
 /// Request a stop programmatically (e.g. from a test or a fatal peer condition).
