@@ -10,9 +10,23 @@ target_compile_options(swarm_warnings INTERFACE
 option(SWARM_SANITIZERS "Build with address and undefined-behaviour sanitizers" OFF)
 add_library(swarm_sanitizers INTERFACE)
 add_library(swarm::sanitizers ALIAS swarm_sanitizers)
+# Fuzzing (tests/fuzz, preset `fuzz`): libFuzzer needs clang; every library gets its coverage
+# instrumentation, and a UB report stops the run (a finding, not a log line).
+option(SWARM_FUZZ "Build the libFuzzer targets (clang only; implies SWARM_SANITIZERS)" OFF)
+if(SWARM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SWARM_FUZZ needs clang (libFuzzer): use the `fuzz` preset")
+  endif()
+  set(SWARM_SANITIZERS ON)
+endif()
 if(SWARM_SANITIZERS)
   target_compile_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(swarm_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+if(SWARM_FUZZ)
+  target_compile_options(swarm_sanitizers INTERFACE -fsanitize=fuzzer-no-link
+                         -fno-sanitize-recover=undefined)
+  target_link_options(swarm_sanitizers INTERFACE -fno-sanitize-recover=undefined)
 endif()
 
 # swarm_add_command(<target> SOURCES ...  LIBS ...)

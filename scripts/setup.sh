@@ -13,6 +13,8 @@ PACKAGES=(
   nlohmann-json3-dev libsqlite3-dev sqlite3
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fuzzing (scripts/fuzz.sh, preset fuzz): clang-14 with libFuzzer and the sanitizer runtimes
+  clang-14 libclang-rt-14-dev
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
   # deployment checks: compose validation and network namespaces

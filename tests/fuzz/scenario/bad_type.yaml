@@ -1,0 +1,4 @@
+agents:
+  count: ten
+phases:
+  - {mu: 1}

@@ -1,0 +1,4 @@
+time: {duration: 1}
+phases:
+  - {mu: 1}
+  - {mu: 0}

@@ -1,0 +1,3 @@
+agents: {count: 3
+phases:
+  - {mu: 1}
