@@ -411,6 +411,12 @@ class SqliteCursor final : public MessageCursor {
         out.writer_seq = static_cast<std::uint64_t>(sqlite3_column_int64(s, 2));
         out.source_timestamp_ns = sqlite3_column_int64(s, 3);
         out.reception_timestamp_ns = sqlite3_column_int64(s, 4);
+        if (out.reception_timestamp_ns < 0) {
+            done_ = true;
+            throw RecordingFormatError("recording '" + db_->path + "': message " +
+                                       std::to_string(out.writer_seq) + " on '" + out.topic +
+                                       "' has a negative reception time (corrupt)");
+        }
         if (with_payload_) {
             const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 5));
             const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s, 5));
@@ -495,6 +501,12 @@ class SqliteReader final : public StorageReader {
             info.message_count = static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 3));
             info.first_reception_ns = sqlite3_column_int64(st.get(), 4);
             info.last_reception_ns = sqlite3_column_int64(st.get(), 5);
+            // Reception times are ns since the Unix epoch: never negative, so differences of
+            // two never overflow (a corrupt -9e18 did in `swarm info`, found by fuzzing).
+            if (info.message_count > 0 && info.first_reception_ns < 0) {
+                throw RecordingFormatError("recording '" + db_->path + "': topic '" + info.name +
+                                           "' has a negative reception time (corrupt)");
+            }
             info.payload_bytes = static_cast<std::uint64_t>(sqlite3_column_double(st.get(), 6));
             out.push_back(std::move(info));
         }

@@ -271,6 +271,25 @@ TEST(SqliteStorage, AnUnknownPayloadEncodingIsAFormatError) {
     expect_format_error(path, "topic 'swarm_state' has payload encoding 'json', expected 'xcdr1'");
 }
 
+// Found by fuzzing: a reception time of -9e18 overflowed `last - first` in `swarm info` (UB).
+TEST(SqliteStorage, ANegativeReceptionTimeIsAFormatError) {
+    ScratchDir dir("negative");
+    const std::string path = dir.file("a.swrec");
+    {
+        auto w = open_writer(path);
+        auto m = make_message("swarm_state", 1, 1, 1'800'000'000'000'000'000);
+        w->write(std::span(&m, 1));
+        w->close();
+    }
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE messages SET reception_ts = -8961914259155220504", nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+    expect_format_error(path, "negative reception time");
+}
+
 TEST(SqliteStorage, ClearErrorForNewerSchemaVersion) {
     ScratchDir dir("version");
     const std::string path = dir.file("a.swrec");
