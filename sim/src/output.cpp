@@ -256,7 +256,9 @@ nlohmann::json make_summary(
 
 void write_json(const std::filesystem::path& file, const nlohmann::json& json) {
     auto out = open_out(file);
-    out << json.dump(2) << '\n';
+    // Strings may come from a recording (vendor, command line, scenario name): invalid UTF-8
+    // is replaced (U+FFFD), not an exception (found by fuzzing the recording reader).
+    out << json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     if (!out) throw RuntimeError(file.string() + ": write failed");
 }
 
