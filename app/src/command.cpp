@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -21,8 +22,9 @@ CommandRegistrar::CommandRegistrar(std::string name, std::string description, Se
 }
 
 CLI::Validator finite_range(double lo, double hi, bool lo_open) {
-    const std::string desc =
-        std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+    const std::string desc = buf;
     return CLI::Validator(
         [lo, hi, lo_open, desc](std::string& text) -> std::string {
             char* end = nullptr;

@@ -33,13 +33,16 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
         cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
         cmd.add_option("--network-config", o.network_config, "Vendor network XML");
         cmd.add_option("--start-delay", o.start_delay, "Epoch = ready time + this [s]")
+            ->check(swarm::app::finite_range(0.0, 3600.0))
             ->capture_default_str();
         cmd.add_option("--lead", o.lead, "Publish phase commands this early [s]")
+            ->check(swarm::app::finite_range(0.0, 3600.0))
             ->capture_default_str();
         cmd.add_option("--wait-agents", o.wait_agents,
                        "Wait for this many agents to announce themselves before the epoch")
             ->capture_default_str();
         cmd.add_option("--wait-timeout", o.wait_timeout, "Stop waiting for agents after [s]")
+            ->check(swarm::app::finite_range(0.0, 1e6))
             ->capture_default_str();
         cmd.add_option("--time", cli->time,
                        "realtime (publish an epoch; agents step on the wall clock) | lockstep "
@@ -47,9 +50,11 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->check(CLI::IsMember({"realtime", "lockstep"}))
             ->capture_default_str();
         cmd.add_option("--rtf", o.rtf, "Lockstep: pace to this real-time factor (0: max speed)")
+            ->check(swarm::app::finite_range(0.0, 1e6))
             ->capture_default_str();
         cmd.add_option("--member-timeout", o.member_timeout,
                        "Lockstep: remove a member that does not answer a grant within this [s]")
+            ->check(swarm::app::finite_range(0.0, 3600.0, true))
             ->capture_default_str();
         cmd.add_option("--window", o.window,
                        "Lockstep: the members may run this many steps beyond the step every "
@@ -59,6 +64,7 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->capture_default_str();
         cmd.add_option("--progress-interval", o.progress_interval,
                        "Lockstep: progress line every this many wall seconds (0: none)")
+            ->check(swarm::app::finite_range(0.0, 1e6))
             ->capture_default_str();
         cmd.add_option("--result", o.result_file,
                        "Lockstep: write the result (steps, members, removals, state hash) as JSON");
