@@ -15,6 +15,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # habits checked by the tests: formatting and static analysis
   clang-format clang-tidy
+  # fuzzing (scripts/fuzz.sh, preset fuzz): clang-14 with libFuzzer and the sanitizer runtimes
+  clang-14 libclang-rt-14-dev
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
   # deployment checks: compose validation and network namespaces

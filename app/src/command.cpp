@@ -1,6 +1,10 @@
 #include "swarm/app/command.hpp"
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 namespace swarm::app {
 
@@ -15,6 +19,25 @@ std::vector<CommandSpec>& command_registry() {
 
 CommandRegistrar::CommandRegistrar(std::string name, std::string description, SetupFn setup) {
     command_registry().push_back({std::move(name), std::move(description), std::move(setup)});
+}
+
+CLI::Validator finite_range(double lo, double hi, bool lo_open) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+    const std::string desc = buf;
+    return CLI::Validator(
+        [lo, hi, lo_open, desc](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
+                return "value " + text + " is not a finite number";
+            }
+            if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+                return "value " + text + " out of range " + desc;
+            }
+            return std::string();
+        },
+        "FINITE in " + desc);
 }
 
 bool stop_requested() noexcept { return g_stop.load(std::memory_order_relaxed); }

@@ -134,6 +134,27 @@ class SqliteWriter final : public StorageWriter {
                 fs::remove(path + suffix, ec);
             }
         }
+        try {
+            create();
+        } catch (...) {
+            // A file we created but could not initialise (disk full, read-only directory)
+            // would block the retry ("already exists"): remove it, it holds nothing.
+            ins_msg_ = {};
+            ins_topic_ = {};
+            ins_type_ = {};
+            ins_writer_ = {};
+            ins_meta_ = {};
+            if (db_.handle) sqlite3_close_v2(db_.handle);
+            db_.handle = nullptr;
+            for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+                fs::remove(path + suffix, ec);
+            }
+            throw;
+        }
+    }
+
+    void create() {
+        const std::string& path = db_.path;
         const int rc = sqlite3_open_v2(
             path.c_str(), &db_.handle,
             SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
@@ -390,6 +411,12 @@ class SqliteCursor final : public MessageCursor {
         out.writer_seq = static_cast<std::uint64_t>(sqlite3_column_int64(s, 2));
         out.source_timestamp_ns = sqlite3_column_int64(s, 3);
         out.reception_timestamp_ns = sqlite3_column_int64(s, 4);
+        if (out.reception_timestamp_ns < 0) {
+            done_ = true;
+            throw RecordingFormatError("recording '" + db_->path + "': message " +
+                                       std::to_string(out.writer_seq) + " on '" + out.topic +
+                                       "' has a negative reception time (corrupt)");
+        }
         if (with_payload_) {
             const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 5));
             const auto n = static_cast<std::size_t>(sqlite3_column_bytes(s, 5));
@@ -474,6 +501,12 @@ class SqliteReader final : public StorageReader {
             info.message_count = static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 3));
             info.first_reception_ns = sqlite3_column_int64(st.get(), 4);
             info.last_reception_ns = sqlite3_column_int64(st.get(), 5);
+            // Reception times are ns since the Unix epoch: never negative, so differences of
+            // two never overflow (a corrupt -9e18 did in `swarm info`, found by fuzzing).
+            if (info.message_count > 0 && info.first_reception_ns < 0) {
+                throw RecordingFormatError("recording '" + db_->path + "': topic '" + info.name +
+                                           "' has a negative reception time (corrupt)");
+            }
             info.payload_bytes = static_cast<std::uint64_t>(sqlite3_column_double(st.get(), 6));
             out.push_back(std::move(info));
         }
@@ -591,9 +624,19 @@ class SqliteReader final : public StorageReader {
         auto catalog = std::make_shared<Catalog>();
         {
             Stmt st = prepare(
-                "SELECT t.id, t.name, ty.name FROM topics t JOIN types ty ON ty.id = t.type_id");
+                "SELECT t.id, t.name, ty.name, ty.encoding FROM topics t JOIN types ty ON ty.id "
+                "= t.type_id");
             int rc;
+            const std::string expected = StorageWriterOptions{}.payload_encoding;
             while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
+                // Every payload decoder here reads XCDR1; another encoding would decode as
+                // garbage (or not at all), so it is a format error naming the topic.
+                const std::string encoding = column_text(st.get(), 3);
+                if (encoding != expected) {
+                    throw RecordingFormatError(
+                        "recording '" + db_->path + "': topic '" + column_text(st.get(), 1) +
+                        "' has payload encoding '" + encoding + "', expected '" + expected + "'");
+                }
                 catalog->topics[sqlite3_column_int64(st.get(), 0)] =
                     TopicRow{column_text(st.get(), 1), column_text(st.get(), 2)};
             }
