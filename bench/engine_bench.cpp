@@ -1,5 +1,7 @@
-// Engine step throughput (agent-steps per second) at fixed neighbour density, kd-tree against
-// brute-force neighbour search, and the paper's all-to-all case.
+// Engine step throughput (agent-steps per second) at fixed neighbour density: the cell list (the
+// default), the kd-tree and brute-force neighbour search, the paper's all-to-all case, and the
+// cell list and all-to-all on 2 threads. Rates are over wall-clock time (UseRealTime), so the
+// threaded cases count both cores; bench/numpy_step.py is the numpy + cKDTree reference.
 //
 // Swarm: N point masses uniform in a cube of side 30 m * (N / 1000)^(1/3) (one agent per 27 m^3,
 // so about 4/3 pi 4^3 / 27 = 9.9 agents inside the 4 m sensing radius of an interior agent),
@@ -36,11 +38,12 @@ phases:
 }
 
 void run_steps(benchmark::State& state, swarm::sim::NeighbourSearch search,
-               const std::string& radius) {
+               const std::string& radius, int threads = 1) {
     const int n = static_cast<int>(state.range(0));
     const auto scenario = bench_scenario(n, radius);
     const auto initial = swarm::sim::initial_states(scenario);
     auto engine = std::make_unique<swarm::sim::Engine>(scenario, initial, search);
+    engine->set_threads(threads);
     engine->step();  // first step sizes the buffers
     std::size_t neighbours = 0;
     std::int64_t steps = 0;
@@ -48,6 +51,7 @@ void run_steps(benchmark::State& state, swarm::sim::NeighbourSearch search,
         if (engine->step_index() >= kResetSteps) {
             state.PauseTiming();
             engine = std::make_unique<swarm::sim::Engine>(scenario, initial, search);
+            engine->set_threads(threads);
             engine->step();
             state.ResumeTiming();
         }
@@ -61,6 +65,12 @@ void run_steps(benchmark::State& state, swarm::sim::NeighbourSearch search,
         steps > 0 ? static_cast<double>(neighbours) / (static_cast<double>(steps) * n) : 0.0;
 }
 
+void BM_StepCells(benchmark::State& state) {
+    run_steps(state, swarm::sim::NeighbourSearch::kCellList, "4");
+}
+void BM_StepCells2Threads(benchmark::State& state) {
+    run_steps(state, swarm::sim::NeighbourSearch::kCellList, "4", 2);
+}
 void BM_StepKdTree(benchmark::State& state) {
     run_steps(state, swarm::sim::NeighbourSearch::kKdTree, "4");
 }
@@ -69,18 +79,30 @@ void BM_StepBruteForce(benchmark::State& state) {
 }
 // The paper's setting: everyone senses everyone (no index), O(N^2) repulsion.
 void BM_StepAllToAll(benchmark::State& state) {
-    run_steps(state, swarm::sim::NeighbourSearch::kKdTree, "inf");
+    run_steps(state, swarm::sim::NeighbourSearch::kCellList, "inf");
+}
+void BM_StepAllToAll2Threads(benchmark::State& state) {
+    run_steps(state, swarm::sim::NeighbourSearch::kCellList, "inf", 2);
 }
 
 }  // namespace
 
-BENCHMARK(BM_StepKdTree)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepBruteForce)
+#define SWARM_SIZES(b) b->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)
+SWARM_SIZES(BENCHMARK(BM_StepCells))->UseRealTime();
+SWARM_SIZES(BENCHMARK(BM_StepCells2Threads))->UseRealTime();
+SWARM_SIZES(BENCHMARK(BM_StepKdTree))->UseRealTime();
+SWARM_SIZES(BENCHMARK(BM_StepBruteForce))->UseRealTime();
+BENCHMARK(BM_StepAllToAll)
     ->Arg(10)
     ->Arg(100)
     ->Arg(1000)
-    ->Arg(10000)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepAllToAll)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK(BM_StepAllToAll2Threads)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -15,6 +15,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
+  # bench/numpy_step.py: the numpy + cKDTree reference of the engine benchmark
+  python3-scipy
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
 )

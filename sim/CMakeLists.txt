@@ -4,13 +4,14 @@ add_library(swarm_sim STATIC
   src/random.cpp
   src/scenario.cpp
   src/engine.cpp
+  src/step_pool.cpp
   src/output.cpp
   src/state_hash.cpp
 )
 add_library(swarm::sim ALIAS swarm_sim)
 target_include_directories(swarm_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_sim PUBLIC swarm::guidance swarm::plant nlohmann_json::nlohmann_json
-                      PRIVATE yaml-cpp swarm::warnings swarm::sanitizers)
+                      Threads::Threads PRIVATE yaml-cpp swarm::warnings swarm::sanitizers)
 
 # Subcommands of `swarm`.
 # `swarm sim` also runs agent::NetworkEngine (the agents' receive path) for impaired links.

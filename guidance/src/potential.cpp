@@ -1,6 +1,12 @@
 #include "swarm/guidance/potential.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace swarm::guidance {
 
@@ -29,24 +35,200 @@ double pair_repulsion_potential(double dist, const PhaseParams& p) noexcept {
     return p.c_r * std::exp(-dist / p.l_r);
 }
 
+namespace {
+
+constexpr double kLog2e = 1.4426950408889634074;
+// Cody-Waite: ln2_hi has 32 trailing zero bits, so k ln2_hi is exact for |k| < 2^21.
+constexpr double kLn2Hi = 6.93147180369123816490e-01;
+constexpr double kLn2Lo = 1.90821492927058770002e-10;
+// Adding 1.5 2^52 rounds to an integer in the low mantissa bits; the bias 1023 rides along so
+// that those bits, shifted into the exponent field, are the biased exponent of 2^-k.
+constexpr double kShifter = 6755399441055744.0 + 1023.0;
+constexpr double kClamp = 708.0;       // keeps 2^-k normal
+constexpr double kZeroAbove = 708.39;  // exp(-t) below the smallest normal: return 0
+// 1/13! .. 1/2!, 1, 1: Horner coefficients of the degree-13 Taylor polynomial.
+constexpr double kPoly[14] = {1.0 / 6227020800.0,
+                              1.0 / 479001600.0,
+                              1.0 / 39916800.0,
+                              1.0 / 3628800.0,
+                              1.0 / 362880.0,
+                              1.0 / 40320.0,
+                              1.0 / 5040.0,
+                              1.0 / 720.0,
+                              1.0 / 120.0,
+                              1.0 / 24.0,
+                              1.0 / 6.0,
+                              0.5,
+                              1.0,
+                              1.0};
+
+// The scalar form of every operation below; the AVX2 kernel performs the same IEEE operations in
+// the same order per lane (no fused multiply-add: -ffp-contract=off), so both give identical bits.
+double exp_neg_scalar(double t) noexcept {
+    const double tc = kClamp < t ? kClamp : t;  // NaN passes
+    const double kd = -tc * kLog2e + kShifter;
+    const double k = kd - kShifter;  // -round(t / ln2), exact
+    const double r = (-tc - k * kLn2Hi) - k * kLn2Lo;
+    double poly = kPoly[0];
+#pragma GCC unroll 13
+    for (int c = 1; c < 14; ++c) poly = poly * r + kPoly[c];
+    const auto bits = std::bit_cast<std::uint64_t>(kd) << 52;
+    const double result = poly * std::bit_cast<double>(bits);
+    return t > kZeroAbove ? 0.0 : result;
+}
+
+constexpr std::size_t kLanes = 4;
+
+void repulsion_scalar(double xi, double yi, double zi, const double* x, const double* y,
+                      const double* z, std::size_t n, double amplitude, double inv_length,
+                      double* acc) noexcept {  // acc: 3 x kLanes lane sums
+    for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t l = j % kLanes;
+        const double dx = xi - x[j];
+        const double dy = yi - y[j];
+        const double dz = zi - z[j];
+        const double d2 = (dx * dx + dy * dy) + dz * dz;
+        const double dist = std::sqrt(d2);
+        const double e = exp_neg_scalar(dist * inv_length);
+        const double w = !(d2 <= 0.0) ? amplitude * e / dist : 0.0;  // coincident: 0; NaN stays
+        acc[l] += w * dx;
+        acc[kLanes + l] += w * dy;
+        acc[2 * kLanes + l] += w * dz;
+    }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) inline __m256d exp_neg_avx2(__m256d t) noexcept {
+    const __m256d tc = _mm256_min_pd(_mm256_set1_pd(kClamp), t);  // NaN passes (second operand)
+    const __m256d neg = _mm256_xor_pd(tc, _mm256_set1_pd(-0.0));
+    const __m256d kd =
+        _mm256_add_pd(_mm256_mul_pd(neg, _mm256_set1_pd(kLog2e)), _mm256_set1_pd(kShifter));
+    const __m256d k = _mm256_sub_pd(kd, _mm256_set1_pd(kShifter));
+    const __m256d r = _mm256_sub_pd(_mm256_sub_pd(neg, _mm256_mul_pd(k, _mm256_set1_pd(kLn2Hi))),
+                                    _mm256_mul_pd(k, _mm256_set1_pd(kLn2Lo)));
+    __m256d poly = _mm256_set1_pd(kPoly[0]);
+#pragma GCC unroll 13
+    for (int c = 1; c < 14; ++c) {
+        poly = _mm256_add_pd(_mm256_mul_pd(poly, r), _mm256_set1_pd(kPoly[c]));
+    }
+    const __m256d scale = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_castpd_si256(kd), 52));
+    const __m256d result = _mm256_mul_pd(poly, scale);
+    const __m256d zero = _mm256_cmp_pd(t, _mm256_set1_pd(kZeroAbove), _CMP_GT_OQ);
+    return _mm256_andnot_pd(zero, result);
+}
+
+__attribute__((target("avx2"))) void repulsion_avx2(double xi, double yi, double zi,
+                                                    const double* x, const double* y,
+                                                    const double* z, std::size_t n,
+                                                    double amplitude, double inv_length,
+                                                    double* acc) noexcept {
+    const __m256d vxi = _mm256_set1_pd(xi);
+    const __m256d vyi = _mm256_set1_pd(yi);
+    const __m256d vzi = _mm256_set1_pd(zi);
+    const __m256d va = _mm256_set1_pd(amplitude);
+    const __m256d vinv = _mm256_set1_pd(inv_length);
+    __m256d ax = _mm256_setzero_pd();
+    __m256d ay = _mm256_setzero_pd();
+    __m256d az = _mm256_setzero_pd();
+    for (std::size_t j = 0; j + kLanes <= n; j += kLanes) {
+        const __m256d dx = _mm256_sub_pd(vxi, _mm256_loadu_pd(x + j));
+        const __m256d dy = _mm256_sub_pd(vyi, _mm256_loadu_pd(y + j));
+        const __m256d dz = _mm256_sub_pd(vzi, _mm256_loadu_pd(z + j));
+        const __m256d d2 = _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+        const __m256d dist = _mm256_sqrt_pd(d2);
+        const __m256d e = exp_neg_avx2(_mm256_mul_pd(dist, vinv));
+        const __m256d w = _mm256_and_pd(_mm256_div_pd(_mm256_mul_pd(va, e), dist),
+                                        _mm256_cmp_pd(d2, _mm256_setzero_pd(), _CMP_NLE_UQ));
+        ax = _mm256_add_pd(ax, _mm256_mul_pd(w, dx));
+        ay = _mm256_add_pd(ay, _mm256_mul_pd(w, dy));
+        az = _mm256_add_pd(az, _mm256_mul_pd(w, dz));
+    }
+    const std::size_t j = n - n % kLanes;
+    _mm256_storeu_pd(acc, ax);
+    _mm256_storeu_pd(acc + kLanes, ay);
+    _mm256_storeu_pd(acc + 2 * kLanes, az);
+    // The tail (< 4) as in the scalar form, continuing lanes 0.. of the same sums.
+    repulsion_scalar(xi, yi, zi, x + j, y + j, z + j, n - j, amplitude, inv_length, acc);
+}
+
+// Both forms give the same bits, so a call before this is initialised (static initialisation
+// order) merely runs the scalar form.
+const bool kHaveAvx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+}();
+#else
+constexpr bool kHaveAvx2 = false;
+#endif
+
+void repulsion_kernel(double xi, double yi, double zi, const double* x, const double* y,
+                      const double* z, std::size_t n, double amplitude, double inv_length,
+                      double* out, bool allow_simd) noexcept {
+    double acc[3 * kLanes] = {};
+#if defined(__x86_64__)
+    if (allow_simd && kHaveAvx2) {
+        repulsion_avx2(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+    } else {
+        repulsion_scalar(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+    }
+#else
+    (void)allow_simd;
+    repulsion_scalar(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+#endif
+    for (int c = 0; c < 3; ++c) {
+        const double* a = acc + c * kLanes;
+        out[c] = (a[0] + a[1]) + (a[2] + a[3]);
+    }
+}
+
+}  // namespace
+
+double exp_neg(double t) noexcept { return exp_neg_scalar(t); }
+
+bool repulsion_uses_simd() noexcept { return kHaveAvx2; }
+
+Eigen::Vector3d repulsion_velocity_reference(const Eigen::Vector3d& xi,
+                                             const NeighbourPositions& nb,
+                                             const PhaseParams& p) noexcept {
+    double out[3];
+    repulsion_kernel(xi.x(), xi.y(), xi.z(), nb.x, nb.y, nb.z, nb.size, p.c_r / p.l_r, 1.0 / p.l_r,
+                     out, false);
+    return {out[0], out[1], out[2]};
+}
+
+namespace {
+thread_local NeighbourBuffer t_scratch;  // the span overloads' copy, per thread, reused
+
+}  // namespace
+
+Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi, const NeighbourPositions& nb,
+                                   const PhaseParams& p) noexcept {
+    double out[3];
+    repulsion_kernel(xi.x(), xi.y(), xi.z(), nb.x, nb.y, nb.z, nb.size, p.c_r / p.l_r, 1.0 / p.l_r,
+                     out, true);
+    return {out[0], out[1], out[2]};
+}
+
 Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi,
                                    std::span<const Eigen::Vector3d> neighbours,
                                    const PhaseParams& p) noexcept {
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    for (const auto& xj : neighbours) {
-        const Eigen::Vector3d xij = xi - xj;
-        const double dist = xij.norm();
-        if (dist <= 0.0) continue;  // coincident: direction undefined, contributes nothing
-        v += (p.c_r / p.l_r) * std::exp(-dist / p.l_r) / dist * xij;
-    }
-    return v;
+    t_scratch.assign(neighbours);
+    return repulsion_velocity(xi, t_scratch.view(), p);
+}
+
+Eigen::Vector3d velocity_field(const Eigen::Vector3d& xi, const Eigen::Vector3d& origin,
+                               const NeighbourPositions& neighbours,
+                               const PhaseParams& p) noexcept {
+    return -steering_gradient(xi - origin, p) + repulsion_velocity(xi, neighbours, p) +
+           Eigen::Vector3d(p.u_x, 0.0, 0.0);
 }
 
 Eigen::Vector3d velocity_field(const Eigen::Vector3d& xi, const Eigen::Vector3d& origin,
                                std::span<const Eigen::Vector3d> neighbours,
                                const PhaseParams& p) noexcept {
-    return -steering_gradient(xi - origin, p) + repulsion_velocity(xi, neighbours, p) +
-           Eigen::Vector3d(p.u_x, 0.0, 0.0);
+    t_scratch.assign(neighbours);
+    return velocity_field(xi, origin, t_scratch.view(), p);
 }
 
 double swarm_energy(std::span<const Eigen::Vector3d> positions, const Eigen::Vector3d& origin,

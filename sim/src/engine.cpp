@@ -94,56 +94,101 @@ Engine::Engine(const Scenario& scenario, std::vector<plant::VehicleState> initia
     : scenario_(scenario), schedule_(scenario), search_(search) {
     vehicles_.reserve(initial.size());
     for (const auto& s : initial) vehicles_.push_back(plant::make_vehicle(scenario.vehicle, s));
-    positions_.resize(vehicles_.size());
-    neighbours_.reserve(vehicles_.size());
-    index_buffer_.reserve(vehicles_.size());
+    const std::size_t n = vehicles_.size();
+    positions_.resize(n);
+    px_.resize(n);
+    py_.resize(n);
+    pz_.resize(n);
+    set_threads(1);
+}
+
+void Engine::set_threads(int threads) {
+    if (threads < 1) throw ConfigError("threads: must be >= 1, got " + std::to_string(threads));
+    const std::size_t n = vehicles_.size();
+    workers_.assign(static_cast<std::size_t>(threads), Worker{});
+    for (auto& w : workers_) {
+        w.neighbours.reserve(n);
+        w.indices.reserve(n);
+    }
+    pool_ = threads > 1 ? std::make_unique<StepPool>(threads) : nullptr;
 }
 
 void Engine::step() noexcept {
     if (done()) return;
     const std::size_t n = vehicles_.size();
-    for (std::size_t i = 0; i < n; ++i) positions_[i] = vehicles_[i]->state().position;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3d p = vehicles_[i]->state().position;
+        positions_[i] = p;
+        px_[i] = p.x();
+        py_[i] = p.y();
+        pz_[i] = p.z();
+    }
 
     const double radius = scenario_.network.sensing_radius;
-    const bool everyone = std::isinf(radius);
-    if (!everyone && search_ == NeighbourSearch::kKdTree) index_.rebuild(positions_);
+    if (!std::isinf(radius)) {
+        if (search_ == NeighbourSearch::kKdTree) index_.rebuild(positions_);
+        if (search_ == NeighbourSearch::kCellList) cells_.rebuild(positions_, radius);
+    }
 
-    const std::size_t phase = schedule_.phase_at(k_);
-    StepContext ctx;
-    ctx.t = schedule_.time(k_);
-    ctx.dt = schedule_.dt();
-    ctx.origin = schedule_.formation_origin(k_);
-    ctx.params = scenario_.phases[phase].params;
-    const bool kick = scenario_.perturbation.enabled && scenario_.perturbation.amplitude > 0.0 &&
-                      phase > 0 && schedule_.start_step(phase) == k_;
+    phase_ = schedule_.phase_at(k_);
+    ctx_.t = schedule_.time(k_);
+    ctx_.dt = schedule_.dt();
+    ctx_.origin = schedule_.formation_origin(k_);
+    ctx_.params = scenario_.phases[phase_].params;
+    kick_ = scenario_.perturbation.enabled && scenario_.perturbation.amplitude > 0.0 &&
+            phase_ > 0 && schedule_.start_step(phase_) == k_;
 
+    if (pool_) {
+        pool_->run([](void* self, int t) { static_cast<Engine*>(self)->step_range(t); }, this);
+    } else {
+        step_range(0);
+    }
     neighbour_count_ = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        neighbours_.clear();
+    for (const auto& w : workers_) neighbour_count_ += w.neighbour_count;
+    ++k_;
+}
+
+void Engine::step_range(int thread) noexcept {
+    const std::size_t n = vehicles_.size();
+    const auto parts = workers_.size();
+    const auto t = static_cast<std::size_t>(thread);
+    const std::size_t begin = n * t / parts;
+    const std::size_t end = n * (t + 1) / parts;
+    Worker& w = workers_[t];
+    w.neighbour_count = 0;
+    const double radius = scenario_.network.sensing_radius;
+    const bool everyone = std::isinf(radius);
+    StepContext ctx = ctx_;
+    for (std::size_t i = begin; i < end; ++i) {
+        w.neighbours.clear();
         if (everyone) {
-            for (std::size_t j = 0; j < n; ++j) {
-                if (j != i) neighbours_.push_back(positions_[j]);
-            }
+            w.neighbours.append(px_.data(), py_.data(), pz_.data(), 0, i);
+            w.neighbours.append(px_.data(), py_.data(), pz_.data(), i + 1, n);
         } else {
-            if (search_ == NeighbourSearch::kKdTree) {
-                index_.radius_query(positions_[i], radius, index_buffer_);
-            } else {
-                guidance::brute_force_radius(positions_, positions_[i], radius, index_buffer_);
+            switch (search_) {
+                case NeighbourSearch::kCellList:
+                    cells_.radius_query(positions_[i], radius, w.indices);
+                    break;
+                case NeighbourSearch::kKdTree:
+                    index_.radius_query(positions_[i], radius, w.indices);
+                    break;
+                case NeighbourSearch::kBruteForce:
+                    guidance::brute_force_radius(positions_, positions_[i], radius, w.indices);
+                    break;
             }
-            for (const std::size_t j : index_buffer_) {  // ascending id
-                if (j != i) neighbours_.push_back(positions_[j]);
+            for (const std::size_t j : w.indices) {  // ascending id
+                if (j != i) w.neighbours.push_back(positions_[j]);
             }
         }
-        neighbour_count_ += neighbours_.size();
+        w.neighbour_count += w.neighbours.size();
         ctx.kick =
-            kick
+            kick_
                 ? Eigen::Vector3d(switch_perturbation(scenario_.seed, static_cast<std::uint32_t>(i),
-                                                      phase, scenario_.perturbation.amplitude) /
+                                                      phase_, scenario_.perturbation.amplitude) /
                                   ctx.dt)
                 : Eigen::Vector3d::Zero();
-        (void)step_agent(*vehicles_[i], neighbours_, ctx);
+        (void)step_agent(*vehicles_[i], w.neighbours.view(), ctx);
     }
-    ++k_;
 }
 
 void Stepper::snapshot(guidance::Frame& frame) const {

@@ -25,7 +25,8 @@ struct SimOptions {
     std::string out;
     std::optional<double> duration;
     std::vector<std::string> overrides;
-    std::string neighbours = "kdtree";
+    std::string neighbours = "cells";
+    int threads = 1;
     std::string engine = "auto";
 };
 
@@ -69,9 +70,12 @@ int run_sim(const SimOptions& o) {
         scenario = grid;
         stepper = std::make_unique<agent::NetworkEngine>(scenario);
     } else {
-        const auto search = o.neighbours == "brute" ? sim::NeighbourSearch::kBruteForce
-                                                    : sim::NeighbourSearch::kKdTree;
-        stepper = std::make_unique<sim::Engine>(scenario, search);
+        const auto search = o.neighbours == "brute"    ? sim::NeighbourSearch::kBruteForce
+                            : o.neighbours == "kdtree" ? sim::NeighbourSearch::kKdTree
+                                                       : sim::NeighbourSearch::kCellList;
+        auto e = std::make_unique<sim::Engine>(scenario, search);
+        e->set_threads(o.threads);
+        stepper = std::move(e);
     }
     sim::Stepper& engine = *stepper;
     log->info("{}: {} agents, {} s at dt = {} s, seed {}, {} engine -> {}", scenario.name,
@@ -109,6 +113,7 @@ int run_sim(const SimOptions& o) {
     info.interrupted = result.interrupted;
     info.wall_time_s = wall;
     info.extra["neighbour_search"] = network ? "kdtree-per-agent" : o.neighbours;
+    info.extra["threads"] = network ? 1 : o.threads;
     info.extra["states"] = {{"count", result.state_count}, {"hash", result.state_hash_hex}};
     if (network) {
         const agent::LinkTotals l = static_cast<agent::NetworkEngine&>(engine).totals();
@@ -171,13 +176,17 @@ const swarm::app::CommandRegistrar kRegisterSim{
                        "--set agents.count=20 (repeatable)")
             ->allow_extra_args(false);
         cmd.add_option("--neighbours", o->neighbours,
-                       "Neighbour search for a finite sensing radius: kdtree (default) or brute "
-                       "(linear scan, same result)")
-            ->check(CLI::IsMember({"kdtree", "brute"}));
+                       "Neighbour search for a finite sensing radius: cells (default: uniform "
+                       "grid), kdtree or brute (linear scan); all give the same result")
+            ->check(CLI::IsMember({"cells", "kdtree", "brute"}));
+        cmd.add_option("--threads", o->threads,
+                       "Threads stepping the agents (snapshot engine; the result is the same for "
+                       "any count). Default 1")
+            ->check(CLI::Range(1, 256));
         cmd.add_option("--engine", o->engine,
                        "auto (default): the network engine when links are impaired or "
                        "network.dead_reckoning is set, else the snapshot engine | snapshot: one "
-                       "kd-tree per step, every agent sees every state at once | network: the "
+                       "cell list per step, every agent sees every state at once | network: the "
                        "distributed agents' receive path in memory (link model, latency queue, "
                        "peer table), equal to `swarm launch --time lockstep`")
             ->check(CLI::IsMember({"auto", "snapshot", "network"}))

@@ -47,6 +47,7 @@ struct Options {
     std::string out;
     std::string engine = "lockstep";
     int jobs = 0;
+    int threads = 0;
     int domain_base = 120;
     std::string vendor;
     double timeout = 0;
@@ -217,6 +218,11 @@ int run_sweep(const Options& o) {
     const int jobs =
         o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
+    // Threads per `swarm sim` child: the cores shared out among the runs at a time (so 1 per
+    // child whenever jobs >= cores, the default); lockstep children are DDS processes, no option.
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
+
     // The child's arguments; `key` leaves out what may differ between resumes (exe, domain).
     auto child_args = [&](const sweep::RunSpec& r, int slot, std::string* key) {
         const fs::path rundir = dir / "runs" / r.id;
@@ -229,6 +235,9 @@ int run_sweep(const Options& o) {
         if (o.engine == "sim") {
             both("sim");
             both(spec.scenario.string());
+            // Not in the key: the result does not depend on the thread count.
+            a.push_back("--threads");
+            a.push_back(std::to_string(threads));
         } else {
             both("launch");
             both(spec.scenario.string());
@@ -419,6 +428,11 @@ const swarm::app::CommandRegistrar kRegisterSweep{
             ->capture_default_str();
         cmd.add_option("--jobs,-j", o->jobs, "Runs at a time (default: number of cores)")
             ->check(CLI::NonNegativeNumber);
+        cmd.add_option("--threads", o->threads,
+                       "Threads per `swarm sim` run (--engine sim; same results for any count). "
+                       "Default 0: cores / jobs, at least 1 (so 1 per run when --jobs is the "
+                       "number of cores)")
+            ->check(CLI::Range(0, 256));
         cmd.add_option("--domain-base", o->domain_base,
                        "DDS domain of lockstep slot 0; slot i uses base + i")
             ->check(CLI::Range(0, 232))

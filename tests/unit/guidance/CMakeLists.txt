@@ -4,3 +4,4 @@ swarm_unit_test(guidance_analysis_test SOURCES analysis_test.cpp LIBS swarm::gui
 swarm_unit_test(guidance_commands_test SOURCES commands_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_metrics_test SOURCES metrics_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_formation_sim_test SOURCES formation_sim_test.cpp LIBS swarm::guidance)
+swarm_unit_test(guidance_cell_list_test SOURCES cell_list_test.cpp LIBS swarm::guidance)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -125,6 +127,74 @@ TEST(SwarmEnergy, MovingFrameVelocityIsMinusGradientSoEnergyDecreases) {
             EXPECT_LE(rate, 0.0);
         }
     }
+}
+
+TEST(ExpNeg, WithinTwoUlpOfStdExpOverTheRepulsionRange) {
+    // The documented bound of the vectorised exp: relative error <= 2 ulp (4.5e-16) against
+    // glibc's exp (itself < 1 ulp) for 0 <= t <= 708, 0 above 708.39, NaN for NaN.
+    std::mt19937_64 rng(20261221);
+    std::uniform_real_distribution<double> small(0.0, 10.0), large(0.0, 708.0);
+    double worst = 0.0;
+    for (int i = 0; i < 400000; ++i) {
+        const double t = (i % 4 == 0) ? large(rng) : small(rng);
+        const double want = std::exp(-t);
+        const double got = swarm::guidance::exp_neg(t);
+        worst = std::max(worst, std::abs(got - want) / want);
+    }
+    for (double t : {0.0, 1e-300, 0.5 * std::log(2.0), std::log(2.0), 1.0, 100.0, 707.9}) {
+        worst =
+            std::max(worst, std::abs(swarm::guidance::exp_neg(t) - std::exp(-t)) / std::exp(-t));
+    }
+    EXPECT_LE(worst, 4.5e-16);
+    EXPECT_EQ(swarm::guidance::exp_neg(0.0), 1.0);
+    EXPECT_EQ(swarm::guidance::exp_neg(708.4), 0.0);
+    EXPECT_EQ(swarm::guidance::exp_neg(std::numeric_limits<double>::infinity()), 0.0);
+    EXPECT_TRUE(std::isnan(swarm::guidance::exp_neg(std::nan(""))));
+    RecordProperty("max_relative_error", std::to_string(worst));
+}
+
+TEST(RepulsionKernel, AgreesWithTheScalarFormulaAndIgnoresCoincidentNeighbours) {
+    // The kernel against the textbook sum with std::exp in plain order: equal up to rounding
+    // (the kernel sums in four lanes), for every tail length 0..3.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-6.0, 6.0);
+    const auto p = table2_a();
+    for (std::size_t n = 0; n < 40; ++n) {
+        std::vector<Vector3d> nb(n);
+        for (auto& x : nb) x = Vector3d(u(rng), u(rng), u(rng));
+        const Vector3d xi(u(rng), u(rng), u(rng));
+        if (n > 3) nb[2] = xi;  // coincident: contributes 0
+        Vector3d want = Vector3d::Zero();
+        for (const auto& xj : nb) {
+            const Vector3d d = xi - xj;
+            const double dist = d.norm();
+            if (dist > 0.0) want += p.c_r / p.l_r * std::exp(-dist / p.l_r) / dist * d;
+        }
+        const Vector3d got = swarm::guidance::repulsion_velocity(xi, nb, p);
+        EXPECT_LE((got - want).norm(), 1e-14 * std::max(1.0, want.norm())) << n;
+        EXPECT_TRUE(got.allFinite());
+    }
+}
+
+TEST(RepulsionKernel, SimdEqualsTheOneAtATimeFormBitForBit) {
+    // The AVX2 kernel (when this CPU has it) performs the reference form's operations lane by
+    // lane: identical bits for every neighbour count, coincident and far neighbours included.
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(-40.0, 40.0);
+    const auto p = table2_a();
+    swarm::guidance::NeighbourBuffer buf;
+    for (std::size_t n = 0; n < 70; ++n) {
+        std::vector<Vector3d> nb(n);
+        for (auto& x : nb) x = Vector3d(u(rng), u(rng), u(rng));
+        const Vector3d xi(u(rng), u(rng), u(rng));
+        if (n > 5) nb[5] = xi;
+        if (n > 6) nb[6] = xi + Vector3d(2000.0, 0.0, 0.0);  // exp underflows to 0
+        buf.assign(nb);
+        const Vector3d simd = swarm::guidance::repulsion_velocity(xi, buf.view(), p);
+        const Vector3d ref = swarm::guidance::repulsion_velocity_reference(xi, buf.view(), p);
+        for (int a = 0; a < 3; ++a) EXPECT_EQ(simd[a], ref[a]) << "n=" << n << " axis " << a;
+    }
+    RecordProperty("simd", swarm::guidance::repulsion_uses_simd() ? "avx2" : "none");
 }
 
 }  // namespace

@@ -53,6 +53,42 @@ TEST(Engine, KdTreeEqualsBruteForceBitForBit) {
     EXPECT_LT(neighbours, static_cast<std::size_t>(a.schedule().total_steps()) * 40 * 39);
 }
 
+TEST(Engine, CellListEqualsKdTreeBitForBit) {
+    const auto s = make({"network.sensing_radius=2.5"});
+    sim::Engine a(s, sim::NeighbourSearch::kCellList);
+    sim::Engine b(s, sim::NeighbourSearch::kKdTree);
+    while (!a.done()) {
+        a.step();
+        b.step();
+        ASSERT_EQ(a.last_neighbour_count(), b.last_neighbour_count());
+    }
+    EXPECT_EQ(positions(a), positions(b));
+}
+
+TEST(Engine, OneAndTwoThreadsGiveIdenticalTrajectories) {
+    // Every step, every agent, bit for bit: finite radius (cell list), all-to-all, and the
+    // switch step with its perturbation (phase 1 starts at t = 1 s).
+    for (const char* radius : {"2.5", "inf"}) {
+        const auto s = make({std::string("network.sensing_radius=") + radius,
+                             "perturbation.enabled=true", "perturbation.amplitude=0.05"});
+        for (int threads : {2, 3}) {
+            sim::Engine a(s);
+            sim::Engine b(s);
+            b.set_threads(threads);
+            EXPECT_EQ(b.threads(), threads);
+            while (!a.done()) {
+                a.step();
+                b.step();
+                ASSERT_EQ(positions(a), positions(b))
+                    << "radius " << radius << " threads " << threads << " step " << a.step_index();
+                ASSERT_EQ(a.last_neighbour_count(), b.last_neighbour_count());
+            }
+        }
+    }
+    sim::Engine e(make());
+    EXPECT_THROW(e.set_threads(0), ConfigError);
+}
+
 TEST(Engine, InfiniteRadiusEqualsHugeFiniteRadius) {
     sim::Engine a(make());
     sim::Engine b(make({"network.sensing_radius=1e6"}));

@@ -14,7 +14,9 @@
 // the gradient of U^S in the moving frame (errata item 1), so x_n is used throughout.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <span>
+#include <vector>
 
 #include "swarm/guidance/params.hpp"
 
@@ -35,9 +37,79 @@ namespace swarm::guidance {
 
 /// Repulsive velocity on agent i: -sum_j grad_i U^R_ij = sum_j (C_r/L_r) exp(-|x_ij|/L_r) x^_ij
 /// over the given neighbour positions (world frame, m). A neighbour at exactly x_i contributes 0.
+/// Copies the positions into a structure of arrays (per thread, reused) and runs the kernel below.
 [[nodiscard]] Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi,
                                                  std::span<const Eigen::Vector3d> neighbours,
                                                  const PhaseParams& p) noexcept;
+
+/// Neighbour positions as a structure of arrays (world frame, m), in ascending agent id: the
+/// layout the repulsion kernel reads (four neighbours per vector step).
+struct NeighbourPositions {
+    const double* x = nullptr;
+    const double* y = nullptr;
+    const double* z = nullptr;
+    std::size_t size = 0;
+};
+
+/// Owns the arrays of a NeighbourPositions; keeps its capacity between uses (no allocation once
+/// it has held the largest neighbour set).
+class NeighbourBuffer {
+  public:
+    void clear() noexcept { x_.clear(), y_.clear(), z_.clear(); }
+    void reserve(std::size_t n) { x_.reserve(n), y_.reserve(n), z_.reserve(n); }
+    void push_back(const Eigen::Vector3d& p) {
+        x_.push_back(p.x()), y_.push_back(p.y()), z_.push_back(p.z());
+    }
+    /// Appends points [begin, end) of the arrays xs, ys, zs.
+    void append(const double* xs, const double* ys, const double* zs, std::size_t begin,
+                std::size_t end) {
+        x_.insert(x_.end(), xs + begin, xs + end);
+        y_.insert(y_.end(), ys + begin, ys + end);
+        z_.insert(z_.end(), zs + begin, zs + end);
+    }
+    void assign(std::span<const Eigen::Vector3d> points) {
+        clear();
+        for (const auto& p : points) push_back(p);
+    }
+    [[nodiscard]] std::size_t size() const noexcept { return x_.size(); }
+    [[nodiscard]] NeighbourPositions view() const noexcept {
+        return {x_.data(), y_.data(), z_.data(), x_.size()};
+    }
+
+  private:
+    std::vector<double> x_, y_, z_;
+};
+
+/// exp(-t) for t >= 0 without a library call, written so that the compiler vectorises it:
+/// Cody-Waite reduction t = k ln2 - r, |r| <= ln2 / 2, a degree-13 Taylor polynomial (truncation
+/// < 5e-18 relative), 2^-k built in the exponent bits. Relative error <= 2 ulp (4.5e-16) for
+/// 0 <= t <= 708 (tests/unit/guidance/potential_test.cpp measures it against std::exp); exactly 0
+/// for t > 708.39 (where exp(-t) is subnormal or 0), NaN for NaN.
+[[nodiscard]] double exp_neg(double t) noexcept;
+
+/// Repulsive velocity over a structure-of-arrays neighbour set: the vectorised kernel behind
+/// every repulsion_velocity overload (AVX2 when the CPU has it, chosen at run time). Pair term
+/// (C_r/L_r) exp_neg(|x_ij| / L_r) / |x_ij| x_ij (a coincident neighbour contributes 0); neighbour
+/// m is summed in lane m mod 4, the four lane sums added as (l0 + l1) + (l2 + l3): the result
+/// depends only on the neighbour order, never on the instruction set the kernel runs on.
+[[nodiscard]] Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi,
+                                                 const NeighbourPositions& neighbours,
+                                                 const PhaseParams& p) noexcept;
+
+/// The same sum computed one neighbour at a time without SIMD instructions (reference for the
+/// test that the AVX2 kernel gives identical bits).
+[[nodiscard]] Eigen::Vector3d repulsion_velocity_reference(const Eigen::Vector3d& xi,
+                                                           const NeighbourPositions& neighbours,
+                                                           const PhaseParams& p) noexcept;
+
+/// True when repulsion_velocity runs the AVX2 kernel on this CPU (else the reference form).
+[[nodiscard]] bool repulsion_uses_simd() noexcept;
+
+/// Eq. 18 over a structure-of-arrays neighbour set (same arithmetic as the span overload).
+[[nodiscard]] Eigen::Vector3d velocity_field(const Eigen::Vector3d& xi,
+                                             const Eigen::Vector3d& origin,
+                                             const NeighbourPositions& neighbours,
+                                             const PhaseParams& p) noexcept;
 
 /// Desired world velocity of agent i (Eq. 18 corrected, including u_c) [m/s].
 /// @param xi         own position, world frame [m]

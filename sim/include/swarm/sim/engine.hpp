@@ -4,14 +4,18 @@
 // Step k (t_k = k dt) of every agent, in this order:
 //   1. snapshot: the positions of all agents at t_k (every agent sees the same snapshot, so the
 //      result does not depend on the order in which agents are stepped);
-//   2. neighbours: ONE NeighbourIndex over the snapshot; per agent a closed-ball query with the
-//      sensing radius (skipped for an infinite radius: everyone), the agent itself removed,
-//      ascending id (the contract of sim::step_agent);
+//   2. neighbours: ONE neighbour structure over the snapshot (a CellList by default, or the
+//      NeighbourIndex kd-tree, or a linear scan: the same sets); per agent a closed-ball query
+//      with the sensing radius (skipped for an infinite radius: everyone), the agent itself
+//      removed, ascending id (the contract of sim::step_agent), copied as a structure of arrays;
 //      (with impaired links or dead reckoning, `swarm sim` uses agent::NetworkEngine instead:
 //       the distributed agents' receive path, link model included, in the lockstep order; for
 //       ideal links both give bit-identical trajectories, tests/unit/agent/network_engine_test)
 //   3. sim::step_agent with the phase in force at t_k, the formation origin at t_k
 //      (formation_origin), and the switch perturbation on the first step of a phase.
+// With set_threads(T > 1) the agents are split into T contiguous ranges stepped in parallel:
+// every agent reads only the snapshot and writes only its own vehicle, so the trajectories are
+// bit-identical for any T (tests/unit/sim/engine_test.cpp).
 // Phase i starts at step round(t_start / dt). The formation origin is a closed-form function of
 // the step index, not an accumulated sum, so a distributed agent computes it identically.
 
@@ -23,11 +27,14 @@
 #include <span>
 #include <vector>
 
+#include "swarm/guidance/cell_list.hpp"
 #include "swarm/guidance/metrics.hpp"
 #include "swarm/guidance/neighbours.hpp"
+#include "swarm/guidance/potential.hpp"
 #include "swarm/plant/vehicle.hpp"
 #include "swarm/sim/node.hpp"
 #include "swarm/sim/scenario.hpp"
+#include "swarm/sim/step_pool.hpp"
 
 namespace swarm::sim {
 
@@ -83,6 +90,7 @@ class Stepper {
 };
 
 enum class NeighbourSearch {
+    kCellList,    ///< guidance::CellList (uniform grid, cell = sensing radius): the default
     kKdTree,      ///< guidance::NeighbourIndex (nanoflann)
     kBruteForce,  ///< linear scan (reference and benchmark baseline)
 };
@@ -90,13 +98,18 @@ enum class NeighbourSearch {
 class Engine final : public Stepper {
   public:
     /// Builds the vehicles at the seeded initial states (scenario.seed is the run seed).
-    explicit Engine(const Scenario& scenario, NeighbourSearch search = NeighbourSearch::kKdTree);
+    explicit Engine(const Scenario& scenario, NeighbourSearch search = NeighbourSearch::kCellList);
     /// As above, from explicit initial states (one per agent).
     Engine(const Scenario& scenario, std::vector<plant::VehicleState> initial,
-           NeighbourSearch search = NeighbourSearch::kKdTree);
+           NeighbourSearch search = NeighbourSearch::kCellList);
 
     /// Advances every agent by one step. No allocation after the first step. Never throws.
     void step() noexcept override;
+
+    /// Steps the agents on `threads` threads (>= 1; 1, the default, starts none). Results do not
+    /// depend on the count.
+    void set_threads(int threads);
+    [[nodiscard]] int threads() const noexcept { return pool_ ? pool_->size() : 1; }
 
     [[nodiscard]] std::int64_t step_index() const noexcept override { return k_; }
     [[nodiscard]] std::int64_t total_steps() const noexcept override {
@@ -117,6 +130,13 @@ class Engine final : public Stepper {
     [[nodiscard]] std::size_t last_neighbour_count() const noexcept { return neighbour_count_; }
 
   private:
+    struct Worker {  // per-thread buffers, reused
+        guidance::NeighbourBuffer neighbours;
+        std::vector<std::size_t> indices;
+        std::size_t neighbour_count = 0;
+    };
+    void step_range(int thread) noexcept;
+
     Scenario scenario_;  // a copy: the engine owns its configuration
     Schedule schedule_;
     NeighbourSearch search_;
@@ -124,9 +144,15 @@ class Engine final : public Stepper {
     std::int64_t k_ = 0;
     // Per-step buffers, reused.
     std::vector<Eigen::Vector3d> positions_;
-    std::vector<Eigen::Vector3d> neighbours_;
-    std::vector<std::size_t> index_buffer_;
+    std::vector<double> px_, py_, pz_;  // the same snapshot as a structure of arrays
     guidance::NeighbourIndex index_;
+    guidance::CellList cells_;
+    std::vector<Worker> workers_;
+    std::unique_ptr<StepPool> pool_;
+    // The step being computed (set by step() for step_range()).
+    StepContext ctx_;
+    std::size_t phase_ = 0;
+    bool kick_ = false;
     std::size_t neighbour_count_ = 0;
 };
 

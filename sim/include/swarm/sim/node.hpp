@@ -9,6 +9,7 @@
 #include <span>
 
 #include "swarm/guidance/params.hpp"
+#include "swarm/guidance/potential.hpp"
 #include "swarm/plant/vehicle.hpp"
 
 namespace swarm::sim {
@@ -34,7 +35,15 @@ struct StepOutput {
 /// neighbours, the formation origin advancing with u_c inside the step, then the vehicle model.
 /// @param neighbours neighbour positions, world frame [m], in ascending agent id (sum order is
 ///                   part of the contract so both engines produce identical floating point).
+/// The neighbours are copied once into a structure of arrays (per thread, reused: no allocation
+/// once the largest neighbour set has been seen) and the overload below runs.
 StepOutput step_agent(plant::Vehicle& vehicle, std::span<const Eigen::Vector3d> neighbours,
+                      const StepContext& ctx) noexcept;
+
+/// The same step over neighbours already laid out as a structure of arrays (the in-process
+/// engine builds them so). The field at the start of the step is evaluated once and serves as
+/// both desired_velocity and the first RK4 stage (bit for bit what evaluating it twice gives).
+StepOutput step_agent(plant::Vehicle& vehicle, const guidance::NeighbourPositions& neighbours,
                       const StepContext& ctx) noexcept;
 
 }  // namespace swarm::sim

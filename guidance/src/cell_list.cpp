@@ -1,0 +1,106 @@
+#include "swarm/guidance/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "swarm/guidance/neighbours.hpp"
+
+namespace swarm::guidance {
+
+void CellList::rebuild(std::span<const Eigen::Vector3d> positions, double radius_m) {
+    points_.assign(positions.begin(), positions.end());
+    const std::size_t n = points_.size();
+    radius_ = radius_m;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (const auto& p : points_) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    if (n == 0) lo = hi = Eigen::Vector3d::Zero();
+    min_ = lo;
+    const Eigen::Vector3d extent = hi - lo;
+    const double scale =
+        std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) + extent.maxCoeff();
+    // See the header: the margin keeps points within the radius in adjacent cells despite the
+    // rounding of (p - min) / h.
+    double h = std::max(radius_m, 0.0) * (1.0 + 1e-12) + 1e-12 * scale;
+    if (!(h > 0.0)) h = std::numeric_limits<double>::min();
+    if (!std::isfinite(scale) || std::isnan(radius_m)) h = std::numeric_limits<double>::infinity();
+    const double limit = std::max(64.0, 2.0 * static_cast<double>(n));
+    for (;;) {
+        double cells = 1.0;
+        for (int a = 0; a < 3; ++a) cells *= std::floor(extent[a] / h) + 1.0;
+        if (cells <= limit) break;
+        h *= 2.0;
+    }
+    h_ = h;
+    for (int a = 0; a < 3; ++a) dims_[a] = static_cast<std::int64_t>(std::floor(extent[a] / h)) + 1;
+
+    const auto ncell = static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+    start_.assign(ncell + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& p = points_[i];
+        const auto c = static_cast<std::uint32_t>(
+            (cell_coord(p.z(), 2) * dims_[1] + cell_coord(p.y(), 1)) * dims_[0] +
+            cell_coord(p.x(), 0));
+        cell_of_[i] = c;
+        ++start_[c + 1];
+    }
+    for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+    // Counting sort, stable in i: inside a cell the indices ascend. start_[c] is used as the
+    // fill cursor of cell c and restored afterwards.
+    order_.resize(n);
+    sorted_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t slot = start_[cell_of_[i]]++;
+        order_[slot] = static_cast<std::uint32_t>(i);
+        sorted_[slot] = points_[i];
+    }
+    for (std::size_t c = ncell; c > 0; --c) start_[c] = start_[c - 1];
+    start_[0] = 0;
+}
+
+std::int64_t CellList::cell_coord(double v, int axis) const noexcept {
+    const double u = std::floor((v - min_[axis]) / h_);
+    if (!(u > 0.0)) return 0;  // also NaN
+    const auto top = static_cast<double>(dims_[static_cast<std::size_t>(axis)] - 1);
+    return u >= top ? dims_[static_cast<std::size_t>(axis)] - 1 : static_cast<std::int64_t>(u);
+}
+
+void CellList::radius_query(const Eigen::Vector3d& q, double radius_m,
+                            std::vector<std::size_t>& out) const {
+    out.clear();
+    const std::size_t n = points_.size();
+    if (n == 0 || !(radius_m >= 0.0)) return;
+    const double r2 = radius_m * radius_m;
+    if (!(radius_m <= radius_)) {  // outside the contract: still correct
+        for (std::size_t i = 0; i < n; ++i) {
+            if (squared_distance(points_[i], q) <= r2) out.push_back(i);
+        }
+        return;
+    }
+    const std::int64_t cx = cell_coord(q.x(), 0);
+    const std::int64_t cy = cell_coord(q.y(), 1);
+    const std::int64_t cz = cell_coord(q.z(), 2);
+    const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0);
+    const std::int64_t x1 = std::min<std::int64_t>(cx + 1, dims_[0] - 1);
+    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0);
+         z <= std::min<std::int64_t>(cz + 1, dims_[2] - 1); ++z) {
+        for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0);
+             y <= std::min<std::int64_t>(cy + 1, dims_[1] - 1); ++y) {
+            // Cells x0..x1 of this row are contiguous in the sorted order.
+            const std::int64_t row = (z * dims_[1] + y) * dims_[0];
+            const std::uint32_t begin = start_[static_cast<std::size_t>(row + x0)];
+            const std::uint32_t end = start_[static_cast<std::size_t>(row + x1 + 1)];
+            for (std::uint32_t s = begin; s < end; ++s) {
+                if (squared_distance(sorted_[s], q) <= r2) out.push_back(order_[s]);
+            }
+        }
+    }
+    std::sort(out.begin(), out.end());
+}
+
+}  // namespace swarm::guidance
