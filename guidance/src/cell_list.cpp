@@ -53,11 +53,15 @@ void CellList::rebuild(std::span<const Eigen::Vector3d> positions, double radius
     // Counting sort, stable in i: inside a cell the indices ascend. start_[c] is used as the
     // fill cursor of cell c and restored afterwards.
     order_.resize(n);
-    sorted_.resize(n);
+    sx_.resize(n);
+    sy_.resize(n);
+    sz_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t slot = start_[cell_of_[i]]++;
         order_[slot] = static_cast<std::uint32_t>(i);
-        sorted_[slot] = points_[i];
+        sx_[slot] = points_[i].x();
+        sy_[slot] = points_[i].y();
+        sz_[slot] = points_[i].z();
     }
     for (std::size_t c = ncell; c > 0; --c) start_[c] = start_[c - 1];
     start_[0] = 0;
@@ -87,19 +91,38 @@ void CellList::radius_query(const Eigen::Vector3d& q, double radius_m,
     const std::int64_t cz = cell_coord(q.z(), 2);
     const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0);
     const std::int64_t x1 = std::min<std::int64_t>(cx + 1, dims_[0] - 1);
-    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0);
-         z <= std::min<std::int64_t>(cz + 1, dims_[2] - 1); ++z) {
-        for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0);
-             y <= std::min<std::int64_t>(cy + 1, dims_[1] - 1); ++y) {
-            // Cells x0..x1 of this row are contiguous in the sorted order.
+    const std::int64_t z0 = std::max<std::int64_t>(cz - 1, 0);
+    const std::int64_t z1 = std::min<std::int64_t>(cz + 1, dims_[2] - 1);
+    const std::int64_t y0 = std::max<std::int64_t>(cy - 1, 0);
+    const std::int64_t y1 = std::min<std::int64_t>(cy + 1, dims_[1] - 1);
+    // Cells x0..x1 of a row are contiguous in the sorted order: at most 9 slot ranges. The
+    // candidates are written without a branch (the test result advances the cursor), into `out`
+    // sized for all of them first.
+    std::uint32_t begin[9], end[9];
+    int rows = 0;
+    std::size_t candidates = 0;
+    for (std::int64_t z = z0; z <= z1; ++z) {
+        for (std::int64_t y = y0; y <= y1; ++y, ++rows) {
             const std::int64_t row = (z * dims_[1] + y) * dims_[0];
-            const std::uint32_t begin = start_[static_cast<std::size_t>(row + x0)];
-            const std::uint32_t end = start_[static_cast<std::size_t>(row + x1 + 1)];
-            for (std::uint32_t s = begin; s < end; ++s) {
-                if (squared_distance(sorted_[s], q) <= r2) out.push_back(order_[s]);
-            }
+            begin[rows] = start_[static_cast<std::size_t>(row + x0)];
+            end[rows] = start_[static_cast<std::size_t>(row + x1 + 1)];
+            candidates += end[rows] - begin[rows];
         }
     }
+    out.resize(candidates);
+    std::size_t* dst = out.data();
+    std::size_t found = 0;
+    for (int r = 0; r < rows; ++r) {
+        for (std::uint32_t slot = begin[r]; slot < end[r]; ++slot) {
+            // squared_distance's order: ((dx^2 + dy^2) + dz^2).
+            const double dx = sx_[slot] - q.x();
+            const double dy = sy_[slot] - q.y();
+            const double dz = sz_[slot] - q.z();
+            dst[found] = order_[slot];
+            found += (dx * dx + dy * dy) + dz * dz <= r2 ? 1 : 0;
+        }
+    }
+    out.resize(found);
     std::sort(out.begin(), out.end());
 }
 

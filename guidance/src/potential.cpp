@@ -46,21 +46,21 @@ constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kShifter = 6755399441055744.0 + 1023.0;
 constexpr double kClamp = 708.0;       // keeps 2^-k normal
 constexpr double kZeroAbove = 708.39;  // exp(-t) below the smallest normal: return 0
-// 1/13! .. 1/2!, 1, 1: Horner coefficients of the degree-13 Taylor polynomial.
-constexpr double kPoly[14] = {1.0 / 6227020800.0,
-                              1.0 / 479001600.0,
-                              1.0 / 39916800.0,
-                              1.0 / 3628800.0,
-                              1.0 / 362880.0,
-                              1.0 / 40320.0,
-                              1.0 / 5040.0,
-                              1.0 / 720.0,
-                              1.0 / 120.0,
-                              1.0 / 24.0,
-                              1.0 / 6.0,
-                              0.5,
-                              1.0,
-                              1.0};
+// a_i = 1 / i!, i = 0..13: the degree-13 Taylor polynomial of exp(r).
+constexpr double kA[14] = {1.0,
+                           1.0,
+                           0.5,
+                           1.0 / 6.0,
+                           1.0 / 24.0,
+                           1.0 / 120.0,
+                           1.0 / 720.0,
+                           1.0 / 5040.0,
+                           1.0 / 40320.0,
+                           1.0 / 362880.0,
+                           1.0 / 3628800.0,
+                           1.0 / 39916800.0,
+                           1.0 / 479001600.0,
+                           1.0 / 6227020800.0};
 
 // The scalar form of every operation below; the AVX2 kernel performs the same IEEE operations in
 // the same order per lane (no fused multiply-add: -ffp-contract=off), so both give identical bits.
@@ -69,9 +69,15 @@ double exp_neg_scalar(double t) noexcept {
     const double kd = -tc * kLog2e + kShifter;
     const double k = kd - kShifter;  // -round(t / ln2), exact
     const double r = (-tc - k * kLn2Hi) - k * kLn2Lo;
-    double poly = kPoly[0];
-#pragma GCC unroll 13
-    for (int c = 1; c < 14; ++c) poly = poly * r + kPoly[c];
+    // Estrin's scheme (a_i = 1/i!): short dependency chains, the same in the AVX2 form.
+    const double r2 = r * r;
+    const double r4 = r2 * r2;
+    const double r8 = r4 * r4;
+    const double q0 = (kA[0] + kA[1] * r) + (kA[2] + kA[3] * r) * r2;
+    const double q1 = (kA[4] + kA[5] * r) + (kA[6] + kA[7] * r) * r2;
+    const double q2 = (kA[8] + kA[9] * r) + (kA[10] + kA[11] * r) * r2;
+    const double q3 = kA[12] + kA[13] * r;
+    const double poly = (q0 + q1 * r4) + (q2 + q3 * r4) * r8;
     const auto bits = std::bit_cast<std::uint64_t>(kd) << 52;
     const double result = poly * std::bit_cast<double>(bits);
     return t > kZeroAbove ? 0.0 : result;
@@ -98,7 +104,13 @@ void repulsion_scalar(double xi, double yi, double zi, const double* x, const do
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) inline __m256d exp_neg_avx2(__m256d t) noexcept {
+// a_i + a_{i+1} r, lane by lane.
+__attribute__((target("avx2"), always_inline)) inline __m256d lin_avx2(int i, __m256d r) noexcept {
+    const auto u = static_cast<std::size_t>(i);
+    return _mm256_add_pd(_mm256_set1_pd(kA[u]), _mm256_mul_pd(_mm256_set1_pd(kA[u + 1]), r));
+}
+
+__attribute__((target("avx2"), always_inline)) inline __m256d exp_neg_avx2(__m256d t) noexcept {
     const __m256d tc = _mm256_min_pd(_mm256_set1_pd(kClamp), t);  // NaN passes (second operand)
     const __m256d neg = _mm256_xor_pd(tc, _mm256_set1_pd(-0.0));
     const __m256d kd =
@@ -106,15 +118,41 @@ __attribute__((target("avx2"))) inline __m256d exp_neg_avx2(__m256d t) noexcept 
     const __m256d k = _mm256_sub_pd(kd, _mm256_set1_pd(kShifter));
     const __m256d r = _mm256_sub_pd(_mm256_sub_pd(neg, _mm256_mul_pd(k, _mm256_set1_pd(kLn2Hi))),
                                     _mm256_mul_pd(k, _mm256_set1_pd(kLn2Lo)));
-    __m256d poly = _mm256_set1_pd(kPoly[0]);
-#pragma GCC unroll 13
-    for (int c = 1; c < 14; ++c) {
-        poly = _mm256_add_pd(_mm256_mul_pd(poly, r), _mm256_set1_pd(kPoly[c]));
-    }
+    const __m256d r2 = _mm256_mul_pd(r, r);
+    const __m256d r4 = _mm256_mul_pd(r2, r2);
+    const __m256d r8 = _mm256_mul_pd(r4, r4);
+    const __m256d q0 = _mm256_add_pd(lin_avx2(0, r), _mm256_mul_pd(lin_avx2(2, r), r2));
+    const __m256d q1 = _mm256_add_pd(lin_avx2(4, r), _mm256_mul_pd(lin_avx2(6, r), r2));
+    const __m256d q2 = _mm256_add_pd(lin_avx2(8, r), _mm256_mul_pd(lin_avx2(10, r), r2));
+    const __m256d q3 = lin_avx2(12, r);
+    const __m256d poly = _mm256_add_pd(_mm256_add_pd(q0, _mm256_mul_pd(q1, r4)),
+                                       _mm256_mul_pd(_mm256_add_pd(q2, _mm256_mul_pd(q3, r4)), r8));
     const __m256d scale = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_castpd_si256(kd), 52));
     const __m256d result = _mm256_mul_pd(poly, scale);
     const __m256d zero = _mm256_cmp_pd(t, _mm256_set1_pd(kZeroAbove), _CMP_GT_OQ);
     return _mm256_andnot_pd(zero, result);
+}
+
+struct Avx2Sums {
+    __m256d x, y, z;
+};
+
+// Four neighbours at once; lane l performs repulsion_scalar's operations for neighbour l.
+__attribute__((target("avx2"), always_inline)) inline void repulsion_block_avx2(
+    __m256d xi, __m256d yi, __m256d zi, __m256d px, __m256d py, __m256d pz, __m256d amplitude,
+    __m256d inv_length, Avx2Sums& acc) noexcept {
+    const __m256d dx = _mm256_sub_pd(xi, px);
+    const __m256d dy = _mm256_sub_pd(yi, py);
+    const __m256d dz = _mm256_sub_pd(zi, pz);
+    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const __m256d dist = _mm256_sqrt_pd(d2);
+    const __m256d e = exp_neg_avx2(_mm256_mul_pd(dist, inv_length));
+    const __m256d w = _mm256_and_pd(_mm256_div_pd(_mm256_mul_pd(amplitude, e), dist),
+                                    _mm256_cmp_pd(d2, _mm256_setzero_pd(), _CMP_NLE_UQ));
+    acc.x = _mm256_add_pd(acc.x, _mm256_mul_pd(w, dx));
+    acc.y = _mm256_add_pd(acc.y, _mm256_mul_pd(w, dy));
+    acc.z = _mm256_add_pd(acc.z, _mm256_mul_pd(w, dz));
 }
 
 __attribute__((target("avx2"))) void repulsion_avx2(double xi, double yi, double zi,
@@ -127,29 +165,30 @@ __attribute__((target("avx2"))) void repulsion_avx2(double xi, double yi, double
     const __m256d vzi = _mm256_set1_pd(zi);
     const __m256d va = _mm256_set1_pd(amplitude);
     const __m256d vinv = _mm256_set1_pd(inv_length);
-    __m256d ax = _mm256_setzero_pd();
-    __m256d ay = _mm256_setzero_pd();
-    __m256d az = _mm256_setzero_pd();
-    for (std::size_t j = 0; j + kLanes <= n; j += kLanes) {
-        const __m256d dx = _mm256_sub_pd(vxi, _mm256_loadu_pd(x + j));
-        const __m256d dy = _mm256_sub_pd(vyi, _mm256_loadu_pd(y + j));
-        const __m256d dz = _mm256_sub_pd(vzi, _mm256_loadu_pd(z + j));
-        const __m256d d2 = _mm256_add_pd(
-            _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-        const __m256d dist = _mm256_sqrt_pd(d2);
-        const __m256d e = exp_neg_avx2(_mm256_mul_pd(dist, vinv));
-        const __m256d w = _mm256_and_pd(_mm256_div_pd(_mm256_mul_pd(va, e), dist),
-                                        _mm256_cmp_pd(d2, _mm256_setzero_pd(), _CMP_NLE_UQ));
-        ax = _mm256_add_pd(ax, _mm256_mul_pd(w, dx));
-        ay = _mm256_add_pd(ay, _mm256_mul_pd(w, dy));
-        az = _mm256_add_pd(az, _mm256_mul_pd(w, dz));
+    Avx2Sums sums{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+    std::size_t j = 0;
+    for (; j + kLanes <= n; j += kLanes) {
+        repulsion_block_avx2(vxi, vyi, vzi, _mm256_loadu_pd(x + j), _mm256_loadu_pd(y + j),
+                             _mm256_loadu_pd(z + j), va, vinv, sums);
     }
-    const std::size_t j = n - n % kLanes;
-    _mm256_storeu_pd(acc, ax);
-    _mm256_storeu_pd(acc + kLanes, ay);
-    _mm256_storeu_pd(acc + 2 * kLanes, az);
-    // The tail (< 4) as in the scalar form, continuing lanes 0.. of the same sums.
-    repulsion_scalar(xi, yi, zi, x + j, y + j, z + j, n - j, amplitude, inv_length, acc);
+    if (j < n) {
+        // The tail padded with points at 1e300: d2 = inf, exp_neg = 0, w = 0, so those lanes add
+        // 0 * dx = -0, which leaves every sum's value and sign unchanged (s + -0 == s): the
+        // same bits as the scalar form, which adds nothing there.
+        alignas(32) double tx[kLanes] = {1e300, 1e300, 1e300, 1e300};
+        alignas(32) double ty[kLanes] = {1e300, 1e300, 1e300, 1e300};
+        alignas(32) double tz[kLanes] = {1e300, 1e300, 1e300, 1e300};
+        for (std::size_t l = 0; j + l < n; ++l) {
+            tx[l] = x[j + l];
+            ty[l] = y[j + l];
+            tz[l] = z[j + l];
+        }
+        repulsion_block_avx2(vxi, vyi, vzi, _mm256_load_pd(tx), _mm256_load_pd(ty),
+                             _mm256_load_pd(tz), va, vinv, sums);
+    }
+    _mm256_storeu_pd(acc, sums.x);
+    _mm256_storeu_pd(acc + kLanes, sums.y);
+    _mm256_storeu_pd(acc + 2 * kLanes, sums.z);
 }
 
 // Both forms give the same bits, so a call before this is initialised (static initialisation

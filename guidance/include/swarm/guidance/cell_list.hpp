@@ -44,10 +44,10 @@ class CellList {
     [[nodiscard]] std::int64_t cell_coord(double v, int axis) const noexcept;
 
     std::vector<Eigen::Vector3d> points_;
-    std::vector<std::uint32_t> cell_of_;   // per point: its cell
-    std::vector<std::uint32_t> start_;     // per cell + 1: first slot in order_
-    std::vector<std::uint32_t> order_;     // point indices sorted by cell, ascending inside a cell
-    std::vector<Eigen::Vector3d> sorted_;  // points_ in the order of order_
+    std::vector<std::uint32_t> cell_of_;  // per point: its cell
+    std::vector<std::uint32_t> start_;    // per cell + 1: first slot in order_
+    std::vector<std::uint32_t> order_;    // point indices sorted by cell, ascending inside a cell
+    std::vector<double> sx_, sy_, sz_;    // points_ in the order of order_, by coordinate
     Eigen::Vector3d min_ = Eigen::Vector3d::Zero();
     double h_ = 0.0;
     double radius_ = 0.0;

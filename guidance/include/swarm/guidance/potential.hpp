@@ -81,10 +81,10 @@ class NeighbourBuffer {
 };
 
 /// exp(-t) for t >= 0 without a library call, written so that the compiler vectorises it:
-/// Cody-Waite reduction t = k ln2 - r, |r| <= ln2 / 2, a degree-13 Taylor polynomial (truncation
-/// < 5e-18 relative), 2^-k built in the exponent bits. Relative error <= 2 ulp (4.5e-16) for
-/// 0 <= t <= 708 (tests/unit/guidance/potential_test.cpp measures it against std::exp); exactly 0
-/// for t > 708.39 (where exp(-t) is subnormal or 0), NaN for NaN.
+/// Cody-Waite reduction t = k ln2 - r, |r| <= ln2 / 2, a degree-13 Taylor polynomial (Estrin;
+/// truncation < 5e-18 relative), 2^-k built in the exponent bits. Relative error <= 2 ulp (4.5e-16)
+/// for 0 <= t <= 708 (tests/unit/guidance/potential_test.cpp measures it against std::exp); exactly
+/// 0 for t > 708.39 (where exp(-t) is subnormal or 0), NaN for NaN.
 [[nodiscard]] double exp_neg(double t) noexcept;
 
 /// Repulsive velocity over a structure-of-arrays neighbour set: the vectorised kernel behind
