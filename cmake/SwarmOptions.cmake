@@ -10,7 +10,10 @@ target_compile_options(swarm_warnings INTERFACE
 # warning cannot land; off for a plain `cmake` configure (another compiler may warn differently).
 option(SWARM_WERROR "Treat the project's compiler warnings as errors" OFF)
 if(SWARM_WERROR)
-  target_compile_options(swarm_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+  # gcc 12's -Wmaybe-uninitialized fires on Eigen's fixed-size members initialised by Zero()
+  # (recorder resample test): it stays a warning, every other one is an error.
+  target_compile_options(swarm_warnings INTERFACE
+    $<$<COMPILE_LANGUAGE:CXX>:-Werror -Wno-error=maybe-uninitialized>)
 endif()
 
 option(SWARM_SANITIZERS "Build with address and undefined-behaviour sanitizers" OFF)

@@ -19,6 +19,8 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
+  # bench/numpy_step.py: the numpy + cKDTree reference of the engine benchmark
+  python3-scipy
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
   # browser for the viewer test (`swarm view` pages in headless chromium)
