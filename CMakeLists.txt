@@ -36,7 +36,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Pure libraries first (no DDS), then the middleware seam, then the applications.
-set(SWARM_COMPONENTS common guidance plant sim qos idl mw recorder agent supervisor launch sweep)
+set(SWARM_COMPONENTS common guidance plant sim qos idl mw security recorder agent supervisor launch sweep)
 foreach(component IN LISTS SWARM_COMPONENTS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})

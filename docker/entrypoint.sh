@@ -25,6 +25,9 @@
 #   SWARM_ARGS          extra arguments for the swarm command
 #   SWARM_OUT           recorder output directory (default /out); each run writes a new
 #                       run-<UTC time>.swrec there, and latest.swrec links to it
+#   SWARM_SECURITY      DDS Security keystore directory inside the container (made by `swarm
+#                       keys`; compose mounts SWARM_KEYS at /keys): agent, supervisor and record
+#                       get --security DIR and use their own identity (docs/security.md)
 #   SWARM_DRY_RUN=1     print the command instead of running it (used by the tests)
 # A ROLE other than agent, supervisor, record and discovery-server runs as given, without
 # network settings (e.g. `swarm analyze /out/latest.swrec --out /out/analysis`, or bash).
@@ -115,6 +118,9 @@ for kv in ${SWARM_SET:-}; do extra+=(--set "$kv"); done
 # SWARM_ARGS is split on whitespace on purpose: it is a list of command-line arguments.
 # shellcheck disable=SC2206
 [ -z "${SWARM_ARGS:-}" ] || extra+=(${SWARM_ARGS})
+if [ -n "${SWARM_SECURITY:-}" ] && [ "$role" != discovery-server ]; then
+  extra+=(--security "$SWARM_SECURITY")
+fi
 case "$role" in
   agent)
     id="${SWARM_AGENT_ID:-}"

@@ -11,6 +11,7 @@ target_compile_features(swarm_codec INTERFACE cxx_std_20)
 
 add_library(swarm_mw STATIC
   src/factory.cpp
+  src/security.cpp
   src/vendor.cpp
 )
 add_library(swarm::mw ALIAS swarm_mw)

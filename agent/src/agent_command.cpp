@@ -31,6 +31,10 @@ const swarm::app::CommandRegistrar kRegisterAgent{
         cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
         cmd.add_option("--network-config", o.network_config,
                        "Vendor network XML (default: loopback-only files in qos/)");
+        cmd.add_option("--security", o.security_dir,
+                       "DDS Security keystore made by `swarm keys` (default: off)");
+        cmd.add_option("--identity", o.identity,
+                       "Security identity in the keystore (default: agent_<id>)");
         cmd.add_option("--counters", o.counters_file,
                        "Write the per-link counters as JSON to this file every report");
         cmd.add_option("--stats-interval", o.stats_interval, "LinkStats period [s]")

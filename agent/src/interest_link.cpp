@@ -27,16 +27,17 @@ std::uint64_t Traffic::received_total() const noexcept {
 
 InterestLink::InterestLink(const sim::Scenario& scenario, std::uint32_t self,
                            mw::Participant& participant, std::string_view beacon_qos,
-                           OpenStateReader open_state_reader)
+                           OpenStateReader open_state_reader, bool secured)
     : self_(self),
       n_(static_cast<std::uint32_t>(std::max(0, scenario.agents.count))),
+      secured_(secured),
       open_(std::move(open_state_reader)),
       last_seq_(n_, 0),
       beacon_seen_(n_, false) {
     traffic_.received.assign(n_, 0);
     traffic_.first_state_t.assign(n_, std::numeric_limits<double>::quiet_NaN());
     if (!scenario.network.interest.enabled) {
-        reader_ = open_({});
+        reader_ = open_(secured_ ? mw::kAllPartitions : std::vector<std::string>{});
         return;
     }
     tracker_.emplace(self, n_, interest_rule(scenario));
@@ -44,8 +45,13 @@ InterestLink::InterestLink(const sim::Scenario& scenario, std::uint32_t self,
     for (const auto& v : sim::initial_states(scenario)) x0.push_back(v.position);
     tracker_->initial(x0);
     (void)tracker_->update(0);
-    beacon_out_ = participant.writer<msg::Beacon>(std::string(mw::kBeaconTopic), beacon_qos);
-    beacon_in_ = participant.reader<msg::Beacon>(std::string(mw::kBeaconTopic), beacon_qos);
+    beacon_out_ = participant.writer<msg::Beacon>(
+        std::string(mw::kBeaconTopic), beacon_qos,
+        secured_ ? std::vector<std::string>{mw::agent_partition(self)}
+                 : std::vector<std::string>{});
+    beacon_in_ =
+        participant.reader<msg::Beacon>(std::string(mw::kBeaconTopic), beacon_qos,
+                                        secured_ ? mw::kAllPartitions : std::vector<std::string>{});
     subscribed_ = tracker_->ids();
     reader_ = open_(partitions(subscribed_));
 }
@@ -68,6 +74,7 @@ void InterestLink::take_states(std::vector<mw::Received<msg::AgentState>>& out, 
         const std::size_t from = out.size();
         previous_->take(out);
         reader_->take(out);
+        if (secured_) traffic_.forged += mw::drop_forged(out, from);
         std::size_t w = from;
         for (std::size_t i = from; i < out.size(); ++i) {
             const auto& d = out[i].data;
@@ -85,6 +92,7 @@ void InterestLink::take_states(std::vector<mw::Received<msg::AgentState>>& out, 
     }
     const std::size_t from = out.size();
     reader_->take(out);
+    if (secured_) traffic_.forged += mw::drop_forged(out, from);
     for (std::size_t i = from; i < out.size(); ++i) {
         const auto& d = out[i].data;
         if (d.id < n_) last_seq_[d.id] = std::max(last_seq_[d.id], d.seq);
@@ -96,6 +104,7 @@ std::uint32_t InterestLink::take_beacons() {
     if (!beacon_in_) return 0;
     beacons_.clear();
     beacon_in_->take(beacons_);
+    if (secured_) traffic_.forged += mw::drop_forged(beacons_);
     for (const auto& b : beacons_) {
         const auto& m = b.data;
         if (m.id == self_ || m.id >= n_ || m.step > static_cast<std::uint64_t>(INT64_MAX)) {
@@ -243,6 +252,7 @@ nlohmann::json InterestLink::json(double t, std::uint64_t used) const {
         {"states_used", used},
         {"states_used_per_s", static_cast<double>(used) * per_s},
         {"duplicates", traffic_.duplicates},
+        {"forged_dropped", traffic_.forged},
         {"wanted_peer_steps", traffic_.wanted_peer_steps},
         {"beacons_received", traffic_.beacons},
         {"neighbour_set_changes", traffic_.neighbour_set_changes},

@@ -39,6 +39,9 @@ struct Traffic {
     /// Sum over the steps of the peers this agent wants states from (N - 1 without interest
     /// management): the denominator of the benchmark's table coverage.
     std::uint64_t wanted_peer_steps = 0;
+    /// DDS Security: states and beacons dropped because their writer may not speak for their
+    /// id (mw::drop_forged; docs/security.md).
+    std::uint64_t forged = 0;
     [[nodiscard]] std::uint64_t received_total() const noexcept;
 };
 
@@ -50,8 +53,12 @@ class InterestLink {
     /// Interest off: one state reader on every partition's default (all-to-all), no beacons.
     /// On: the beacon endpoints, and a state reader on the partitions of the interest set of
     /// step 0 (computed from the seeded initial states, known to every agent).
+    /// `secured` (DDS Security, docs/security.md): the agent's partition binds its id, so the
+    /// own beacons go into partition agent/<self>, all-to-all readers read every partition, and
+    /// a state or beacon whose writer may not speak for its id is dropped (Traffic::forged).
     InterestLink(const sim::Scenario& scenario, std::uint32_t self, mw::Participant& participant,
-                 std::string_view beacon_qos, OpenStateReader open_state_reader);
+                 std::string_view beacon_qos, OpenStateReader open_state_reader,
+                 bool secured = false);
 
     [[nodiscard]] bool enabled() const noexcept { return tracker_.has_value(); }
     [[nodiscard]] const InterestTracker* tracker() const noexcept {
@@ -105,6 +112,7 @@ class InterestLink {
 
     std::uint32_t self_;
     std::uint32_t n_;
+    bool secured_ = false;
     std::optional<InterestTracker> tracker_;
     OpenStateReader open_;
     std::unique_ptr<mw::Reader<msg::AgentState>> reader_;

@@ -163,9 +163,13 @@ struct Session {
         pc.domain = o.domain;
         pc.name = "agent_" + std::to_string(o.id);
         pc.network_config = o.network_config;
+        pc.security = mw::maybe_security(
+            o.security_dir, o.identity.empty() ? mw::agent_identity(o.id) : o.identity);
         participant = mw::make_participant(pc);
         const bool lockstep = o.time == TimeMode::kLockstep;
         const bool interest = scenario.network.interest.enabled;
+        // With DDS Security the permissions bind agent i to partition agent/i (docs/security.md).
+        const bool secured = pc.security.has_value();
         // Lockstep with interest management: a reader subscribed to a new peer's partition
         // must still get the states that peer wrote before the match (TRANSIENT_LOCAL).
         const char* state_qos = !lockstep  ? "state"
@@ -175,13 +179,15 @@ struct Session {
         // and reads the partitions of the agents in its interest set (interest_link.hpp).
         state_out = participant->writer<msg::AgentState>(
             std::string(mw::kStateTopic), state_qos,
-            interest ? std::vector<std::string>{mw::agent_partition(o.id)}
-                     : std::vector<std::string>{});
-        link.emplace(scenario, o.id, *participant, "beacon",
-                     [this, state_qos](const std::vector<std::string>& partitions) {
-                         return participant->reader<msg::AgentState>(std::string(mw::kStateTopic),
-                                                                     state_qos, partitions);
-                     });
+            interest || secured ? std::vector<std::string>{mw::agent_partition(o.id)}
+                                : std::vector<std::string>{});
+        link.emplace(
+            scenario, o.id, *participant, "beacon",
+            [this, state_qos](const std::vector<std::string>& partitions) {
+                return participant->reader<msg::AgentState>(std::string(mw::kStateTopic), state_qos,
+                                                            partitions);
+            },
+            secured);
         commands = participant->reader<msg::FormationCommand>();
         run = participant->reader<msg::RunControl>();
         stats_out = participant->writer<msg::LinkStats>();

@@ -28,6 +28,10 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
         cmd.add_option("--seed", o.seed, "Run seed");
         cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
         cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
+        cmd.add_option("--security", o.security,
+                       "DDS Security keystore made by `swarm keys`, for every process (default: "
+                       "off); each uses its own identity (agent_<id>, supervisor, recorder, "
+                       "launcher)");
         cmd.add_option("--interest", cli->interest,
                        "Interest management: on | off | scenario (network.interest.enabled of "
                        "the scenario): each agent receives full-rate states only from agents "

@@ -192,6 +192,10 @@ int run_launch(const LaunchOptions& o) {
     pc.vendor = mw::parse_vendor(logger_vendor);
     pc.domain = o.domain;
     pc.name = "launch_logger";
+    // DDS Security: every child gets the keystore; each uses its own identity (docs/security.md).
+    const std::string security =
+        o.security.empty() ? std::string() : std::filesystem::absolute(o.security).string();
+    pc.security = mw::maybe_security(security, mw::kLauncherIdentity);
     auto participant = mw::make_participant(pc);
     // Realtime: states counted for the progress line. Lockstep: the grants say how far the run
     // is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
@@ -214,6 +218,7 @@ int run_launch(const LaunchOptions& o) {
             a.push_back(s);
         }
         if (cmd != "record") a.insert(a.end(), {"--time", o.time});
+        if (!security.empty()) a.insert(a.end(), {"--security", security});
         return a;
     };
     // The recorder (a separate `swarm record` process, the same one a user would run) joins
@@ -231,6 +236,7 @@ int run_launch(const LaunchOptions& o) {
         if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
         for (const auto& s : common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
+        if (!security.empty()) a.insert(a.end(), {"--security", security});
         if (lockstep) {
             // Lockstep states are VOLATILE: the time master starts only once the recorder has
             // matched every agent's writer, or the record would miss the first steps.

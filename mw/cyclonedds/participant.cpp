@@ -67,6 +67,30 @@ class DomainRegistry {
     std::map<std::uint32_t, Domain> domains_;
 };
 
+// The OMG builtin plugins as Cyclone 0.10 loads them: libdds_security_{auth,ac,crypto}.so from
+// libddsc's built-in search path (Debian: the libddsc0debian directory), configured by
+// participant QoS properties (they take precedence over a <Security> section in the XML).
+void add_security(dds_qos_t* q, const SecurityFiles& f) {
+    const auto set = [q](const char* name, const std::string& value) {
+        dds_qset_prop(q, name, value.c_str());
+    };
+    set("dds.sec.auth.library.path", "dds_security_auth");
+    set("dds.sec.auth.library.init", "init_authentication");
+    set("dds.sec.auth.library.finalize", "finalize_authentication");
+    set("dds.sec.crypto.library.path", "dds_security_crypto");
+    set("dds.sec.crypto.library.init", "init_crypto");
+    set("dds.sec.crypto.library.finalize", "finalize_crypto");
+    set("dds.sec.access.library.path", "dds_security_ac");
+    set("dds.sec.access.library.init", "init_access_control");
+    set("dds.sec.access.library.finalize", "finalize_access_control");
+    set("dds.sec.auth.identity_ca", "file:" + f.identity_ca);
+    set("dds.sec.auth.identity_certificate", "file:" + f.identity_certificate);
+    set("dds.sec.auth.private_key", "file:" + f.private_key);
+    set("dds.sec.access.permissions_ca", "file:" + f.permissions_ca);
+    set("dds.sec.access.governance", "file:" + f.governance);
+    set("dds.sec.access.permissions", "file:" + f.permissions);
+}
+
 class Core {
   public:
     explicit Core(const ParticipantConfig& config) : domain_(config.domain) {
@@ -76,11 +100,17 @@ class Core {
         DomainRegistry::instance().acquire(domain_, path);
         QosPtr pqos(dds_create_qos());
         dds_qset_entity_name(pqos.get(), config.name.c_str());
+        if (config.security) add_security(pqos.get(), *config.security);
         participant_ = dds_create_participant(domain_, pqos.get(), nullptr);
         if (participant_ < 0) {
             DomainRegistry::instance().release(domain_);
             throw RuntimeError("Cyclone could not create a participant on domain " +
-                               std::to_string(domain_) + ": " + error_text(participant_));
+                               std::to_string(domain_) + ": " + error_text(participant_) +
+                               (config.security
+                                    ? " (security identity '" + config.security->identity +
+                                          "': certificate, governance or permissions rejected, "
+                                          "see the Cyclone log)"
+                                    : std::string()));
         }
     }
     ~Core() {
@@ -166,7 +196,8 @@ class CycloneWriter final : public mw::detail::UntypedWriter {
         if (writer_ < 0) {
             if (parent_ != core_->participant()) dds_delete(parent_);
             throw RuntimeError("Cyclone could not create a writer on " + topic + ": " +
-                               error_text(writer_) + " (QoS " + qos::describe(p) + ")");
+                               error_text(writer_) + " (QoS " + qos::describe(p) +
+                               "; with security: not in the permissions?)");
         }
     }
     ~CycloneWriter() override { dds_delete(parent_ == core_->participant() ? writer_ : parent_); }
@@ -205,7 +236,8 @@ class CycloneReader final : public mw::detail::UntypedReader {
         if (reader_ < 0) {
             if (parent_ != core_->participant()) dds_delete(parent_);
             throw RuntimeError("Cyclone could not create a reader on " + topic + ": " +
-                               error_text(reader_) + " (QoS " + qos::describe(p) + ")");
+                               error_text(reader_) + " (QoS " + qos::describe(p) +
+                               "; with security: not in the permissions?)");
         }
         waitset_ = dds_create_waitset(core_->participant());
         condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
@@ -241,7 +273,9 @@ class CycloneReader final : public mw::detail::UntypedReader {
                     SampleInfo si;
                     si.source_timestamp_ns = infos[i].source_timestamp;
                     si.reception_timestamp_ns = now;
-                    si.writer_guid = writer_guid(infos[i].publication_handle);
+                    const Writer& w = writer(infos[i].publication_handle);
+                    si.writer_guid = w.guid;
+                    si.writer_partitions = w.partitions;
                     si.writer_seq = 0;  // Cyclone 0.10 does not expose the RTPS number
                     sink.accept(sink.context, &m, si);
                     ++total;
@@ -282,16 +316,31 @@ class CycloneReader final : public mw::detail::UntypedReader {
     }
 
   private:
-    // The writer's GUID from discovery data, cached per publication handle.
-    std::array<std::uint8_t, 16> writer_guid(dds_instance_handle_t h) {
-        if (auto it = guids_.find(h); it != guids_.end()) return it->second;
-        std::array<std::uint8_t, 16> g{};
-        if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, h)) {
-            std::copy(std::begin(ep->key.v), std::end(ep->key.v), g.begin());
-            dds_builtintopic_free_endpoint(ep);
-            guids_.emplace(h, g);  // only cache what discovery actually knew
+    struct Writer {
+        std::array<std::uint8_t, 16> guid{};
+        std::shared_ptr<const std::vector<std::string>> partitions;
+    };
+    // The writer's GUID and partitions from discovery data, cached per publication handle.
+    const Writer& writer(dds_instance_handle_t h) {
+        if (auto it = writers_.find(h); it != writers_.end()) return it->second;
+        static const Writer kUnknown{};
+        dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_, h);
+        if (ep == nullptr) return kUnknown;
+        Writer w;
+        std::copy(std::begin(ep->key.v), std::end(ep->key.v), w.guid.begin());
+        std::vector<std::string> names;
+        uint32_t n = 0;
+        char** ps = nullptr;
+        if (ep->qos != nullptr && dds_qget_partition(ep->qos, &n, &ps)) {
+            for (uint32_t i = 0; i < n; ++i) {
+                names.emplace_back(ps[i]);
+                dds_free(ps[i]);
+            }
+            dds_free(ps);
         }
-        return g;
+        w.partitions = std::make_shared<const std::vector<std::string>>(std::move(names));
+        dds_builtintopic_free_endpoint(ep);
+        return writers_.emplace(h, std::move(w)).first->second;  // only what discovery knew
     }
 
     std::shared_ptr<Core> core_;
@@ -301,7 +350,7 @@ class CycloneReader final : public mw::detail::UntypedReader {
     dds_entity_t waitset_ = 0;
     dds_entity_t condition_ = 0;
     std::function<void()> on_data_;
-    std::map<dds_instance_handle_t, std::array<std::uint8_t, 16>> guids_;
+    std::map<dds_instance_handle_t, Writer> writers_;
 };
 
 // The typed endpoints of every message in mw::Messages, by DDS type name.

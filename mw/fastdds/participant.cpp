@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -113,6 +114,57 @@ class CodecType final : public dds::TopicDataType {
     const mw::detail::TypeSupport& ts_;
 };
 
+// The OMG builtin plugins of Fast DDS 2.9 (compiled into Debian's libfastrtps), configured by
+// participant properties; paths as file:// URIs (Fast DDS rejects "file:" + path).
+void add_security(dds::DomainParticipantQos& pqos, const SecurityFiles& f) {
+    auto& props = pqos.properties().properties();
+    const auto set = [&](const std::string& name, const std::string& value) {
+        props.emplace_back(name, value);
+    };
+    const std::string pki = "dds.sec.auth.builtin.PKI-DH.";
+    const std::string ac = "dds.sec.access.builtin.Access-Permissions.";
+    set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    set(pki + "identity_ca", "file://" + f.identity_ca);
+    set(pki + "identity_certificate", "file://" + f.identity_certificate);
+    set(pki + "private_key", "file://" + f.private_key);
+    set("dds.sec.access.plugin", "builtin.Access-Permissions");
+    set(ac + "permissions_ca", "file://" + f.permissions_ca);
+    set(ac + "governance", "file://" + f.governance);
+    set(ac + "permissions", "file://" + f.permissions);
+    set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+using Partitions = std::shared_ptr<const std::vector<std::string>>;
+
+// Every writer's partitions as discovery announced them, by GUID (SampleInfo::writer_partitions).
+class WriterPartitions final : public dds::DomainParticipantListener {
+  public:
+    void on_publisher_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+        using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+        if (info.status == Status::REMOVED_WRITER) {
+            std::lock_guard lock(m_);
+            by_guid_.erase(info.info.guid());
+            return;
+        }
+        note(info.info.guid(), info.info.m_qos.m_partition.names());
+    }
+    void note(const eprosima::fastrtps::rtps::GUID_t& guid, std::vector<std::string> names) {
+        auto p = std::make_shared<const std::vector<std::string>>(std::move(names));
+        std::lock_guard lock(m_);
+        by_guid_[guid] = std::move(p);
+    }
+    Partitions find(const eprosima::fastrtps::rtps::GUID_t& guid) const {
+        std::lock_guard lock(m_);
+        const auto it = by_guid_.find(guid);
+        return it == by_guid_.end() ? nullptr : it->second;
+    }
+
+  private:
+    mutable std::mutex m_;
+    std::map<eprosima::fastrtps::rtps::GUID_t, Partitions> by_guid_;
+};
+
 class Core {
   public:
     explicit Core(const ParticipantConfig& config) {
@@ -128,11 +180,19 @@ class Core {
                               std::string(qos::kFastDdsParticipantProfile) + "'");
         }
         pqos.name(config.name);
-        participant_ =
-            factory->create_participant(static_cast<dds::DomainId_t>(config.domain), pqos);
+        if (config.security) add_security(pqos, *config.security);
+        // Discovery callbacks are not masked by the status mask: none() leaves the data
+        // callbacks to the readers' own listeners.
+        participant_ = factory->create_participant(static_cast<dds::DomainId_t>(config.domain),
+                                                   pqos, &partitions_, dds::StatusMask::none());
         if (participant_ == nullptr) {
             throw RuntimeError("Fast DDS could not create a participant on domain " +
-                               std::to_string(config.domain));
+                               std::to_string(config.domain) +
+                               (config.security
+                                    ? " with security identity '" + config.security->identity +
+                                          "' (see the Fast DDS log above: certificate, governance "
+                                          "or permissions rejected)"
+                                    : std::string()));
         }
         publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
         subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -203,15 +263,18 @@ class Core {
     [[nodiscard]] eprosima::fastrtps::rtps::GuidPrefix_t guid_prefix() const {
         return participant_->guid().guidPrefix;
     }
+    WriterPartitions& writer_partitions() { return partitions_; }
 
   private:
     void destroy() {
         if (participant_ == nullptr) return;
+        (void)participant_->set_listener(nullptr);
         participant_->delete_contained_entities();
         dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
         participant_ = nullptr;
     }
 
+    WriterPartitions partitions_;  // declared before participant_: outlives its callbacks
     std::mutex m_;
     dds::DomainParticipant* participant_ = nullptr;
     dds::Publisher* publisher_ = nullptr;
@@ -229,8 +292,9 @@ class FastWriter final : public mw::detail::UntypedWriter {
         if (writer_ == nullptr) {
             core_->release(publisher_);
             throw RuntimeError("Fast DDS could not create a writer on " + topic + " (QoS " +
-                               qos::describe(p) + ")");
+                               qos::describe(p) + "; with security: not in the permissions?)");
         }
+        core_->writer_partitions().note(writer_->guid(), p.partitions);  // local readers
     }
     ~FastWriter() override {
         publisher_->delete_datawriter(writer_);
@@ -277,7 +341,7 @@ class FastReader final : public mw::detail::UntypedReader {
         if (reader_ == nullptr) {
             core_->release(subscriber_);
             throw RuntimeError("Fast DDS could not create a reader on " + topic + " (QoS " +
-                               qos::describe(p) + ")");
+                               qos::describe(p) + "; with security: not in the permissions?)");
         }
     }
     ~FastReader() override {
@@ -320,6 +384,7 @@ class FastReader final : public mw::detail::UntypedReader {
                           si.writer_guid.begin() + 12);
                 si.writer_seq =
                     static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+                si.writer_partitions = core_->writer_partitions().find(guid);
                 sink.accept(sink.context, sample_, si);
                 ++n;
             }

@@ -42,6 +42,8 @@ struct RecordOptions {
     std::vector<std::string> overrides;
     std::string seed;
     std::string network_config;
+    std::string security_dir;  // DDS Security keystore; empty = off
+    std::string identity;
     bool overwrite = false;
     bool ignore_run_stop = false;
     double run_stop_grace = 0.5;
@@ -70,6 +72,8 @@ int run_record(const RecordOptions& o) {
     pc.domain = o.domain;
     pc.name = "swarm_record";
     pc.network_config = o.network_config;
+    pc.security =
+        mw::maybe_security(o.security_dir, o.identity.empty() ? mw::kRecorderIdentity : o.identity);
     (void)recorder::select_topics(o.topics);  // bad names are a usage error before any I/O
     const std::string scenario = o.scenario.empty() ? std::string() : read_file(o.scenario);
     if (!o.overrides.empty() && o.scenario.empty()) throw ConfigError("--set needs --scenario");
@@ -183,6 +187,10 @@ const swarm::app::CommandRegistrar kRecord{
         cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
         cmd.add_option("--network-config", o->network_config,
                        "Vendor network XML (default: loopback only)");
+        cmd.add_option("--security", o->security_dir,
+                       "DDS Security keystore made by `swarm keys` (default: off)");
+        cmd.add_option("--identity", o->identity,
+                       "Security identity in the keystore (default: recorder)");
         cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
         cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,
                      "Keep recording after the run's RunControl stop");

@@ -40,6 +40,8 @@ struct ReplayOptions {
     std::string dds = "cyclonedds";
     std::uint32_t domain = 0;
     std::string network_config;
+    std::string security_dir;  // DDS Security keystore; empty = off
+    std::string identity;
     double match_timeout = 3.0;
     double linger = 1.0;
 };
@@ -94,6 +96,8 @@ int run_replay(const ReplayOptions& o) {
     pc.domain = o.domain;
     pc.name = "swarm_replay";
     pc.network_config = o.network_config;
+    pc.security =
+        mw::maybe_security(o.security_dir, o.identity.empty() ? mw::kReplayIdentity : o.identity);
 
     auto reader = recorder::open_reader(o.file);
     const auto topics = reader->topics();
@@ -176,6 +180,10 @@ const app::CommandRegistrar kReplay{
         cmd.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
         cmd.add_option("--network-config", o->network_config,
                        "Vendor network XML (default: loopback only)");
+        cmd.add_option("--security", o->security_dir,
+                       "DDS Security keystore made by `swarm keys` (default: off)");
+        cmd.add_option("--identity", o->identity,
+                       "Security identity in the keystore (default: replay)");
         cmd.add_option("--match-timeout", o->match_timeout,
                        "Wait at most this long for readers before playing [s]")
             ->capture_default_str();

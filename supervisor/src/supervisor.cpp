@@ -61,8 +61,11 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
     auto grants = participant.writer<msg::ClockGrant>();
     // Relays x_k of every member when a step stalls (see below); with interest management into
     // every agent's partition, so that each relayed state reaches the agents reading its sender.
+    // DDS Security binds agent i to partition agent/i (docs/security.md): the relay writes into
+    // every agent's partition, and a state whose writer may not speak for its id is dropped.
+    const bool secured = o.security_dir.size() > 0;
     std::vector<std::string> relay_partitions;
-    if (scenario.network.interest.enabled) {
+    if (scenario.network.interest.enabled || secured) {
         for (int i = 0; i < scenario.agents.count; ++i) {
             relay_partitions.push_back(mw::agent_partition(static_cast<std::uint32_t>(i)));
         }
@@ -72,6 +75,12 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
         scenario.network.interest.enabled ? "state_lockstep_im" : "state_lockstep",
         relay_partitions);
     std::vector<mw::Received<msg::AgentState>> buf;
+    std::uint64_t forged = 0;
+    const auto take_states = [&] {
+        buf.clear();
+        states->take(buf);
+        if (secured) forged += mw::drop_forged(buf);
+    };
 
     // Membership: every agent that announced its x_0. Start once each member holds every
     // other member's x_0 (its announcement's `neighbours`), so the state topic is fully matched.
@@ -88,8 +97,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
             break;
         }
         (void)states->wait(20ms);
-        buf.clear();
-        states->take(buf);
+        take_states();
         for (const auto& r : buf) announced.add(r.data);
     }
     const auto& x0 = announced.states();
@@ -188,8 +196,7 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
         // Collect states. The swarm does not wait for us (up to the horizon): poll, so that
         // a step's nine arrivals cost one wake-up here, not nine.
         std::this_thread::sleep_for(std::chrono::microseconds(o.rtf > 0 ? 500 : 1000));
-        buf.clear();
-        states->take(buf);
+        take_states();
         for (const auto& r : buf) {
             if (members.arrive(r.data)) last_arrival = Clock::now();
         }
@@ -292,6 +299,8 @@ int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
                              {"grants", grants_sent},
                              {"membership_races", raced},
                              {"states", {{"count", hash.count()}, {"hash", hash.hex()}}},
+                             {"secured", secured},
+                             {"forged_dropped", forged},
                              {"wall_time_s", wall},
                              {"rtf_target", o.rtf},
                              {"rtf_achieved", wall > 0 ? simulated / wall : 0.0},
@@ -324,6 +333,8 @@ int run_supervisor(const SupervisorOptions& o) {
     pc.domain = o.domain;
     pc.name = "supervisor";
     pc.network_config = o.network_config;
+    pc.security = mw::maybe_security(o.security_dir,
+                                     o.identity.empty() ? mw::kSupervisorIdentity : o.identity);
     auto participant = mw::make_participant(pc);
     auto run_out = participant->writer<msg::RunControl>();
     auto cmd_out = participant->writer<msg::FormationCommand>();
@@ -357,6 +368,7 @@ int run_supervisor(const SupervisorOptions& o) {
             (void)states->wait(50ms);
             buf.clear();
             states->take(buf);
+            if (!o.security_dir.empty()) (void)mw::drop_forged(buf);
             for (const auto& r : buf) announced.add(r.data);
         }
         log->info("{} agents announced after {:.2f} s", announced.states().size(),

@@ -32,6 +32,10 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
         cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
         cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
         cmd.add_option("--network-config", o.network_config, "Vendor network XML");
+        cmd.add_option("--security", o.security_dir,
+                       "DDS Security keystore made by `swarm keys` (default: off)");
+        cmd.add_option("--identity", o.identity,
+                       "Security identity in the keystore (default: supervisor)");
         cmd.add_option("--start-delay", o.start_delay, "Epoch = ready time + this [s]")
             ->capture_default_str();
         cmd.add_option("--lead", o.lead, "Publish phase commands this early [s]")

@@ -47,6 +47,8 @@ def launch(a, out, extra, dds="cyclonedds", agents=None, timeout=150):
            "--seed", "1", "--no-progress"] + extra
     if agents:
         cmd += ["--agents", str(agents)]
+    if a.security:
+        cmd += ["--security", a.security]
     print("$ " + " ".join(cmd), flush=True)
     return subprocess.Popen(cmd)
 
@@ -394,6 +396,7 @@ def main():
     p.add_argument("--domain", type=int, required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--inject")
+    p.add_argument("--security", help="DDS Security keystore for every process (swarm keys)")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
     t0 = time.time()

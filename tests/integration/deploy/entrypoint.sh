@@ -41,6 +41,12 @@ grep -q 'name="lo"' "$work/dds/cyclonedds_loopback.xml" || fail "cyclone XML not
 grep -q '<AllowMulticast>true' "$work/dds/cyclonedds_loopback.xml" || fail "multicast default"
 grep -q '<address>127.0.0.1</address>' "$work/dds/fastdds_loopback.xml" || fail "fast whitelist"
 
+# DDS Security: SWARM_SECURITY gives every role the keystore (its identity follows the role).
+cmd="$(run SWARM_SECURITY=/keys)" || fail "secured dry run failed: $(cat "$work/err")"
+grep -q -- '--security /keys' <<<"$cmd" || fail "SWARM_SECURITY not passed: $cmd"
+cmd="$(run)" || fail "agent dry run failed: $(cat "$work/err")"
+if grep -q -- '--security' <<<"$cmd"; then fail "security is on without SWARM_SECURITY: $cmd"; fi
+
 # Compose v1 names replicas <project>_agent_<k>, v2 <project>-agent-<k>; both give the index.
 cmd="$(run NAME=docker_agent_12.docker_swarm)" || fail "v1 name dry run failed: $(cat "$work/err")"
 grep -q -- '--id 11 ' <<<"$cmd" || fail "v1 name docker_agent_12 did not give id 11: $cmd"

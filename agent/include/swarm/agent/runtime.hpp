@@ -27,6 +27,8 @@ struct AgentOptions {
     mw::Vendor vendor = mw::Vendor::kCycloneDds;
     std::uint32_t domain = 0;     ///< DDS domain id
     std::string network_config;   ///< vendor XML; empty = loopback defaults
+    std::string security_dir;     ///< DDS Security keystore (`swarm keys`); empty = off
+    std::string identity;         ///< its identity; empty = agent_<id>
     std::string counters_file;    ///< per-link counters JSON (rewritten every report)
     double stats_interval = 1.0;  ///< LinkStats / counters period [s]
     double start_timeout = 60.0;  ///< give up if no RunControl within this [s]

@@ -29,6 +29,8 @@ struct LaunchOptions {
     std::string out;                     ///< output directory
     std::uint32_t domain = 0;
     std::string log_level = "info";
+    /// DDS Security keystore (`swarm keys`), passed to every child; empty = off.
+    std::string security;
     double start_delay = 1.0;             ///< supervisor: epoch after the agents announced [s]
     double grace = 5.0;                   ///< SIGINT/SIGTERM -> SIGKILL after this [s]
     std::vector<AgentEvent> start_late;   ///< start these agents at t instead of at once

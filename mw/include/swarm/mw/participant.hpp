@@ -17,6 +17,7 @@
 
 #include "swarm/mw/codec.hpp"
 #include "swarm/mw/messages.hpp"
+#include "swarm/mw/security.hpp"
 #include "swarm/qos/profiles.hpp"
 
 namespace swarm::mw {
@@ -35,6 +36,10 @@ struct ParticipantConfig {
     /// project's loopback-only defaults: qos/fastdds_loopback.xml or qos/cyclonedds_loopback.xml
     /// in $SWARM_DDS_CONFIG_DIR, else in the source tree (docs/middleware.md).
     std::string network_config;
+    /// DDS Security (security.hpp): authenticate with this identity, apply the keystore's
+    /// governance and this identity's permissions. Empty = an unsecured participant, which
+    /// never matches a secured one.
+    std::optional<SecurityFiles> security;
 };
 
 /// Metadata of a received sample.
@@ -43,6 +48,10 @@ struct SampleInfo {
     std::int64_t reception_timestamp_ns = 0;     ///< when the reader took it (CLOCK_REALTIME)
     std::array<std::uint8_t, 16> writer_guid{};  ///< RTPS GUID of the writer
     std::uint64_t writer_seq = 0;                ///< RTPS sequence number of the sample
+    /// The writer's DDS partitions as discovery announced them (empty list: the default
+    /// partition); null if discovery did not know the writer. Shared by its samples. With DDS
+    /// Security the permissions bind a partition to an identity (writer_speaks_for()).
+    std::shared_ptr<const std::vector<std::string>> writer_partitions;
 };
 
 template <class T>
@@ -50,6 +59,23 @@ struct Received {
     T data;
     SampleInfo info;
 };
+
+/// DDS Security binds an agent id to a partition (docs/security.md): removes from `v`, from index
+/// `from` on, every sample whose writer may not speak for the sample's `id` (its partitions do
+/// not include agent/<id>, or discovery did not know them). Returns the number removed.
+template <class T>
+std::size_t drop_forged(std::vector<Received<T>>& v, std::size_t from = 0) {
+    std::size_t w = from;
+    for (std::size_t i = from; i < v.size(); ++i) {
+        const auto& parts = v[i].info.writer_partitions;
+        if (!parts || !writer_speaks_for(*parts, v[i].data.id)) continue;
+        if (w != i) v[w] = std::move(v[i]);
+        ++w;
+    }
+    const std::size_t dropped = v.size() - w;
+    v.resize(w);
+    return dropped;
+}
 
 template <class T>
 class Writer {

@@ -33,6 +33,8 @@ struct SupervisorOptions {
     mw::Vendor vendor = mw::Vendor::kCycloneDds;
     std::uint32_t domain = 0;
     std::string network_config;
+    std::string security_dir;    ///< DDS Security keystore (`swarm keys`); empty = off
+    std::string identity;        ///< its identity; empty = "supervisor"
     double start_delay = 1.0;    ///< epoch = (time agents are ready) + this [s]
     double lead = 0.5;           ///< publish a phase's command this long before it applies [s]
     int wait_agents = 0;         ///< wait for this many announced agents before the epoch
