@@ -20,8 +20,7 @@ add_test(NAME security.keystore
 set_tests_properties(security.keystore PROPERTIES LABELS integration TIMEOUT 120
                      FIXTURES_SETUP security_keys)
 set(_sec_domain 141)
-foreach(case rogue_cyclonedds rogue_fastdds rogue_mixed replay_cyclonedds replay_fastdds
-             replay_mixed)
+foreach(case rogue_cyclonedds rogue_fastdds interop_mixed replay_cyclonedds replay_fastdds)
   add_test(NAME security.${case}
            COMMAND ${Python3_EXECUTABLE} ${_sec_script} ${_sec_args} --case ${case}
                    --domain ${_sec_domain} --out ${CMAKE_CURRENT_BINARY_DIR}/security/${case})
@@ -32,7 +31,8 @@ endforeach()
 
 # A secured Table 2 run (realtime, 5x compressed, 60 s) converges like the unsecured dds.converge
 # cases: the same driver and assertions, every process with the keystore. Label slow (3 min).
-foreach(vendor cyclonedds fastdds mixed)
+# Not mixed: a secured mixed swarm does not form (security.interop_mixed).
+foreach(vendor cyclonedds fastdds)
   add_test(NAME security.converge_${vendor}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/dds/run_case.py
                    --swarm ${SWARM_BIN}

@@ -19,8 +19,10 @@ Cases:
   replay_<vendor>   `swarm replay` of a recording into a secured domain reaches a secured
                     recorder only with an identity allowed to write (`replay`); without keys
                     nothing matches, with the recorder's identity the writers are refused.
-<vendor>: cyclonedds | fastdds | mixed (`swarm launch --dds mixed`: even agent ids Cyclone, odd
-ids Fast DDS, supervisor Fast DDS, recorder and launcher Cyclone).
+  interop_mixed     a secured mixed swarm (`swarm launch --dds mixed`: even agent ids Cyclone,
+                    odd ids Fast DDS, supervisor Fast DDS, launcher Cyclone) does not form on
+                    these versions: the exact failure is asserted (see the function)
+<vendor>: cyclonedds | fastdds.
 """
 import argparse
 import json
@@ -71,14 +73,14 @@ def finish(proc, f, timeout):
         return rc, g.read()
 
 
-def lockstep_cmd(a, out, vendor, extra=(), secured=True):
+def lockstep_cmd(a, out, vendor, extra=(), secured=True, short=SHORT):
     if os.path.isdir(out):
         shutil.rmtree(out)
     cmd = [a.swarm, "launch", a.scenario, "--time", "lockstep", "--dds", vendor, "--domain",
            str(a.domain), "--seed", "7", "--out", out, "--no-progress", "--no-record"]
     if secured:
         cmd += ["--security", a.keys]
-    return cmd + SHORT + list(extra)
+    return cmd + list(short) + list(extra)
 
 
 def sim_hash(a, out):
@@ -188,6 +190,47 @@ def case_rogue(a, vendor):
               "unsecured: the forged commands changed the run (hash differs)")
 
 
+HANDSHAKE_ERROR = "Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"
+
+
+def case_interop_mixed(a):
+    """A secured mixed swarm does not form on these versions (docs/security.md): where a Fast DDS
+    2.9.1 participant sends the authentication handshake request, the Cyclone 0.10.2 replier
+    rejects it (its begin_handshake_reply cannot decode the request's DH public key as an ASN.1
+    integer) and that pair never authenticates. Asserted as measured, so that a fix upstream
+    shows up here as a failure to update the documentation: not every agent becomes a member,
+    only Cyclone processes log that error, no Fast DDS process logs a handshake failure, and
+    same-vendor pairs authenticate (the Fast DDS time master has every Fast DDS agent)."""
+    os.makedirs(a.out, exist_ok=True)
+    out = os.path.join(a.out, "mixed")
+    # Agents left out of the membership give up 15 s after the 30 s the time master waits.
+    p, f = start(lockstep_cmd(a, out, "mixed", ["--agent-arg=--start-timeout",
+                                                "--agent-arg=45"]),
+                 os.path.join(a.out, "launch.log"))
+    rc, launch_log = finish(p, f, 300)
+    lock = summary(out).get("lockstep", {})
+    members = lock.get("initial_members", [])
+    check(len(members) < 9, f"secured mixed lockstep: {len(members)} of 9 agents became members "
+          f"({members}; launch exit {rc})")
+    check(all(i in members for i in (1, 3, 5, 7)),
+          "every Fast DDS agent authenticated with the Fast DDS time master")
+    cyclone_failed, fast_failed = [], []
+    for i in range(9):
+        with open(os.path.join(out, f"agent_{i}.log")) as g:
+            text = g.read()
+        if HANDSHAKE_ERROR in text:
+            (cyclone_failed if i % 2 == 0 else fast_failed).append(i)
+        if i % 2 == 1 and "handshake" in text.lower():
+            fast_failed.append(i)
+    with open(os.path.join(out, "supervisor.log")) as g:
+        sup = g.read().lower()
+    check(cyclone_failed != [], f"Cyclone agents {cyclone_failed} logged '{HANDSHAKE_ERROR}'")
+    check(fast_failed == [] and "handshake" not in sup,
+          f"no Fast DDS process logged a handshake error ({fast_failed})")
+    check(all(i in members for i in range(0, 9, 2) if i not in cyclone_failed),
+          "the Cyclone agents without that error are members (their Fast DDS pairs authenticated)")
+
+
 def info(a, path):
     out = subprocess.check_output([a.swarm, "info", path, "--json"], timeout=60)
     j = json.loads(out)
@@ -198,7 +241,7 @@ def case_replay(a, vendor):
     os.makedirs(a.out, exist_ok=True)
     # A recording of a short secured run.
     src = os.path.join(a.out, "run")
-    cmd = lockstep_cmd(a, src, vendor, ["--set", "agents.count=3", "--duration", "4"])
+    cmd = lockstep_cmd(a, src, vendor, ["--set", "agents.count=3"], short=["--duration", "4"])
     cmd.remove("--no-record")
     rc = subprocess.run(cmd, timeout=200, stdout=subprocess.DEVNULL).returncode
     check(rc == 0, f"secured recording run exits 0 ({rc})")
@@ -234,9 +277,10 @@ def case_replay(a, vendor):
             check(sum(counts.values()) == 0, f"{label}: nothing reached the recorder ({counts})")
         else:
             check(p.returncode == 0, f"{label}: replay exits 0 ({p.returncode})")
-            check(counts.get("swarm_state", 0) == recorded.get("swarm_state"),
-                  f"{label}: every recorded state arrived ({counts.get('swarm_state')} of "
-                  f"{recorded.get('swarm_state')})")
+            # swarm_state is BEST_EFFORT: under load a sample may be lost on loopback UDP.
+            check(counts.get("swarm_state", 0) >= 0.98 * recorded.get("swarm_state", 0),
+                  f"{label}: the recorded states arrived ({counts.get('swarm_state')} of "
+                  f"{recorded.get('swarm_state')}, at least 98 %)")
             check(counts.get("swarm_command", 0) >= 1, f"{label}: the commands arrived")
 
 
@@ -253,9 +297,10 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     t0 = time.time()
     cases = {"keystore": lambda: case_keystore(a)}
-    for v in ("cyclonedds", "fastdds", "mixed"):
+    for v in ("cyclonedds", "fastdds"):
         cases[f"rogue_{v}"] = (lambda v=v: case_rogue(a, v))
         cases[f"replay_{v}"] = (lambda v=v: case_replay(a, v))
+    cases["interop_mixed"] = lambda: case_interop_mixed(a)
     cases[a.case]()
     print(f"{a.case}: {len(FAILURES)} failure(s) in {time.time() - t0:.1f} s")
     sys.exit(1 if FAILURES else 0)
