@@ -17,6 +17,8 @@ PACKAGES=(
   python3 python3-numpy python3-matplotlib
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
+  # DDS Security keystores (`swarm keys` runs the openssl command line)
+  openssl
 )
 
 missing=()
