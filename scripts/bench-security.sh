@@ -41,7 +41,8 @@ for vendor in $vendors; do
             --no-record)
       [ "$sec" = on ] && args+=(--security "$keys")
       set +e
-      "$swarm" "${args[@]}" >"$out/$vendor-n$n-$sec.log" 2>&1
+      # Bounded: a secured 60-agent Cyclone launcher once hung at exit (docs/security.md).
+      timeout -k 10 $((duration + 150)) "$swarm" "${args[@]}" >"$out/$vendor-n$n-$sec.log" 2>&1
       rc=$?
       set -e
       /usr/bin/python3 - "$run" "$n" "$vendor" "$sec" "$rc" <<'EOF'

@@ -148,7 +148,7 @@ std::vector<codec::Bytes> malformed(codec::Bytes valid) {
 class Hostile : public ::testing::TestWithParam<Vendor> {};
 
 TEST_P(Hostile, MalformedStatesNeverCrashAndValidOnesStillArrive) {
-    auto p = make_participant({GetParam(), kDomain, "hostile_reader", {}});
+    auto p = make_participant({GetParam(), kDomain, "hostile_reader", {}, {}});
     const std::string topic = "hostile_state_" + std::string(vendor_name(GetParam()));
     auto r = p->reader<msg::AgentState>(topic, "state");
     RawWriter raw(topic, codec::kStateType, true, "state");
@@ -173,7 +173,7 @@ TEST_P(Hostile, MalformedStatesNeverCrashAndValidOnesStillArrive) {
 }
 
 TEST_P(Hostile, HugeSequenceLengthIsDroppedWithoutCrash) {
-    auto p = make_participant({GetParam(), kDomain, "hostile_clock", {}});
+    auto p = make_participant({GetParam(), kDomain, "hostile_clock", {}, {}});
     const std::string topic = "hostile_clock_" + std::string(vendor_name(GetParam()));
     auto r = p->reader<msg::ClockGrant>(topic, "clock");
     RawWriter raw(topic, codec::kClockType, false, "clock");

@@ -53,8 +53,8 @@ class Partitions : public ::testing::TestWithParam<Pair> {
   protected:
     void SetUp() override {
         const Pair& p = GetParam();
-        pub_ = make_participant({p.writer, p.domain, "part_pub", {}});
-        sub_ = make_participant({p.reader, p.domain, "part_sub", {}});
+        pub_ = make_participant({p.writer, p.domain, "part_pub", {}, {}});
+        sub_ = make_participant({p.reader, p.domain, "part_sub", {}, {}});
         topic_ = std::string("it_partition_") +
                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
         topic_ = topic_.substr(0, topic_.find('/'));

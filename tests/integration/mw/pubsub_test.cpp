@@ -48,8 +48,8 @@ class PubSub : public ::testing::TestWithParam<Pair> {
   protected:
     void SetUp() override {
         const Pair& p = GetParam();
-        pub_ = make_participant({p.writer, p.domain, "it_pub", {}});
-        sub_ = make_participant({p.reader, p.domain, "it_sub", {}});
+        pub_ = make_participant({p.writer, p.domain, "it_pub", {}, {}});
+        sub_ = make_participant({p.reader, p.domain, "it_sub", {}, {}});
         prefix_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
         prefix_ = prefix_.substr(0, prefix_.find('/'));
     }

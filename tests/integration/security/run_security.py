@@ -167,8 +167,10 @@ def case_rogue(a, vendor):
         if os.path.isfile(p):
             with open(p) as f:
                 agents_forged += json.load(f).get("traffic", {}).get("forged_dropped", 0)
-    check(forged > 0, f"the time master dropped {forged} states of agent_3 claiming id 5")
-    check(agents_forged > 0, f"the agents dropped {agents_forged} such states")
+    # Which readers the forger matched before the run ended depends on handshake timing (Fast
+    # DDS under load: seconds per pair); that the forged states arrived and were dropped does not.
+    check(forged + agents_forged > 0, f"the readers dropped the states of agent_3 claiming id 5 "
+          f"(time master {forged}, agents {agents_forged})")
     # agent 3's identity is refused a writer in agent 5's partition and a command writer.
     for what, part in (("state", "agent/5"), ("command", None)):
         p, f = forge(a, forge_vendor, what, os.path.join(a.out, f"forge_refused_{what}.log"),

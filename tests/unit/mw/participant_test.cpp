@@ -25,7 +25,7 @@ TEST(Vendor, ParsesBothNamesAndRejectsOthersListingAllowedValues) {
 class Lifetime : public ::testing::TestWithParam<Vendor> {};
 
 TEST_P(Lifetime, EntitiesMayOutliveTheirParticipantObject) {
-    ParticipantConfig cfg{GetParam(), kDomain, "lifetime", {}};
+    ParticipantConfig cfg{GetParam(), kDomain, "lifetime", {}, {}};
     auto p = make_participant(cfg);
     EXPECT_EQ(p->vendor(), GetParam());
     auto w = p->writer<msg::AgentState>("lifetime_state", "state");
@@ -39,12 +39,12 @@ TEST_P(Lifetime, EntitiesMayOutliveTheirParticipantObject) {
 }
 
 TEST_P(Lifetime, MissingNetworkConfigIsAConfigError) {
-    ParticipantConfig cfg{GetParam(), kDomain, "bad", "/nonexistent/swarm-dds.xml"};
+    ParticipantConfig cfg{GetParam(), kDomain, "bad", "/nonexistent/swarm-dds.xml", {}};
     EXPECT_THROW((void)make_participant(cfg), ConfigError);
 }
 
 TEST_P(Lifetime, OneTopicNameCannotCarryTwoTypes) {
-    ParticipantConfig cfg{GetParam(), kDomain, "types", {}};
+    ParticipantConfig cfg{GetParam(), kDomain, "types", {}, {}};
     auto p = make_participant(cfg);
     auto w = p->writer<msg::AgentState>("two_types", "state");
     EXPECT_THROW({ (void)p->writer<msg::FormationCommand>("two_types", "command"); }, ConfigError);
