@@ -25,6 +25,8 @@ PACKAGES=(
   docker-compose iproute2 procps
   # browser for the viewer test (`swarm view` pages in headless chromium)
   chromium
+  # DDS Security keystores (`swarm keys` runs the openssl command line)
+  openssl
 )
 # Node.js and npm (build and test time only: the MCAP reader check, three.js for `swarm view`,
 # playwright-core). Debian's packages unless a node with npm is already installed (e.g. from
