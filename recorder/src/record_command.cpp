@@ -124,13 +124,21 @@ int run_record(const RecordOptions& o) {
             reason = "storage error";
             break;
         }
-        if (!ready && rec.matched(mw::kStateTopic) >= o.ready_writers) {
+        // Ready once a state was taken from every writer, not only once our reader matched
+        // them: a match is seen on each side separately (Fast DDS learns the reader's side and
+        // the writer's side from two discovery messages), and a VOLATILE writer that has not
+        // matched us yet does not send us what it writes now. A lockstep agent announces its
+        // x_0 until the first grant, which comes only after this file: its first state taken
+        // here is that x_0, and the writer sends us every later one.
+        if (!ready && rec.matched(mw::kStateTopic) >= o.ready_writers &&
+            rec.heard(mw::kStateTopic) >= o.ready_writers) {
             // Tells a launcher that the first states of a run will not be missed.
             if (!write_file_atomic(o.ready_file,
-                                   std::to_string(rec.matched(mw::kStateTopic)) + '\n')) {
+                                   std::to_string(rec.heard(mw::kStateTopic)) + '\n')) {
                 throw RuntimeError("--ready-file " + o.ready_file + ": cannot be written");
             }
-            log->info("ready: {} state writers matched", rec.matched(mw::kStateTopic));
+            log->info("ready: {} state writers matched, a state taken from each",
+                      rec.heard(mw::kStateTopic));
             ready = true;
         }
         if (o.duration > 0.0 && now - t0 >= std::chrono::duration<double>(o.duration)) {
@@ -173,8 +181,10 @@ const swarm::app::CommandRegistrar kRecord{
                     return std::string(e.what());
                 }
             });
-        cmd.add_option("--ready-file", o->ready_file,
-                       "Create this file once --ready-writers state writers are matched");
+        cmd.add_option(
+            "--ready-file", o->ready_file,
+            "Create this file once --ready-writers state writers are matched and a state was "
+            "taken from each");
         cmd.add_option("--ready-writers", o->ready_writers,
                        "State writers to match before creating --ready-file")
             ->check(CLI::NonNegativeNumber);

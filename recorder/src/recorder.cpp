@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <set>
 #include <type_traits>
 
 #include "swarm/common/clock.hpp"
@@ -50,6 +51,8 @@ struct Recorder::TopicReader {
     virtual void poll(std::chrono::milliseconds timeout, std::vector<SerializedMessage>& out,
                       bool& run_stop) = 0;
     [[nodiscard]] virtual int matched() const = 0;
+    /// Distinct writers a sample was taken from (written by poll's thread, read by any).
+    std::atomic<int> heard{0};
     std::string topic;
 };
 
@@ -61,6 +64,7 @@ struct TypedReader final : Recorder::TopicReader {
     std::string type = detail::type_name_of<T>();
     std::vector<mw::Received<T>> buf;
     std::map<WriterGuid, std::uint64_t> arrivals;  // fallback sequence per writer
+    std::set<WriterGuid> writers;                  // every writer a sample was taken from
 
     void poll(std::chrono::milliseconds timeout, std::vector<SerializedMessage>& out,
               bool& run_stop) override {
@@ -73,6 +77,7 @@ struct TypedReader final : Recorder::TopicReader {
             m.type = type;
             m.payload = detail::encode(r.data);
             std::copy(r.info.writer_guid.begin(), r.info.writer_guid.end(), m.writer_guid.begin());
+            if (writers.insert(m.writer_guid).second) heard.store(static_cast<int>(writers.size()));
             m.writer_seq = r.info.writer_seq;
             if (m.writer_seq == 0) {
                 // The vendor does not expose the RTPS number (Cyclone 0.10): use the message's
@@ -213,6 +218,14 @@ int Recorder::matched(std::string_view topic) const {
     int n = 0;
     for (const auto& r : readers_) {
         if (r->topic == topic) n += r->matched();
+    }
+    return n;
+}
+
+int Recorder::heard(std::string_view topic) const {
+    int n = 0;
+    for (const auto& r : readers_) {
+        if (r->topic == topic) n += r->heard.load();
     }
     return n;
 }

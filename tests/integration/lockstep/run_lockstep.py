@@ -19,6 +19,7 @@ The scenario is Table 2's point-mass schedule shortened to 16 s with the B switc
 perturbation are part of every comparison.
 """
 import argparse
+import csv
 import json
 import os
 import shutil
@@ -91,6 +92,14 @@ def case_determinism(a, vendor):
         check(h0 is not None and h0 == h1, f"{label}: lockstep runs bit-identical ({h0} == {h1})")
         check(h0 == hs and c0 == cs, f"{label}: lockstep equals swarm sim ({h0} == {hs})")
         recorded = runs[0].get("recording", {}).get("states", {})
+        if recorded.get("count") != n_expected:
+            # Which states the record lacks (states.csv is the record's, every (id, step)).
+            seen = set()
+            with open(os.path.join(a.out, f"{label}_0", "states.csv")) as f:
+                for r in csv.DictReader(f):
+                    seen.add((int(r["id"]), int(r["step"])))
+            lost = sorted((i, k) for i in range(9) for k in range(801) if (i, k) not in seen)
+            print(f"info {label}: the record lacks (id, step) {lost[:20]}", flush=True)
         check(recorded.get("hash") == h0 and recorded.get("count") == n_expected,
               f"{label}: the record holds every state, same hash ({recorded})")
         lock = runs[0].get("lockstep", {})

@@ -74,6 +74,10 @@ class Recorder {
     [[nodiscard]] int matched() const;
     /// Matched writers of one recorded topic (0 if it is not recorded).
     [[nodiscard]] int matched(std::string_view topic) const;
+    /// Distinct writers of one recorded topic from which a sample was taken so far (0 if it is
+    /// not recorded). Unlike matched(), which is the reader's side of a match, a sample taken
+    /// proves that the writer has matched this reader too, so it sends what it writes next.
+    [[nodiscard]] int heard(std::string_view topic) const;
 
     struct TopicReader;  ///< implementation detail (one per recorded topic)
 
