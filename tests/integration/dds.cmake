@@ -24,3 +24,16 @@ foreach(case IN LISTS _dds_cases)
                        PROCESSORS 1 RESOURCE_LOCK dds_${case})
   math(EXPR _dds_domain "${_dds_domain} + 1")
 endforeach()
+
+# Resource bounds (issue 16): an agent flooded at 10x its state rate; domains 41-42.
+set(_dds_domain 41)
+foreach(case IN ITEMS flood_cyclonedds flood_fastdds)
+  add_test(NAME dds.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/dds/run_case.py
+                   --swarm ${SWARM_BIN} --scenario ${_dds_scenario} --case ${case}
+                   --domain ${_dds_domain} --out ${CMAKE_CURRENT_BINARY_DIR}/dds/${case}
+                   --inject $<TARGET_FILE:swarm_test_inject>)
+  set_tests_properties(dds.${case} PROPERTIES LABELS integration TIMEOUT 180
+                       PROCESSORS 2 RESOURCE_LOCK dds_${case})
+  math(EXPR _dds_domain "${_dds_domain} + 1")
+endforeach()

@@ -388,6 +388,131 @@ def case_interest(a, dds):
         check(tr[i]["beacons_received"] > 0, f"agent {i} received beacons")
 
 
+def descendants(pid):
+    """Every live descendant of pid (from /proc), as {pid: command line}."""
+    parent = {}
+    cmd = {}
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/stat") as f:
+                stat = f.read()
+            with open(f"/proc/{d}/cmdline", "rb") as f:
+                cmd[int(d)] = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        parent[int(d)] = int(stat[stat.rindex(")") + 2:].split()[1])
+    out, todo = {}, [pid]
+    while todo:
+        p = todo.pop()
+        for c, pp in parent.items():
+            if pp == p and c not in out:
+                out[c] = cmd.get(c, "")
+                todo.append(c)
+    return out
+
+
+def rss_kib(pid):
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def case_flood(a, dds):
+    """Resource bounds (issue 16): a test writer floods the agents with well-formed states of
+    ids outside the scenario at 10x the state rate an agent expects ((N - 1) x 50 Hz), first on
+    100 ids (every sample reaches the agents' logic: each id is its own instance of the KEEP_LAST
+    1 reader), then on ever new ids (100 000 of them: the readers' instance limit, kMaxAgents =
+    1024, is what bounds them). The agents keep their control rate (steps, late steps from their
+    counters) and their memory (VmRSS sampled every 0.25 s) stays bounded."""
+    n, dur, dt = 5, 26.0, 0.02
+    expected = (n - 1) * 50.0  # states per second an agent receives in this swarm
+    ids_per_round, rate = 4, 500.0  # 2000 samples/s: 10x
+    out = os.path.join(a.out, "dds")
+    proc = launch(a, out, ["--duration", str(dur)], agents=n, dds=dds)
+    t0 = time.monotonic()
+    agents = {}
+    while time.monotonic() - t0 < 30 and len(agents) < n:
+        agents = {p: c for p, c in descendants(proc.pid).items() if " agent " in c}
+        time.sleep(0.2)
+    check(len(agents) == n, f"{n} agent processes found ({len(agents)})")
+    samples = []  # (wall s since launch, label, {pid: rss kiB})
+
+    def sample(label):
+        samples.append((time.monotonic() - t0, label, {p: rss_kib(p) for p in agents}))
+
+    def inject(label, seconds, first_id, id_space):
+        cmd = [a.inject, "--dds", dds, "--domain", str(a.domain), "--flood-ids",
+               str(ids_per_round), "--rate", str(rate), "--seconds", str(seconds),
+               "--first-id", str(first_id), "--id-space", str(id_space)]
+        inj = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+        while inj.poll() is None:
+            sample(label)
+            time.sleep(0.25)
+        text = inj.stdout.read().strip()
+        print(f"{label}: {text}", flush=True)
+        check(inj.returncode == 0, f"{label}: the injector ran")
+        return int(text.split()[1]) if text.startswith("flooded") else 0
+
+    # The agents step from the epoch (discovery + start delay, a few seconds): flood after it.
+    while time.monotonic() - t0 < 8.0:
+        sample("before")
+        time.sleep(0.25)
+    injected = inject("flood 100 ids", 6.0, 1000, 100)
+    injected_new = inject("flood new ids", 6.0, 2000, 100000)
+    check(injected_new >= 0.9 * 6.0 * ids_per_round * rate,
+          f"the new-id flood wrote {injected_new} samples (its writer's instances do not bound it)")
+    while proc.poll() is None and time.monotonic() - t0 < dur + 60:
+        sample("after")
+        time.sleep(0.25)
+    rc = wait(proc)
+    check(rc == 0, f"launch --dds {dds} exits 0 under the flood (got {rc})")
+    steps_expected = int(round(dur / dt))
+    for i in range(n):
+        c = counters(out, i)
+        late = c["late_steps"] / max(1, c["steps"])
+        print(f"info agent {i}: steps {c['steps']}, late {c['late_steps']} ({100 * late:.2f} %), "
+              f"unknown-id samples {c['unknown_sender']}", flush=True)
+        check(c["steps"] >= steps_expected - 1, f"agent {i}: {c['steps']} steps of "
+              f"{steps_expected} (the control rate held to the end)")
+        check(late <= 0.02, f"agent {i}: {100 * late:.2f} % late steps <= 2 %")
+        # Delivered, not only written: the agents really were flooded (BEST_EFFORT on
+        # loopback loses a few under load).
+        check(c["unknown_sender"] >= 0.5 * injected,
+              f"agent {i}: {c['unknown_sender']} unknown-id samples taken (>= half of the "
+              f"{injected} of the 100-id flood)")
+        # The bound: the state reader holds at most kMaxAgents = 1024 instances (qos/), so of
+        # the ever new ids only those that found a free instance reach the agent at all.
+        check(c["unknown_sender"] <= injected + 1024,
+              f"agent {i}: {c['unknown_sender'] - injected} or fewer of the {injected_new} "
+              "new-id samples reached the agent (<= 1024: the reader's instance limit)")
+    for p in agents:
+        before = [s[2][p] for s in samples if s[1] == "before" and s[2].get(p)]
+        during = [(s[0], s[2][p]) for s in samples if s[1].startswith("flood") and s[2].get(p)]
+        if not before or len(during) < 8:
+            check(False, f"agent pid {p}: RSS sampled before and during the flood")
+            continue
+        base, peak = before[-1], max(r for _, r in during)
+        half = [r for w, r in during if w >= during[len(during) // 2][0]]
+        growth_late = max(half) - half[0]
+        print(f"info agent pid {p}: VmRSS before {base} kiB, peak during the flood {peak} kiB "
+              f"(+{peak - base}), growth over the flood's second half {growth_late} kiB",
+              flush=True)
+        check(peak - base <= 32 * 1024, f"agent pid {p}: the flood grew RSS by "
+              f"{peak - base} kiB <= 32 MiB")
+        check(growth_late <= 4 * 1024, f"agent pid {p}: RSS grew {growth_late} kiB over the "
+              "flood's second half (new ids all the time) <= 4 MiB: bounded")
+    with open(os.path.join(out, "flood_rss.json"), "w") as f:
+        json.dump({"expected_rate": expected, "flood_rate": ids_per_round * rate,
+                   "samples": samples}, f)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--swarm", required=True)
@@ -412,6 +537,8 @@ def main():
         "interest_cyclonedds": lambda: case_interest(a, "cyclonedds"),
         "interest_fastdds": lambda: case_interest(a, "fastdds"),
         "interest_mixed": lambda: case_interest(a, "mixed"),
+        "flood_cyclonedds": lambda: case_flood(a, "cyclonedds"),
+        "flood_fastdds": lambda: case_flood(a, "fastdds"),
     }
     cases[a.case]()
     print(f"{a.case}: {len(FAILURES)} failure(s) in {time.time() - t0:.1f} s")
