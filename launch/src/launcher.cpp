@@ -47,6 +47,10 @@ struct Child {
     bool running = false;
     int exit_code = -1;  ///< exit status, or 128 + signal
     bool expected_kill = false;
+    int signal = 0;       ///< the signal that ended it (0: it exited)
+    bool forced = false;  ///< SIGKILLed by stop_all after its grace period
+    int stops = 0;        ///< times waitpid saw it stopped (SIGSTOP, SIGTSTP, ...)
+    int continues = 0;    ///< times waitpid saw it continued (SIGCONT)
 };
 
 /// Spawns argv with stdout and stderr appended to log_file; it dies with the launcher, even a
@@ -59,9 +63,17 @@ void reap(std::vector<Child>& children) {
     for (auto& c : children) {
         if (!c.running) continue;
         int status = 0;
-        const pid_t r = waitpid(c.pid, &status, WNOHANG);
-        if (r == c.pid) {
+        // Stops and continues are seen too (a fault campaign's SIGSTOP / SIGCONT, a debugger):
+        // counted for the summary, the child still runs. Two events between two calls are
+        // one here (the kernel reports the child's latest state change).
+        const pid_t r = waitpid(c.pid, &status, WNOHANG | WUNTRACED | WCONTINUED);
+        if (r == c.pid && WIFSTOPPED(status)) {
+            ++c.stops;
+        } else if (r == c.pid && WIFCONTINUED(status)) {
+            ++c.continues;
+        } else if (r == c.pid) {
             c.running = false;
+            c.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
             c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status)
                                             : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
         }
@@ -88,6 +100,7 @@ void stop_all(std::vector<Child>& children, double grace) {
                 if (c.running) {
                     logger()->warn("{} did not stop within {} s: SIGKILL", c.name, grace);
                     kill(c.pid, SIGKILL);
+                    c.forced = true;
                 }
             }
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -428,6 +441,27 @@ int run_launch(const LaunchOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
     bool failed = timed_out || recorder_died;
+    // What happened to the processes from outside (a fault campaign, an operator): every
+    // child that was stopped, continued or ended by a signal, by name.
+    nlohmann::json faults = nlohmann::json::object();
+    int faults_seen = 0;
+    const auto count_faults = [&](const std::vector<Child>& children) {
+        for (const auto& c : children) {
+            // Not exit 130 (the children's own "interrupted"), not our own SIGKILL.
+            const int sig = c.forced ? 0 : c.signal;
+            if (c.stops == 0 && c.continues == 0 && sig == 0) continue;
+            faults[c.name] = {{"stopped", c.stops},
+                              {"continued", c.continues},
+                              {"signal", sig == 0 ? nlohmann::json(nullptr) : nlohmann::json(sig)},
+                              {"expected", c.expected_kill}};
+            faults_seen += c.stops + (sig != 0 && !c.expected_kill);
+        }
+    };
+    count_faults(agents);
+    count_faults(supervisor);
+    count_faults(recorder);
+    if (faults_seen > 0)
+        log->warn("{} fault(s) seen on the processes: {}", faults_seen, faults.dump());
     nlohmann::json exits = nlohmann::json::object();
     nlohmann::json killed = nlohmann::json::array();
     for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -474,6 +508,8 @@ int run_launch(const LaunchOptions& o) {
                          {"control_dt", dt},
                          {"exit_codes", exits},
                          {"killed", killed},
+                         {"faults", faults},
+                         {"faults_seen", faults_seen},
                          {"states_logged", 0},
                          {"record", o.record ? record_file.string() : ""},
                          {"states_skipped", 0}};

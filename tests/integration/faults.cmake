@@ -1,0 +1,18 @@
+# Fault campaign (issue 16, scripts/faults.py, docs/robustness.md): seeded SIGKILL and
+# SIGSTOP + SIGCONT of agents, supervisor and recorder during real launches over Cyclone DDS on
+# loopback, realtime and lockstep. Short: one run per mode, 4 agents, 12 s (label integration);
+# the longer campaign is `slow`. Domains 43-44.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(_faults_py ${PROJECT_SOURCE_DIR}/scripts/faults.py)
+set(_faults_scenario ${PROJECT_SOURCE_DIR}/scenarios/paper_table2_pointmass.yaml)
+add_test(NAME faults.campaign_short
+         COMMAND ${Python3_EXECUTABLE} ${_faults_py} --swarm ${SWARM_BIN}
+                 --scenario ${_faults_scenario} --out ${CMAKE_CURRENT_BINARY_DIR}/faults/short
+                 --domain 43 --seed 16 --runs 1 --faults 3 --agents 4 --duration 12)
+set_tests_properties(faults.campaign_short PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)
+add_test(NAME faults.campaign_long
+         COMMAND ${Python3_EXECUTABLE} ${_faults_py} --swarm ${SWARM_BIN}
+                 --scenario ${_faults_scenario} --out ${CMAKE_CURRENT_BINARY_DIR}/faults/long
+                 --domain 44 --seed 1 --runs 5 --faults 4 --agents 6 --duration 20)
+set_tests_properties(faults.campaign_long PROPERTIES LABELS "integration;slow" TIMEOUT 1800
+                     PROCESSORS 2)
