@@ -169,6 +169,9 @@ def run_one(a, mode, seed, index):
                     os.kill(item[1], signal.SIGCONT)
                     print(f"  +{now:.2f} s: SIGCONT {item[3]}", flush=True)
         time.sleep(0.02)
+    for f in pending:  # the run ended before them
+        f["applied"] = False
+        applied.append(f)
     for _, pid, start, _ in to_continue:  # never leave a stopped process behind
         if alive(pid, start):
             os.kill(pid, signal.SIGCONT)
@@ -271,7 +274,7 @@ def main():
           "faults counted | orphans |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in results:
-        fs = "; ".join(f"+{f['t']} {f['kind']} {f['target']}" + ("" if f["applied"] else " (gone)")
+        fs = "; ".join(f"+{f['t']} {f['kind']} {f['target']}" + ("" if f["applied"] else " (not running)")
                        for f in r["faults"])
         rec = "yes" if r["recordings"] and all(c == 0 for c in r["recordings"].values()) else "NO"
         print(f"| {r['index']} | {r['mode']} | {r['seed']} | {fs} | {r['exit']} | "

@@ -7,6 +7,10 @@ endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every binary the `unit` tests run: `cmake --build DIR --target swarm_unit_tests` builds just
+# those (the sanitizer run of scripts/test.sh in build-asan/).
+add_custom_target(swarm_unit_tests)
+
 # swarm_unit_test(<name> SOURCES ... LIBS ...): a gtest binary whose cases get the `unit` label.
 function(swarm_unit_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -14,6 +18,7 @@ function(swarm_unit_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         swarm::warnings swarm::sanitizers)
   gtest_discover_tests(${name} PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+  add_dependencies(swarm_unit_tests ${name})
 endfunction()
 
 # Each component adds its own tests from tests/unit/<component>/CMakeLists.txt.

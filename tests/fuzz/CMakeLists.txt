@@ -37,5 +37,8 @@ foreach(t IN LISTS fuzz_targets)
     add_test(NAME fuzz_corpus.${t}
              COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/${t})
     set_tests_properties(fuzz_corpus.${t} PROPERTIES LABELS unit TIMEOUT 120)
+    if(TARGET swarm_unit_tests)
+      add_dependencies(swarm_unit_tests fuzz_replay_${t})
+    endif()
   endif()
 endforeach()
