@@ -114,439 +114,591 @@ AgentEvent parse_agent_event(const std::string& text, const std::string& option)
     }
 }
 
-int run_launch(const LaunchOptions& o) {
-    using namespace std::chrono_literals;
-    auto log = logger();
+namespace {
+
+/// What every process of the run agrees on: the scenario with every override, checked against
+/// the launch options before anything starts.
+struct Plan {
+    std::vector<std::string> common;  ///< FIELD=VALUE overrides for every process
+    sim::Scenario scenario;
+    int n = 0;        ///< agents
+    double dt = 0.0;  ///< control period 1 / network.state_rate_hz [s]
+    bool lockstep = false;
+};
+
+Plan make_plan(const LaunchOptions& o) {
     if (o.out.empty()) throw ConfigError("--out DIR is required");
     if (o.dds != "fastdds" && o.dds != "cyclonedds" && o.dds != "mixed") {
         throw ConfigError("--dds " + o.dds + ": expected fastdds, cyclonedds or mixed");
     }
+    Plan p;
     // One list of overrides for every process, so they all load the same scenario.
-    std::vector<std::string> common = o.overrides;
-    if (o.agents) common.push_back("agents.count=" + std::to_string(*o.agents));
-    if (o.duration) common.push_back("time.duration=" + std::to_string(*o.duration));
-    if (o.seed) common.push_back("seed=" + std::to_string(*o.seed));
-    const sim::Scenario scenario = sim::load_scenario(o.scenario, common);
-    const int n = scenario.agents.count;
+    p.common = o.overrides;
+    if (o.agents) p.common.push_back("agents.count=" + std::to_string(*o.agents));
+    if (o.duration) p.common.push_back("time.duration=" + std::to_string(*o.duration));
+    if (o.seed) p.common.push_back("seed=" + std::to_string(*o.seed));
+    p.scenario = sim::load_scenario(o.scenario, p.common);
+    p.n = p.scenario.agents.count;
     for (const auto& e : o.start_late) {
-        if (e.id >= static_cast<std::uint32_t>(n))
+        if (e.id >= static_cast<std::uint32_t>(p.n))
             throw ConfigError("--start-late: no agent " + std::to_string(e.id));
     }
     for (const auto& e : o.kill) {
-        if (e.id >= static_cast<std::uint32_t>(n))
+        if (e.id >= static_cast<std::uint32_t>(p.n))
             throw ConfigError("--kill: no agent " + std::to_string(e.id));
     }
-    const double dt = 1.0 / scenario.network.state_rate_hz;
-    const bool lockstep = o.time == "lockstep";
-    if (o.time != "realtime" && !lockstep) {
+    p.dt = 1.0 / p.scenario.network.state_rate_hz;
+    p.lockstep = o.time == "lockstep";
+    if (o.time != "realtime" && !p.lockstep) {
         throw ConfigError("--time " + o.time + ": expected realtime or lockstep");
     }
-    if (lockstep && !o.start_late.empty()) {
+    if (p.lockstep && !o.start_late.empty()) {
         throw ConfigError(
             "--start-late is not available with --time lockstep: the members of a "
             "lockstep run are fixed when it starts");
     }
-    if (lockstep && std::abs(scenario.time.dt - dt) > 1e-12 * dt) {
-        log->warn(
+    if (p.lockstep && std::abs(p.scenario.time.dt - p.dt) > 1e-12 * p.dt) {
+        logger()->warn(
             "time.dt = {} s differs from the control period 1 / network.state_rate_hz = {} "
             "s: lockstep agents step at the control period, so `swarm sim` of this "
             "scenario differs unless it uses the network engine",
-            scenario.time.dt, dt);
+            p.scenario.time.dt, p.dt);
+    }
+    return p;
+}
+
+/// Logs one line per phase of a summary.json (rings, max |sigma|, converged).
+void log_phases(const nlohmann::json& summary) {
+    for (const auto& p : summary["phases"]) {
+        std::string rings;
+        for (const auto& x : p["rings"]) {
+            rings += fmt::format(" {}@{:.2f}m", x["count"].get<int>(), x["radius"].get<double>());
+        }
+        logger()->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
+                       p["name"].get<std::string>(), p["t_start"].get<double>(),
+                       p["t_end"].get<double>(), rings,
+                       p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
+                       p["converged"].get<bool>() ? "yes" : "no");
+    }
+}
+
+/// One `swarm launch` run: its child processes, the launcher's own participant, and what the
+/// monitoring loop learns (epoch, simulation time, why it ended). run() is the order of phases.
+class Launch {
+  public:
+    Launch(const LaunchOptions& o, Plan plan)
+        : o_(o),
+          plan_(std::move(plan)),
+          dir_(o.out),
+          record_file_(dir_ / "record.swrec"),
+          logger_vendor_(o.dds == "mixed" ? "cyclonedds" : o.dds),
+          supervisor_vendor_(o.dds == "mixed" ? "fastdds" : o.dds),
+          // Discovery among N participants on unicast loopback grows with N (60 Cyclone agents
+          // under load took over 30 s to see each other): the supervisor waits 1 s per agent,
+          // at least 30 s.
+          discovery_wait_s_(std::max(30, plan_.n)) {}
+
+    int run() {
+        make_output_dir();
+        open_participant();
+        exe_ = self_exe();
+        start_recorder();
+        start_agents();
+        wait_for_recorder();
+        start_supervisor();
+        logger()->info("{}: {} agents over {} on domain {}, {} s -> {}", plan_.scenario.name,
+                       plan_.n, o_.dds, o_.domain, plan_.scenario.time.duration, dir_.string());
+        monitor();
+        stop_children();
+        const double wall_time = seconds_since(wall0_);
+        bool failed = check_exit_codes();
+        sim::RunInfo info = run_info(wall_time);
+        if (plan_.lockstep) failed = !read_lockstep_result(info) || failed;
+        write_summary(info, wall_time, failed);
+        if (interrupted_) return kExitInterrupted;
+        return failed ? kExitFailure : kExitOk;
     }
 
-    const std::filesystem::path dir(o.out);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw RuntimeError(dir.string() + ": cannot create directory: " + ec.message());
+  private:
+    using SteadyTime = std::chrono::steady_clock::time_point;
 
-    const auto vendor_of = [&](std::uint32_t id) -> std::string {
-        if (o.dds != "mixed") return o.dds;
+    static double seconds_since(SteadyTime t0) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    [[nodiscard]] std::string vendor_of(std::uint32_t id) const {
+        if (o_.dds != "mixed") return o_.dds;
         return id % 2 == 0 ? "cyclonedds" : "fastdds";
-    };
-    const std::string logger_vendor = o.dds == "mixed" ? "cyclonedds" : o.dds;
-    const std::string supervisor_vendor = o.dds == "mixed" ? "fastdds" : o.dds;
+    }
 
-    // The launcher's own participant: the epoch (for --start-late / --kill) and the progress
-    // line's state count. The run's data comes from the recorder.
-    mw::ParticipantConfig pc;
-    pc.vendor = mw::parse_vendor(logger_vendor);
-    pc.domain = o.domain;
-    pc.name = "launch_logger";
-    // DDS Security: every child gets the keystore; each uses its own identity (docs/security.md).
-    const std::string security =
-        o.security.empty() ? std::string() : std::filesystem::absolute(o.security).string();
-    pc.security = mw::maybe_security(security, mw::kLauncherIdentity);
-    auto participant = mw::make_participant(pc);
-    // Realtime: states counted for the progress line. Lockstep: the grants say how far the run
-    // is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
-    auto states_in = lockstep
+    [[nodiscard]] std::filesystem::path agent_file(std::uint32_t id, const char* suffix) const {
+        return dir_ / ("agent_" + std::to_string(id) + suffix);
+    }
+
+    void make_output_dir() {
+        std::error_code ec;
+        std::filesystem::create_directories(dir_, ec);
+        if (ec) throw RuntimeError(dir_.string() + ": cannot create directory: " + ec.message());
+    }
+
+    /// The launcher's own participant: the epoch (for --start-late / --kill) and the progress
+    /// line's state count. The run's data comes from the recorder.
+    void open_participant() {
+        mw::ParticipantConfig pc;
+        pc.vendor = mw::parse_vendor(logger_vendor_);
+        pc.domain = o_.domain;
+        pc.name = "launch_logger";
+        // DDS Security: every child gets the keystore; each uses its own identity
+        // (docs/security.md).
+        security_ =
+            o_.security.empty() ? std::string() : std::filesystem::absolute(o_.security).string();
+        pc.security = mw::maybe_security(security_, mw::kLauncherIdentity);
+        participant_ = mw::make_participant(pc);
+        // Realtime: states counted for the progress line. Lockstep: the grants say how far the
+        // run is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
+        states_in_ = plan_.lockstep
                          ? nullptr
-                         : participant->reader<msg::AgentState>(std::string(mw::kStateTopic),
-                                                                "state_record", mw::kAllPartitions);
-    auto run_in = participant->reader<msg::RunControl>();
-    // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
-    auto clock_in = lockstep ? participant->reader<msg::ClockGrant>() : nullptr;
+                         : participant_->reader<msg::AgentState>(
+                               std::string(mw::kStateTopic), "state_record", mw::kAllPartitions);
+        run_in_ = participant_->reader<msg::RunControl>();
+        // Lockstep: simulation time is the latest grant's (for --kill and the progress line).
+        clock_in_ = plan_.lockstep ? participant_->reader<msg::ClockGrant>() : nullptr;
+    }
 
-    const std::string exe = self_exe();
-    const auto base_args = [&](const std::string& cmd, const std::string& vendor) {
+    [[nodiscard]] std::vector<std::string> base_args(const std::string& cmd,
+                                                     const std::string& vendor) const {
         std::vector<std::string> a{
-            exe,           cmd,        "--scenario", o.scenario,
-            "--dds",       vendor,     "--domain",   std::to_string(o.domain),
-            "--log-level", o.log_level};
-        for (const auto& s : common) {
+            exe_,          cmd,         "--scenario", o_.scenario,
+            "--dds",       vendor,      "--domain",   std::to_string(o_.domain),
+            "--log-level", o_.log_level};
+        for (const auto& s : plan_.common) {
             a.push_back("--set");
             a.push_back(s);
         }
-        if (cmd != "record") a.insert(a.end(), {"--time", o.time});
-        if (!security.empty()) a.insert(a.end(), {"--security", security});
+        if (cmd != "record") a.insert(a.end(), {"--time", o_.time});
+        if (!security_.empty()) a.insert(a.end(), {"--security", security_});
         return a;
-    };
-    // The recorder (a separate `swarm record` process, the same one a user would run) joins
-    // before the agents so the record holds the whole run; it is stopped after the agents (see
-    // below), not by the run's stop command. It stores the scenario with every override, and
-    // the agents' step (the control period) as time.dt, so `swarm analyze` of the record
-    // reproduces this summary.
-    std::vector<Child> recorder;
-    const std::filesystem::path record_file = dir / "record.swrec";
-    if (o.record) {
+    }
+
+    static void start(Child& c, std::string name, const std::vector<std::string>& argv,
+                      const std::filesystem::path& log_file) {
+        c.name = std::move(name);
+        c.pid = spawn(argv, log_file);
+        c.running = true;
+    }
+
+    /// The recorder (a separate `swarm record` process, the same one a user would run) joins
+    /// before the agents so the record holds the whole run; it is stopped after the agents (see
+    /// stop_children), not by the run's stop command. It stores the scenario with every
+    /// override, and the agents' step (the control period) as time.dt, so `swarm analyze` of
+    /// the record reproduces this summary.
+    void start_recorder() {
+        if (!o_.record) return;
         std::vector<std::string> a{
-            exe,        "record",           "--out",    record_file.string(),     "--overwrite",
-            "--dds",    logger_vendor,      "--domain", std::to_string(o.domain), "--scenario",
-            o.scenario, "--ignore-run-stop"};
-        if (o.seed) a.insert(a.end(), {"--seed", std::to_string(*o.seed)});
-        for (const auto& s : common) a.insert(a.end(), {"--set", s});
-        a.insert(a.end(), {"--set", fmt::format("time.dt={}", dt)});
-        if (!security.empty()) a.insert(a.end(), {"--security", security});
-        if (lockstep) {
+            exe_,        "record",           "--out",    record_file_.string(),     "--overwrite",
+            "--dds",     logger_vendor_,     "--domain", std::to_string(o_.domain), "--scenario",
+            o_.scenario, "--ignore-run-stop"};
+        if (o_.seed) a.insert(a.end(), {"--seed", std::to_string(*o_.seed)});
+        for (const auto& s : plan_.common) a.insert(a.end(), {"--set", s});
+        a.insert(a.end(), {"--set", fmt::format("time.dt={}", plan_.dt)});
+        if (!security_.empty()) a.insert(a.end(), {"--security", security_});
+        if (plan_.lockstep) {
             // Lockstep states are VOLATILE: the time master starts only once the recorder has
             // matched every agent's writer, or the record would miss the first steps.
-            a.insert(a.end(),
-                     {"--state-qos", "state_lockstep", "--ready-file",
-                      (dir / "recorder.ready").string(), "--ready-writers", std::to_string(n)});
+            a.insert(a.end(), {"--state-qos", "state_lockstep", "--ready-file",
+                               (dir_ / "recorder.ready").string(), "--ready-writers",
+                               std::to_string(plan_.n)});
         }
-        recorder.resize(1);
-        recorder[0].name = "recorder";
-        recorder[0].pid = spawn(a, dir / "recorder.log");
-        recorder[0].running = true;
+        recorder_.resize(1);
+        start(recorder_[0], "recorder", a, dir_ / "recorder.log");
     }
-    // Discovery among N participants on unicast loopback grows with N (60 Cyclone agents under
-    // load took over 30 s to see each other): the supervisor waits 1 s per agent, at least 30 s.
-    const int discovery_wait_s = std::max(30, n);
-    // Until the RunControl an agent waits for the recorder's readiness (lockstep, up to 60 s)
-    // and that discovery wait; unless the user gave an agent --start-timeout.
-    const bool agents_own_start_timeout =
-        std::any_of(o.agent_args.begin(), o.agent_args.end(),
-                    [](const std::string& x) { return x.rfind("--start-timeout", 0) == 0; });
-    std::vector<Child> agents(static_cast<std::size_t>(n));
-    const auto start_agent = [&](std::uint32_t id, bool join) {
+
+    void start_agent(std::uint32_t id, bool join) {
         auto a = base_args("agent", vendor_of(id));
         if (join) a.push_back("--join");
         a.insert(a.end(), {"--id", std::to_string(id), "--counters",
-                           (dir / ("agent_" + std::to_string(id) + ".counters.json")).string()});
-        if (!agents_own_start_timeout) {
-            a.insert(a.end(), {"--start-timeout", std::to_string(90 + discovery_wait_s)});
+                           agent_file(id, ".counters.json").string()});
+        // Until the RunControl an agent waits for the recorder's readiness (lockstep, up to
+        // 60 s) and the discovery wait; unless the user gave an agent --start-timeout.
+        const bool own_start_timeout =
+            std::any_of(o_.agent_args.begin(), o_.agent_args.end(),
+                        [](const std::string& x) { return x.rfind("--start-timeout", 0) == 0; });
+        if (!own_start_timeout) {
+            a.insert(a.end(), {"--start-timeout", std::to_string(90 + discovery_wait_s_)});
         }
-        a.insert(a.end(), o.agent_args.begin(), o.agent_args.end());
-        Child& c = agents[id];
-        c.name = "agent " + std::to_string(id);
-        c.pid = spawn(a, dir / ("agent_" + std::to_string(id) + ".log"));
-        c.running = true;
-    };
-    std::map<std::uint32_t, double> late;
-    for (const auto& e : o.start_late) late[e.id] = e.t;
-    for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(n); ++id) {
-        if (!late.count(id)) start_agent(id, false);
+        a.insert(a.end(), o_.agent_args.begin(), o_.agent_args.end());
+        start(agents_[id], "agent " + std::to_string(id), a, agent_file(id, ".log"));
     }
-    if (lockstep && !recorder.empty()) {
-        const auto ready = dir / "recorder.ready";
+
+    /// Every agent but the --start-late ones, which monitor() starts at their time.
+    void start_agents() {
+        agents_.resize(static_cast<std::size_t>(plan_.n));
+        for (const auto& e : o_.start_late) late_[e.id] = e.t;
+        for (const auto& e : o_.kill) kills_[e.id] = e.t;
+        for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(plan_.n); ++id) {
+            if (!late_.count(id)) start_agent(id, false);
+        }
+    }
+
+    /// Lockstep: the time master must not start before the recorder matched every agent's
+    /// state writer (its ready file); up to 60 s, then the record may miss the first steps.
+    void wait_for_recorder() {
+        using namespace std::chrono_literals;
+        if (!plan_.lockstep || recorder_.empty()) return;
+        const auto ready = dir_ / "recorder.ready";
         const auto t0 = std::chrono::steady_clock::now();
         std::error_code rec_ec;
-        while (!std::filesystem::exists(ready, rec_ec) && !o.stop()) {
-            reap(recorder);
-            if (!recorder[0].running ||
-                std::chrono::steady_clock::now() - t0 > std::chrono::seconds(60)) {
-                log->warn(
+        while (!std::filesystem::exists(ready, rec_ec) && !o_.stop()) {
+            reap(recorder_);
+            if (!recorder_[0].running || std::chrono::steady_clock::now() - t0 > 60s) {
+                logger()->warn(
                     "the recorder did not match the {} agents' state writers; the record "
                     "may miss the first steps",
-                    n);
+                    plan_.n);
                 break;
             }
             std::this_thread::sleep_for(20ms);
         }
     }
-    std::vector<Child> supervisor(1);
-    {
-        auto a = base_args("supervisor", supervisor_vendor);
-        a.insert(a.end(), {"--wait-agents", std::to_string(n - static_cast<int>(late.size())),
-                           "--wait-timeout", std::to_string(discovery_wait_s), "--start-delay",
-                           std::to_string(o.start_delay)});
-        if (lockstep) {
+
+    void start_supervisor() {
+        auto a = base_args("supervisor", supervisor_vendor_);
+        a.insert(a.end(),
+                 {"--wait-agents", std::to_string(plan_.n - static_cast<int>(late_.size())),
+                  "--wait-timeout", std::to_string(discovery_wait_s_), "--start-delay",
+                  std::to_string(o_.start_delay)});
+        if (plan_.lockstep) {
             a.insert(a.end(),
-                     {"--rtf", std::to_string(o.rtf), "--member-timeout",
-                      std::to_string(o.member_timeout), "--window", std::to_string(o.window),
-                      "--result", (dir / "lockstep.json").string()});
+                     {"--rtf", std::to_string(o_.rtf), "--member-timeout",
+                      std::to_string(o_.member_timeout), "--window", std::to_string(o_.window),
+                      "--result", (dir_ / "lockstep.json").string()});
         }
-        supervisor[0].name = "supervisor";
-        supervisor[0].pid = spawn(a, dir / "supervisor.log");
-        supervisor[0].running = true;
+        supervisor_.resize(1);
+        start(supervisor_[0], "supervisor", a, dir_ / "supervisor.log");
     }
-    log->info("{}: {} agents over {} on domain {}, {} s -> {}", scenario.name, n, o.dds, o.domain,
-              scenario.time.duration, dir.string());
 
-    std::size_t state_samples = 0;  // received by the launcher (progress line only)
-    std::vector<mw::Received<msg::AgentState>> sbuf;
-    std::vector<mw::Received<msg::RunControl>> rbuf;
-    std::optional<std::int64_t> epoch;
-    std::map<std::uint32_t, double> kills;
-    for (const auto& e : o.kill) kills[e.id] = e.t;
-    const auto wall0 = std::chrono::steady_clock::now();
-    auto last_progress = wall0;
-    const double wall_limit = o.wall_limit ? *o.wall_limit
-                              : !lockstep  ? scenario.time.duration + 120.0
-                              : o.rtf > 0  ? scenario.time.duration / o.rtf + 120.0
-                                           : 4.0 * scenario.time.duration + 300.0;
-    std::vector<mw::Received<msg::ClockGrant>> gbuf;
-    double granted_t = -1.0;  // lockstep: t every member has reached (the latest grant's t)
-    std::optional<std::chrono::steady_clock::time_point> first_grant;  // lockstep: stepping began
-    bool interrupted = false;
-    bool timed_out = false;
-    std::size_t last_samples = 0;
+    /// Takes what arrived on the launcher's readers: state count, epoch, latest grant.
+    void drain() {
+        if (states_in_) {
+            sbuf_.clear();
+            states_in_->take(sbuf_);
+            state_samples_ += sbuf_.size();
+        }
+        rbuf_.clear();
+        run_in_->take(rbuf_);
+        for (const auto& r : rbuf_) {
+            if (r.data.state == 0 && !epoch_) epoch_ = r.data.epoch_ns;
+        }
+        if (clock_in_) {
+            gbuf_.clear();
+            clock_in_->take(gbuf_);
+            for (const auto& g : gbuf_) granted_t_ = std::max(granted_t_, g.data.t);
+            if (!gbuf_.empty() && !first_grant_) first_grant_ = std::chrono::steady_clock::now();
+        }
+    }
 
-    const auto drain = [&] {
-        if (states_in) {
-            sbuf.clear();
-            states_in->take(sbuf);
-            state_samples += sbuf.size();
-        }
-        rbuf.clear();
-        run_in->take(rbuf);
-        for (const auto& r : rbuf) {
-            if (r.data.state == 0 && !epoch) epoch = r.data.epoch_ns;
-        }
-        if (clock_in) {
-            gbuf.clear();
-            clock_in->take(gbuf);
-            for (const auto& g : gbuf) granted_t = std::max(granted_t, g.data.t);
-            if (!gbuf.empty() && !first_grant) first_grant = std::chrono::steady_clock::now();
-        }
-    };
+    [[nodiscard]] double wall_limit() const {
+        const double duration = plan_.scenario.time.duration;
+        return o_.wall_limit     ? *o_.wall_limit
+               : !plan_.lockstep ? duration + 120.0
+               : o_.rtf > 0      ? duration / o_.rtf + 120.0
+                                 : 4.0 * duration + 300.0;
+    }
 
-    bool recorder_died = false;
-    while (true) {
+    /// Simulation time as the launcher knows it; -1 before the epoch.
+    [[nodiscard]] double sim_time() const {
+        if (!epoch_) return -1.0;
+        return plan_.lockstep ? granted_t_ : static_cast<double>(realtime_ns() - *epoch_) * 1e-9;
+    }
+
+    /// --start-late and --kill events that are due at simulation time t.
+    void apply_schedule(double t) {
+        for (auto it = late_.begin(); it != late_.end();) {
+            if (t >= it->second) {
+                logger()->info("starting agent {} late at t = {:.2f} s", it->first, t);
+                start_agent(it->first, true);
+                it = late_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        for (auto it = kills_.begin(); it != kills_.end();) {
+            Child& c = agents_[it->first];
+            if (t >= it->second && c.running) {
+                logger()->info("SIGKILL agent {} at t = {:.2f} s", it->first, t);
+                kill(c.pid, SIGKILL);
+                c.expected_kill = true;
+                it = kills_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+    void log_progress(std::chrono::steady_clock::time_point now, double t) {
+        int alive = 0;
+        for (const auto& c : agents_) alive += c.running;
+        const double span = std::chrono::duration<double>(now - last_progress_).count();
+        const double duration = plan_.scenario.time.duration;
+        if (plan_.lockstep) {
+            const double stepping =
+                first_grant_ ? std::chrono::duration<double>(now - *first_grant_).count() : 0.0;
+            logger()->info("t = {:7.2f} / {:.1f} s | agents running {}/{} | {:.1f}x real time",
+                           std::max(t, 0.0), duration, alive, plan_.n,
+                           stepping > 0.0 ? std::max(t, 0.0) / stepping : 0.0);
+        } else {
+            logger()->info(
+                "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
+                "expected)",
+                std::max(t, 0.0), duration, alive, plan_.n,
+                static_cast<double>(state_samples_ - last_samples_) / span, alive / plan_.dt);
+        }
+        last_samples_ = state_samples_;
+        last_progress_ = now;
+    }
+
+    /// One pass of the monitoring loop; false when the run has ended (the reason is in
+    /// recorder_died_, interrupted_, timed_out_, or the children's exit codes).
+    bool poll() {
+        using namespace std::chrono_literals;
         drain();
-        reap(agents);
-        reap(supervisor);
-        reap(recorder);
+        reap(agents_);
+        reap(supervisor_);
+        reap(recorder_);
         // The run is recorded or it is nothing: summary.json comes from the record. A recorder
         // that exits during the run (disk full, killed) ends it now, with its name, instead of
         // a run that goes on unrecorded to the end.
-        if (!recorder.empty() && !recorder[0].running) {
-            log->error(
+        if (!recorder_.empty() && !recorder_[0].running) {
+            logger()->error(
                 "the recorder exited during the run (exit {}): stopping every process, see {}",
-                recorder[0].exit_code, (dir / "recorder.log").string());
-            recorder_died = true;
-            break;
+                recorder_[0].exit_code, (dir_ / "recorder.log").string());
+            recorder_died_ = true;
+            return false;
         }
-        if (o.stop()) {
-            log->warn("interrupted: stopping every process");
-            interrupted = true;
-            break;
+        if (o_.stop()) {
+            logger()->warn("interrupted: stopping every process");
+            interrupted_ = true;
+            return false;
         }
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        if (wall > wall_limit) {
-            log->error("run did not end within {} s: stopping every process", wall_limit);
-            timed_out = true;
-            break;
+        if (seconds_since(wall0_) > wall_limit_) {
+            logger()->error("run did not end within {} s: stopping every process", wall_limit_);
+            timed_out_ = true;
+            return false;
         }
-        const double t = lockstep ? (epoch ? granted_t : -1.0)
-                         : epoch  ? static_cast<double>(realtime_ns() - *epoch) * 1e-9
-                                  : -1.0;
-        if (epoch) {
-            for (auto it = late.begin(); it != late.end();) {
-                if (t >= it->second) {
-                    log->info("starting agent {} late at t = {:.2f} s", it->first, t);
-                    start_agent(it->first, true);
-                    it = late.erase(it);
-                } else {
-                    ++it;
-                }
-            }
-            for (auto it = kills.begin(); it != kills.end();) {
-                Child& c = agents[it->first];
-                if (t >= it->second && c.running) {
-                    log->info("SIGKILL agent {} at t = {:.2f} s", it->first, t);
-                    kill(c.pid, SIGKILL);
-                    c.expected_kill = true;
-                    it = kills.erase(it);
-                } else {
-                    ++it;
-                }
-            }
-        }
-        if (!any_running(agents) && !any_running(supervisor) && late.empty()) break;
-        if (!supervisor[0].running && supervisor[0].exit_code != 0) {
-            log->error("the supervisor failed (exit {}): stopping the agents",
-                       supervisor[0].exit_code);
-            break;
+        const double t = sim_time();
+        if (epoch_) apply_schedule(t);
+        if (!any_running(agents_) && !any_running(supervisor_) && late_.empty()) return false;
+        if (!supervisor_[0].running && supervisor_[0].exit_code != 0) {
+            logger()->error("the supervisor failed (exit {}): stopping the agents",
+                            supervisor_[0].exit_code);
+            return false;
         }
         const auto now = std::chrono::steady_clock::now();
-        if (o.progress && now - last_progress >= 2s) {
-            int alive = 0;
-            for (const auto& c : agents) alive += c.running;
-            const double span = std::chrono::duration<double>(now - last_progress).count();
-            if (lockstep) {
-                const double stepping =
-                    first_grant ? std::chrono::duration<double>(now - *first_grant).count() : 0.0;
-                log->info("t = {:7.2f} / {:.1f} s | agents running {}/{} | {:.1f}x real time",
-                          std::max(t, 0.0), scenario.time.duration, alive, n,
-                          stepping > 0.0 ? std::max(t, 0.0) / stepping : 0.0);
-            } else {
-                log->info(
-                    "t = {:7.2f} / {:.1f} s | agents running {}/{} | states {:.0f}/s ({:.0f}/s "
-                    "expected)",
-                    std::max(t, 0.0), scenario.time.duration, alive, n,
-                    static_cast<double>(state_samples - last_samples) / span, alive / dt);
+        if (o_.progress && now - last_progress_ >= 2s) log_progress(now, t);
+        return true;
+    }
+
+    void monitor() {
+        using namespace std::chrono_literals;
+        wall0_ = std::chrono::steady_clock::now();
+        last_progress_ = wall0_;
+        wall_limit_ = wall_limit();
+        while (poll()) std::this_thread::sleep_for(20ms);
+    }
+
+    void stop_children() {
+        using namespace std::chrono_literals;
+        if (interrupted_ || timed_out_ || recorder_died_ || any_running(agents_) ||
+            any_running(supervisor_)) {
+            stop_all(supervisor_, o_.grace);
+            stop_all(agents_, o_.grace);
+        }
+        // The recorder keeps going past the run's stop command until every agent has exited
+        // (each publishes its final LinkStats and waits for delivery before it exits), so the
+        // record holds them all; then SIGTERM (it flushes and exits 130).
+        std::this_thread::sleep_for(200ms);
+        stop_all(recorder_, o_.grace);
+        drain();
+    }
+
+    /// Exit 0, or 130 after an interrupt (or the recorder's death) stopped it.
+    [[nodiscard]] bool exited_ok(const Child& c) const {
+        return c.exit_code == 0 ||
+               ((interrupted_ || recorder_died_) && c.exit_code == kExitInterrupted);
+    }
+
+    /// True if any child failed (each failure logged with its log file); fills exits_/killed_.
+    bool check_exit_codes() {
+        bool failed = timed_out_ || recorder_died_;
+        exits_ = nlohmann::json::object();
+        killed_ = nlohmann::json::array();
+        for (std::size_t i = 0; i < agents_.size(); ++i) {
+            const Child& c = agents_[i];
+            exits_[std::to_string(i)] = c.exit_code;
+            if (c.expected_kill) {
+                killed_.push_back(i);
+                continue;
             }
-            last_samples = state_samples;
-            last_progress = now;
+            if (!exited_ok(c)) {
+                failed = true;
+                logger()->error("{} failed (exit {}), see {}", c.name, c.exit_code,
+                                agent_file(static_cast<std::uint32_t>(i), ".log").string());
+            }
         }
-        std::this_thread::sleep_for(20ms);
-    }
-    if (interrupted || timed_out || recorder_died || any_running(agents) ||
-        any_running(supervisor)) {
-        stop_all(supervisor, o.grace);
-        stop_all(agents, o.grace);
-    }
-    // The recorder keeps going past the run's stop command until every agent has exited (each
-    // publishes its final LinkStats and waits for delivery before it exits), so the record holds
-    // them all; then SIGTERM (it flushes and exits 130).
-    std::this_thread::sleep_for(200ms);
-    stop_all(recorder, o.grace);
-    drain();
-    const double wall_time =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-    bool failed = timed_out || recorder_died;
-    nlohmann::json exits = nlohmann::json::object();
-    nlohmann::json killed = nlohmann::json::array();
-    for (std::size_t i = 0; i < agents.size(); ++i) {
-        const Child& c = agents[i];
-        exits[std::to_string(i)] = c.exit_code;
-        if (c.expected_kill) {
-            killed.push_back(i);
-            continue;
-        }
-        const bool ok =
-            c.exit_code == 0 || ((interrupted || recorder_died) && c.exit_code == kExitInterrupted);
-        if (!ok) {
+        if (!exited_ok(supervisor_[0])) {
             failed = true;
-            log->error("{} failed (exit {}), see {}", c.name, c.exit_code,
-                       (dir / ("agent_" + std::to_string(i) + ".log")).string());
+            logger()->error("supervisor failed (exit {}), see {}", supervisor_[0].exit_code,
+                            (dir_ / "supervisor.log").string());
         }
-    }
-    if (!(supervisor[0].exit_code == 0 ||
-          ((interrupted || recorder_died) && supervisor[0].exit_code == kExitInterrupted))) {
-        failed = true;
-        log->error("supervisor failed (exit {}), see {}", supervisor[0].exit_code,
-                   (dir / "supervisor.log").string());
-    }
-
-    // A recorder that had to be stopped by SIGTERM still flushed everything (exit 130).
-    if (!recorder.empty() &&
-        !(recorder[0].exit_code == 0 || recorder[0].exit_code == kExitInterrupted)) {
-        failed = true;
-        log->error("recorder failed (exit {}), see {}", recorder[0].exit_code,
-                   (dir / "recorder.log").string());
+        // A recorder that had to be stopped by SIGTERM still flushed everything (exit 130).
+        if (!recorder_.empty() &&
+            !(recorder_[0].exit_code == 0 || recorder_[0].exit_code == kExitInterrupted)) {
+            failed = true;
+            logger()->error("recorder failed (exit {}), see {}", recorder_[0].exit_code,
+                            (dir_ / "recorder.log").string());
+        }
+        return failed;
     }
 
-    // Results from the record, through the same analysis as `swarm analyze OUT/record.swrec`:
-    // summary.json, trajectory.csv, states.csv, link_stats.csv (recorder/analysis.hpp).
-    sim::Scenario on_grid = scenario;  // the agents' step is the control period
-    on_grid.time.dt = dt;
-    sim::RunInfo info;
-    info.engine = "dds-" + o.dds;
-    info.command_line = o.command_line;
-    info.interrupted = interrupted;
-    info.wall_time_s = wall_time;
-    info.extra["dds"] = {{"vendor", o.dds},
-                         {"domain", o.domain},
-                         {"control_dt", dt},
-                         {"exit_codes", exits},
-                         {"killed", killed},
-                         {"states_logged", 0},
-                         {"record", o.record ? record_file.string() : ""},
-                         {"states_skipped", 0}};
-    if (lockstep) {
-        // The time master's result: steps, membership changes and the hash of every state.
-        info.engine = "lockstep-" + o.dds;
-        std::ifstream in(dir / "lockstep.json");
+    [[nodiscard]] sim::RunInfo run_info(double wall_time) const {
+        sim::RunInfo info;
+        info.engine = (plan_.lockstep ? "lockstep-" : "dds-") + o_.dds;
+        info.command_line = o_.command_line;
+        info.interrupted = interrupted_;
+        info.wall_time_s = wall_time;
+        info.extra["dds"] = {{"vendor", o_.dds},
+                             {"domain", o_.domain},
+                             {"control_dt", plan_.dt},
+                             {"exit_codes", exits_},
+                             {"killed", killed_},
+                             {"states_logged", 0},
+                             {"record", o_.record ? record_file_.string() : ""},
+                             {"states_skipped", 0}};
+        return info;
+    }
+
+    /// The time master's result (steps, membership changes, the hash of every state) into
+    /// info; false if it is missing or the run did not complete without an interrupt.
+    bool read_lockstep_result(sim::RunInfo& info) const {
+        std::ifstream in(dir_ / "lockstep.json");
         nlohmann::json result = nlohmann::json::parse(in, nullptr, false);
         if (result.is_discarded() || !result.is_object()) {
-            failed = true;
-            log->error("{}: no lockstep result from the supervisor",
-                       (dir / "lockstep.json").string());
+            logger()->error("{}: no lockstep result from the supervisor",
+                            (dir_ / "lockstep.json").string());
+            return false;
+        }
+        info.extra["lockstep"] = result;
+        info.extra["states"] = result["states"];
+        if (!result.value("complete", false) && !interrupted_) {
+            logger()->error("the lockstep run did not complete ({} of {} steps)",
+                            result.value("steps", 0), result.value("total_steps", 0));
+            return false;
+        }
+        return true;
+    }
+
+    void write_summary(const sim::RunInfo& info, double wall_time, bool& failed) const {
+        std::error_code exists_ec;
+        if (o_.record && std::filesystem::exists(record_file_, exists_ec)) {
+            write_summary_from_record(info, wall_time, failed);
         } else {
-            info.extra["lockstep"] = result;
-            info.extra["states"] = result["states"];
-            if (!result.value("complete", false) && !interrupted) {
-                failed = true;
-                log->error("the lockstep run did not complete ({} of {} steps)",
-                           result.value("steps", 0), result.value("total_steps", 0));
-            }
+            write_summary_without_record(info, wall_time, failed);
         }
     }
-    std::error_code exists_ec;
-    if (o.record && std::filesystem::exists(record_file, exists_ec)) {
+
+    /// Results from the record, through the same analysis as `swarm analyze OUT/record.swrec`:
+    /// summary.json, trajectory.csv, states.csv, link_stats.csv (recorder/analysis.hpp).
+    void write_summary_from_record(const sim::RunInfo& info, double wall_time, bool& failed) const {
+        sim::Scenario on_grid = plan_.scenario;  // the agents' step is the control period
+        on_grid.time.dt = plan_.dt;
         recorder::AnalysisOptions ao;
         ao.scenario = on_grid;
-        ao.frame_dt = std::max(dt, scenario.time.output_interval);
+        ao.frame_dt = std::max(plan_.dt, plan_.scenario.time.output_interval);
         ao.write_states_csv = true;
         ao.info = info;
         try {
-            auto r = recorder::analyze_recording(record_file.string(), dir, ao);
-            for (const auto& w : r.warnings) log->warn("record: {}", w);
+            auto r = recorder::analyze_recording(record_file_.string(), dir_, ao);
+            for (const auto& w : r.warnings) logger()->warn("record: {}", w);
             r.summary["dds"]["states_logged"] = r.states_used;
             r.summary["dds"]["states_skipped"] = r.states_skipped;
-            sim::write_json(dir / "summary.json", r.summary);
-            for (const auto& p : r.summary["phases"]) {
-                std::string rings;
-                for (const auto& x : p["rings"]) {
-                    rings += fmt::format(" {}@{:.2f}m", x["count"].get<int>(),
-                                         x["radius"].get<double>());
-                }
-                log->info("phase {} [{:g}, {:g}) s: rings{}; max|sigma| {:.3g} m; converged {}",
-                          p["name"].get<std::string>(), p["t_start"].get<double>(),
-                          p["t_end"].get<double>(), rings,
-                          p["max_abs_sigma"].is_null() ? 0.0 : p["max_abs_sigma"].get<double>(),
-                          p["converged"].get<bool>() ? "yes" : "no");
-            }
-            log->info("{} states recorded in {:.1f} s; wrote {}/summary.json{}", r.states_used,
-                      wall_time, dir.string(), failed ? " (run FAILED)" : "");
+            sim::write_json(dir_ / "summary.json", r.summary);
+            log_phases(r.summary);
+            logger()->info("{} states recorded in {:.1f} s; wrote {}/summary.json{}", r.states_used,
+                           wall_time, dir_.string(), failed ? " (run FAILED)" : "");
         } catch (const std::exception& e) {
             failed = true;
-            log->error("cannot analyse the record {}: {}", record_file.string(), e.what());
+            logger()->error("cannot analyse the record {}: {}", record_file_.string(), e.what());
         }
-    } else {
-        // Without a record there are no states: summary.json holds the run's facts (exit codes,
-        // killed agents) but no pattern metrics.
-        if (o.record) {
-            failed = true;
-            log->error("the recorder left no {}", record_file.string());
-        } else {
-            log->warn("--no-record: summary.json has no pattern metrics (no states recorded)");
-        }
-        nlohmann::json summary = {{"scenario", scenario.name},  {"seed", scenario.seed},
-                                  {"engine", info.engine},      {"command_line", info.command_line},
-                                  {"interrupted", interrupted}, {"wall_time_s", wall_time},
-                                  {"links", nullptr},           {"metrics", nullptr}};
-        for (const auto& [key, value] : info.extra.items()) summary[key] = value;
-        sim::write_json(dir / "summary.json", summary);
-        log->info("wrote {}/summary.json without metrics{}", dir.string(),
-                  failed ? " (run FAILED)" : "");
     }
-    if (interrupted) return kExitInterrupted;
-    return failed ? kExitFailure : kExitOk;
+
+    /// Without a record there are no states: summary.json holds the run's facts (exit codes,
+    /// killed agents) but no pattern metrics.
+    void write_summary_without_record(const sim::RunInfo& info, double wall_time,
+                                      bool& failed) const {
+        if (o_.record) {
+            failed = true;
+            logger()->error("the recorder left no {}", record_file_.string());
+        } else {
+            logger()->warn("--no-record: summary.json has no pattern metrics (no states recorded)");
+        }
+        nlohmann::json summary = {{"scenario", plan_.scenario.name},
+                                  {"seed", plan_.scenario.seed},
+                                  {"engine", info.engine},
+                                  {"command_line", info.command_line},
+                                  {"interrupted", interrupted_},
+                                  {"wall_time_s", wall_time},
+                                  {"links", nullptr},
+                                  {"metrics", nullptr}};
+        for (const auto& [key, value] : info.extra.items()) summary[key] = value;
+        sim::write_json(dir_ / "summary.json", summary);
+        logger()->info("wrote {}/summary.json without metrics{}", dir_.string(),
+                       failed ? " (run FAILED)" : "");
+    }
+
+    const LaunchOptions& o_;
+    const Plan plan_;
+    const std::filesystem::path dir_;
+    const std::filesystem::path record_file_;
+    const std::string logger_vendor_;
+    const std::string supervisor_vendor_;
+    const int discovery_wait_s_;
+    std::string security_;  ///< absolute keystore path, empty = off
+    std::string exe_;
+
+    std::unique_ptr<mw::Participant> participant_;
+    std::unique_ptr<mw::Reader<msg::AgentState>> states_in_;
+    std::unique_ptr<mw::Reader<msg::RunControl>> run_in_;
+    std::unique_ptr<mw::Reader<msg::ClockGrant>> clock_in_;
+    std::vector<mw::Received<msg::AgentState>> sbuf_;
+    std::vector<mw::Received<msg::RunControl>> rbuf_;
+    std::vector<mw::Received<msg::ClockGrant>> gbuf_;
+
+    std::vector<Child> recorder_;  ///< empty with --no-record
+    std::vector<Child> agents_;
+    std::vector<Child> supervisor_;
+    std::map<std::uint32_t, double> late_;   ///< agents still to start late, at t [s]
+    std::map<std::uint32_t, double> kills_;  ///< agents still to SIGKILL, at t [s]
+
+    std::size_t state_samples_ = 0;  ///< received by the launcher (progress line only)
+    std::size_t last_samples_ = 0;
+    std::optional<std::int64_t> epoch_;
+    double granted_t_ = -1.0;  ///< lockstep: t every member has reached (the latest grant's t)
+    std::optional<SteadyTime> first_grant_;  ///< lockstep: stepping began
+    SteadyTime wall0_{};
+    SteadyTime last_progress_{};
+    double wall_limit_ = 0.0;
+    bool interrupted_ = false;
+    bool timed_out_ = false;
+    bool recorder_died_ = false;
+    nlohmann::json exits_;
+    nlohmann::json killed_;
+};
+
+}  // namespace
+
+int run_launch(const LaunchOptions& o) {
+    Launch launch(o, make_plan(o));
+    return launch.run();
 }
 
 }  // namespace swarm::launch

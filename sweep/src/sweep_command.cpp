@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -81,7 +82,7 @@ void write_text(const fs::path& file, const std::string& text) {
 
 std::string format_duration(double s) {
     if (!(s >= 0) || s > 1e7) return "--:--";
-    const auto t = static_cast<long>(s + 0.5);
+    const long t = std::lround(s);
     char buf[32];
     if (t >= 3600) {
         std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
@@ -154,236 +155,323 @@ class Progress {
     std::size_t last_done_ = static_cast<std::size_t>(-1);
 };
 
-int run_sweep(const Options& o) {
+/// The sweep's runs, validated: every run's scenario loads before anything starts (bad values
+/// exit 2 up front).
+struct Plan {
+    fs::path sweep_file;
+    swarm::sweep::SweepSpec spec;
+    std::vector<swarm::sweep::RunSpec> runs;
+};
+
+Plan make_plan(const Options& o) {
     using namespace swarm;
-    auto log = logger();
-    const fs::path sweep_file = fs::absolute(o.sweep_file);
-    sweep::SweepSpec spec = sweep::load_sweep(sweep_file);
-    if (!o.vendor.empty()) spec.vendor = o.vendor;
-    spec.scenario = fs::absolute(spec.scenario);
-    const auto runs = sweep::expand(spec);
-
-    // Validate every run's scenario before starting anything (bad values exit 2 up front).
-    for (const auto& r : runs) {
+    Plan p;
+    p.sweep_file = fs::absolute(o.sweep_file);
+    p.spec = sweep::load_sweep(p.sweep_file);
+    if (!o.vendor.empty()) p.spec.vendor = o.vendor;
+    p.spec.scenario = fs::absolute(p.spec.scenario);
+    p.runs = sweep::expand(p.spec);
+    for (const auto& r : p.runs) {
         try {
-            (void)sim::load_scenario(spec.scenario, sweep::run_overrides(spec, r));
+            (void)sim::load_scenario(p.spec.scenario, sweep::run_overrides(p.spec, r));
         } catch (const ConfigError& e) {
-            throw ConfigError(sweep_file.string() + ": run " + r.id + ": " + e.what());
+            throw ConfigError(p.sweep_file.string() + ": run " + r.id + ": " + e.what());
         }
     }
-    if (o.dry_run) {
-        for (const auto& r : runs) {
-            std::printf("%s%s\n", r.id.c_str(), r.grid ? "" : "  (reference)");
+    return p;
+}
+
+/// One `swarm sweep` invocation over DIR: resume what is done, run the rest `jobs` at a time,
+/// write results.csv and timing.csv. run() is the order of phases.
+class Sweep {
+  public:
+    Sweep(const Options& o, Plan plan)
+        : o_(o),
+          plan_(std::move(plan)),
+          spec_(plan_.spec),
+          runs_(plan_.runs),
+          dir_(fs::absolute(o.out)),
+          jobs_(o.jobs > 0 ? o.jobs
+                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
+          results_(runs_.size(), swarm::sweep::RunResult{"pending", std::nullopt}),
+          wall_(runs_.size(), -1.0),
+          slot_busy_(static_cast<std::size_t>(jobs_), false) {
+        // Threads per `swarm sim` child: the cores shared out among the runs at a time (so 1 per
+        // child whenever jobs >= cores, the default); lockstep children are DDS processes, no
+        // option.
+        const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        threads_ = o.threads > 0 ? o.threads : std::max(1, cores / jobs_);
+    }
+
+    int run() {
+        using namespace swarm;
+        prepare_dir();
+        resume();
+        logger()->info("{}: {} runs ({} resumed, {} to do), engine {}, {} at a time -> {}",
+                       spec_.name, runs_.size(), skipped_, pending_.size(), o_.engine, jobs_,
+                       dir_.string());
+        Progress progress(o_.progress, runs_.size(), skipped_);
+        done_ = skipped_;
+        while (!pending_.empty() || !running_.empty()) {
+            if (app::stop_requested() && !stopping_) stop_all();
+            start_jobs();
+            const bool reaped = reap_jobs();
+            progress.update(done_, failed_, running_.size());
+            if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
-        return kExitOk;
+        progress.update(done_, failed_, 0, true);
+        progress.finish();
+        write_results();
+        if (stopping_) {
+            logger()->warn("interrupted: {} of {} runs done; rerun the same command to resume",
+                           done_, runs_.size());
+            return kExitInterrupted;
+        }
+        logger()->info("wrote {}/results.csv ({} runs, {} failed)", dir_.string(), runs_.size(),
+                       failed_);
+        return failed_ > 0 ? kExitFailure : kExitOk;
     }
 
-    const fs::path dir = fs::absolute(o.out);
-    fs::create_directories(dir / "runs");
-    fs::copy_file(sweep_file, dir / "sweep.yaml", fs::copy_options::overwrite_existing);
-    fs::copy_file(spec.scenario, dir / "scenario.yaml", fs::copy_options::overwrite_existing);
-    {
-        std::ofstream cmd(dir / "command.txt", std::ios::app);
-        cmd << app::command_line() << '\n';
+  private:
+    [[nodiscard]] fs::path run_dir(std::size_t i) const { return dir_ / "runs" / runs_[i].id; }
+
+    void prepare_dir() {
+        fs::create_directories(dir_ / "runs");
+        fs::copy_file(plan_.sweep_file, dir_ / "sweep.yaml", fs::copy_options::overwrite_existing);
+        fs::copy_file(spec_.scenario, dir_ / "scenario.yaml", fs::copy_options::overwrite_existing);
+        {
+            std::ofstream cmd(dir_ / "command.txt", std::ios::app);
+            cmd << swarm::app::command_line() << '\n';
+        }
+        exe_ = fs::read_symlink("/proc/self/exe").string();
     }
 
-    const std::string exe = fs::read_symlink("/proc/self/exe").string();
-    const int jobs =
-        o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-
-    // Threads per `swarm sim` child: the cores shared out among the runs at a time (so 1 per
-    // child whenever jobs >= cores, the default); lockstep children are DDS processes, no option.
-    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    const int threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
-
-    // The child's arguments; `key` leaves out what may differ between resumes (exe, domain).
-    auto child_args = [&](const sweep::RunSpec& r, int slot, std::string* key) {
-        const fs::path rundir = dir / "runs" / r.id;
-        std::vector<std::string> a{exe};
+    /// The child's arguments; `key` leaves out what may differ between resumes (exe, domain).
+    std::vector<std::string> child_args(const swarm::sweep::RunSpec& r, int slot,
+                                        std::string* key) const {
+        const fs::path rundir = dir_ / "runs" / r.id;
+        std::vector<std::string> a{exe_};
         std::vector<std::string> k;
         auto both = [&](const std::string& s) {
             a.push_back(s);
             k.push_back(s);
         };
-        if (o.engine == "sim") {
+        if (o_.engine == "sim") {
             both("sim");
-            both(spec.scenario.string());
+            both(spec_.scenario.string());
             // Not in the key: the result does not depend on the thread count.
             a.push_back("--threads");
-            a.push_back(std::to_string(threads));
+            a.push_back(std::to_string(threads_));
         } else {
             both("launch");
-            both(spec.scenario.string());
+            both(spec_.scenario.string());
             both("--time");
             both("lockstep");
             both("--dds");
             both(r.vendor);
             a.push_back("--domain");
-            a.push_back(std::to_string(o.domain_base + slot));
+            a.push_back(std::to_string(o_.domain_base + slot));
         }
         both("--out");
         both(rundir.string());
         both("--seed");
         both(std::to_string(r.seed));
-        for (const auto& s : sweep::run_overrides(spec, r)) {
+        for (const auto& s : swarm::sweep::run_overrides(spec_, r)) {
             both("--set");
             both(s);
         }
-        if (o.engine != "sim") both("--no-progress");
+        if (o_.engine != "sim") both("--no-progress");
         if (key) {
             key->clear();
             for (const auto& s : k) *key += s + '\n';
         }
         return a;
-    };
-
-    std::vector<sweep::RunResult> results(runs.size(), sweep::RunResult{"pending", std::nullopt});
-    std::vector<double> wall(runs.size(), -1.0);
-    auto load_result = [&](std::size_t i) {
-        const fs::path rundir = dir / "runs" / runs[i].id;
-        try {
-            std::ifstream in(rundir / "summary.json");
-            results[i] = {"ok", nlohmann::json::parse(in)};
-        } catch (const std::exception&) {
-            results[i] = {"failed", std::nullopt};
-        }
-    };
-
-    // Resume: what is done stays; anything else is redone from an empty directory.
-    std::deque<std::size_t> pending;
-    std::size_t skipped = 0;
-    // Reference runs first, so partial results already have their energy gaps.
-    std::vector<std::size_t> order(runs.size());
-    for (std::size_t i = 0; i < runs.size(); ++i) order[i] = i;
-    std::stable_partition(order.begin(), order.end(),
-                          [&](std::size_t i) { return runs[i].reference_id == runs[i].id; });
-    for (const std::size_t i : order) {
-        const fs::path rundir = dir / "runs" / runs[i].id;
-        std::string key;
-        child_args(runs[i], 0, &key);
-        if (fs::exists(rundir / "done")) {
-            std::istringstream done(read_text(rundir / "done"));
-            std::string stored_key, line;
-            while (std::getline(done, line) && line != "--") stored_key += line + '\n';
-            std::getline(done, line);
-            if (stored_key == key && fs::exists(rundir / "summary.json")) {
-                load_result(i);
-                if (results[i].status == "ok") {
-                    wall[i] = std::atof(line.c_str());
-                    ++skipped;
-                    continue;
-                }
-            }
-        }
-        if (fs::exists(rundir)) fs::remove_all(rundir);
-        pending.push_back(i);
     }
-    log->info("{}: {} runs ({} resumed, {} to do), engine {}, {} at a time -> {}", spec.name,
-              runs.size(), skipped, pending.size(), o.engine, jobs, dir.string());
 
-    auto write_results = [&] {
-        write_text(dir / "results.csv", sweep::results_csv(spec, runs, results, o.engine));
-        std::string t = "run_id,status,wall_time_s\n";
-        for (std::size_t i = 0; i < runs.size(); ++i) {
-            t += runs[i].id + "," + results[i].status + "," +
-                 (wall[i] >= 0 ? sweep::format_number(wall[i]) : "") + "\n";
+    [[nodiscard]] std::string run_key(std::size_t i) const {
+        std::string key;
+        child_args(runs_[i], 0, &key);
+        return key;
+    }
+
+    void load_result(std::size_t i) {
+        try {
+            std::ifstream in(run_dir(i) / "summary.json");
+            results_[i] = {"ok", nlohmann::json::parse(in)};
+        } catch (const std::exception&) {
+            results_[i] = {"failed", std::nullopt};
         }
-        write_text(dir / "timing.csv", t);
-    };
+    }
 
-    Progress progress(o.progress, runs.size(), skipped);
-    std::vector<Job> running;
-    std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
-    std::size_t done = skipped, failed = 0;
-    bool stopping = false;
-    while (!pending.empty() || !running.empty()) {
-        if (app::stop_requested() && !stopping) {
-            stopping = true;
-            pending.clear();
-            for (auto& j : running) {
-                kill(j.pid, SIGINT);
-                j.signalled = true;
-                j.signal_time = Clock::now();
+    /// A run whose `done` holds its key and whose summary.json loads is kept (with its wall
+    /// time); true then.
+    bool resume_run(std::size_t i) {
+        const fs::path rundir = run_dir(i);
+        if (!fs::exists(rundir / "done")) return false;
+        std::istringstream done(read_text(rundir / "done"));
+        std::string stored_key, line;
+        while (std::getline(done, line) && line != "--") stored_key += line + '\n';
+        std::getline(done, line);
+        if (stored_key != run_key(i) || !fs::exists(rundir / "summary.json")) return false;
+        load_result(i);
+        if (results_[i].status != "ok") return false;
+        wall_[i] = std::atof(line.c_str());
+        return true;
+    }
+
+    /// Resume: what is done stays; anything else is redone from an empty directory. Reference
+    /// runs first, so partial results already have their energy gaps.
+    void resume() {
+        std::vector<std::size_t> order(runs_.size());
+        for (std::size_t i = 0; i < runs_.size(); ++i) order[i] = i;
+        std::stable_partition(order.begin(), order.end(),
+                              [&](std::size_t i) { return runs_[i].reference_id == runs_[i].id; });
+        for (const std::size_t i : order) {
+            if (resume_run(i)) {
+                ++skipped_;
+                continue;
             }
+            if (fs::exists(run_dir(i))) fs::remove_all(run_dir(i));
+            pending_.push_back(i);
         }
-        while (!stopping && !pending.empty() && running.size() < static_cast<std::size_t>(jobs)) {
+    }
+
+    void write_results() const {
+        write_text(dir_ / "results.csv",
+                   swarm::sweep::results_csv(spec_, runs_, results_, o_.engine));
+        std::string t = "run_id,status,wall_time_s\n";
+        for (std::size_t i = 0; i < runs_.size(); ++i) {
+            t += runs_[i].id + "," + results_[i].status + "," +
+                 (wall_[i] >= 0 ? swarm::sweep::format_number(wall_[i]) : "") + "\n";
+        }
+        write_text(dir_ / "timing.csv", t);
+    }
+
+    /// Interrupted: nothing new starts, every running child gets SIGINT.
+    void stop_all() {
+        stopping_ = true;
+        pending_.clear();
+        for (auto& j : running_) {
+            kill(j.pid, SIGINT);
+            j.signalled = true;
+            j.signal_time = Clock::now();
+        }
+    }
+
+    /// Starts pending runs in free slots up to `jobs` at a time.
+    void start_jobs() {
+        while (!stopping_ && !pending_.empty() &&
+               running_.size() < static_cast<std::size_t>(jobs_)) {
             Job j;
-            j.run = pending.front();
-            pending.pop_front();
-            j.slot = static_cast<int>(std::find(slot_busy.begin(), slot_busy.end(), false) -
-                                      slot_busy.begin());
-            slot_busy[static_cast<std::size_t>(j.slot)] = true;
-            const fs::path rundir = dir / "runs" / runs[j.run].id;
+            j.run = pending_.front();
+            pending_.pop_front();
+            j.slot = static_cast<int>(std::find(slot_busy_.begin(), slot_busy_.end(), false) -
+                                      slot_busy_.begin());
+            slot_busy_[static_cast<std::size_t>(j.slot)] = true;
+            const fs::path rundir = run_dir(j.run);
             fs::create_directories(rundir);
             std::string key;
-            const auto args = child_args(runs[j.run], j.slot, &key);
+            const auto args = child_args(runs_[j.run], j.slot, &key);
             std::string cmd;
             for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + a;
             write_text(rundir / "command.txt", cmd + "\n");
             j.start = Clock::now();
             j.pid = spawn(args, rundir / "run.log");
-            running.push_back(j);
+            running_.push_back(j);
         }
+    }
+
+    /// A running child past --timeout gets SIGINT; past the grace after that, SIGKILL.
+    void enforce_timeout(Job& j, Clock::time_point now, double age) const {
+        if (!j.signalled && o_.timeout > 0 && age > o_.timeout) {
+            logger()->warn("run {} exceeded --timeout {} s; stopping it", runs_[j.run].id,
+                           o_.timeout);
+            kill(j.pid, SIGINT);
+            j.signalled = true;
+            j.signal_time = now;
+        } else if (j.signalled &&
+                   std::chrono::duration<double>(now - j.signal_time).count() > o_.grace) {
+            kill(-j.pid, SIGKILL);
+            kill(j.pid, SIGKILL);
+        }
+    }
+
+    /// Records a finished child: its result, `done` with its key, or a failure.
+    void finish_job(const Job& j, int rc, double age) {
+        const std::size_t i = j.run;
+        const fs::path rundir = run_dir(i);
+        wall_[i] = age;
+        slot_busy_[static_cast<std::size_t>(j.slot)] = false;
+        if (rc == 0) {
+            load_result(i);
+        } else {
+            results_[i] = {stopping_ ? "pending" : "failed", std::nullopt};
+        }
+        if (results_[i].status == "ok") {
+            write_text(rundir / "done",
+                       run_key(i) + "--\n" + swarm::sweep::format_number(age) + "\n");
+            ++done_;
+        } else if (!stopping_) {
+            ++failed_;
+            ++done_;
+            logger()->warn("run {} failed (exit code {}); see {}", runs_[i].id, rc,
+                           (rundir / "run.log").string());
+        }
+    }
+
+    /// Reaps finished children; true if any finished.
+    bool reap_jobs() {
         bool reaped = false;
-        for (auto it = running.begin(); it != running.end();) {
+        for (auto it = running_.begin(); it != running_.end();) {
             int status = 0;
             const pid_t r = waitpid(it->pid, &status, WNOHANG);
             const auto now = Clock::now();
             const double age = std::chrono::duration<double>(now - it->start).count();
             if (r == 0) {
-                if (!it->signalled && o.timeout > 0 && age > o.timeout) {
-                    log->warn("run {} exceeded --timeout {} s; stopping it", runs[it->run].id,
-                              o.timeout);
-                    kill(it->pid, SIGINT);
-                    it->signalled = true;
-                    it->signal_time = now;
-                } else if (it->signalled &&
-                           std::chrono::duration<double>(now - it->signal_time).count() > o.grace) {
-                    kill(-it->pid, SIGKILL);
-                    kill(it->pid, SIGKILL);
-                }
+                enforce_timeout(*it, now, age);
                 ++it;
                 continue;
             }
             reaped = true;
-            const std::size_t i = it->run;
-            const fs::path rundir = dir / "runs" / runs[i].id;
             const int rc = r < 0               ? -1
                            : WIFEXITED(status) ? WEXITSTATUS(status)
                                                : 128 + WTERMSIG(status);
-            wall[i] = age;
-            slot_busy[static_cast<std::size_t>(it->slot)] = false;
-            if (rc == 0) {
-                load_result(i);
-            } else {
-                results[i] = {stopping ? "pending" : "failed", std::nullopt};
-            }
-            if (results[i].status == "ok") {
-                std::string key;
-                child_args(runs[i], 0, &key);
-                write_text(rundir / "done", key + "--\n" + sweep::format_number(age) + "\n");
-                ++done;
-            } else if (!stopping) {
-                ++failed;
-                ++done;
-                log->warn("run {} failed (exit code {}); see {}", runs[i].id, rc,
-                          (rundir / "run.log").string());
-            }
-            it = running.erase(it);
+            finish_job(*it, rc, age);
+            it = running_.erase(it);
         }
-        progress.update(done, failed, running.size());
-        if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        return reaped;
     }
-    progress.update(done, failed, 0, true);
-    progress.finish();
-    write_results();
-    if (stopping) {
-        log->warn("interrupted: {} of {} runs done; rerun the same command to resume", done,
-                  runs.size());
-        return kExitInterrupted;
+
+    const Options& o_;
+    const Plan plan_;
+    const swarm::sweep::SweepSpec& spec_;
+    const std::vector<swarm::sweep::RunSpec>& runs_;
+    const fs::path dir_;
+    const int jobs_;
+    int threads_ = 1;
+    std::string exe_;
+
+    std::vector<swarm::sweep::RunResult> results_;
+    std::vector<double> wall_;  ///< wall time per run [s], -1 = not run
+    std::deque<std::size_t> pending_;
+    std::vector<Job> running_;
+    std::vector<bool> slot_busy_;
+    std::size_t skipped_ = 0;  ///< resumed
+    std::size_t done_ = 0;
+    std::size_t failed_ = 0;
+    bool stopping_ = false;
+};
+
+int run_sweep(const Options& o) {
+    Plan plan = make_plan(o);
+    if (o.dry_run) {
+        for (const auto& r : plan.runs) {
+            std::printf("%s%s\n", r.id.c_str(), r.grid ? "" : "  (reference)");
+        }
+        return swarm::kExitOk;
     }
-    log->info("wrote {}/results.csv ({} runs, {} failed)", dir.string(), runs.size(), failed);
-    return failed > 0 ? kExitFailure : kExitOk;
+    Sweep sweep(o, std::move(plan));
+    return sweep.run();
 }
 
 const swarm::app::CommandRegistrar kRegisterSweep{
