@@ -474,238 +474,292 @@ class StepGate {
 };
 thread_local bool StepGate::held_here_ = false;
 
-int lockstep_loop(Session& s) {
-    using namespace std::chrono_literals;
+/// The lockstep time mode of one agent: the grants, the inbox of states and the step logic
+/// (pump) run from the main loop and from the state reader's thread, serialised by a StepGate.
+class LockstepLoop {
+  public:
     using Clock = std::chrono::steady_clock;
-    const AgentOptions& o = s.o;
-    AgentCore& core = s.core;
-    const double dt = core.dt();
-    const std::int64_t total = core.total_steps();
-    LockstepInbox inbox(o.id, static_cast<std::uint32_t>(s.scenario.agents.count));
-    LockstepClock clock(dt);
-    std::optional<std::uint64_t> run_id;
-    std::optional<msg::ClockGrant> grant;  // the latest grant: horizon, members, command_seq
-    std::vector<mw::Received<msg::ClockGrant>> gbuf;
-    std::vector<mw::Received<msg::ClockGrant>> gbuf_early;  // taken before the RunControl
-    const auto wall0 = Clock::now();
-    auto last_progress = wall0;  // last grant or step that moved the run on
-    auto last_initial = wall0 - 1s;
-    const auto announce_every =
-        announce_interval(std::chrono::milliseconds(50), s.scenario.agents.count);
-    std::int64_t reported_at = -1;  // the step whose blocking was last logged
-    std::uint64_t refused = 0;
-    std::uint64_t callback_errors = 0;
-    // The reader keeps the callback (and so the gate) after we return; closed, it does nothing.
-    auto gate_ptr = std::make_shared<StepGate>();
 
-    const auto take_states = [&] {
-        s.states.clear();
-        s.link->take_states(s.states, clock.now());
-        for (const auto& r : s.states) {
-            if (r.data.id == o.id && s.echo.is_echo(r.data)) continue;
-            const auto added = inbox.add(from_message(r.data));
+    explicit LockstepLoop(Session& s)
+        : s_(s),
+          o_(s.o),
+          core_(s.core),
+          dt_(s.core.dt()),
+          total_(s.core.total_steps()),
+          inbox_(s.o.id, static_cast<std::uint32_t>(s.scenario.agents.count)),
+          clock_(dt_),
+          wall0_(Clock::now()),
+          last_progress_(wall0_),
+          last_initial_(wall0_ - std::chrono::seconds(1)),
+          announce_every_(
+              announce_interval(std::chrono::milliseconds(50), s.scenario.agents.count)) {}
+    LockstepLoop(const LockstepLoop&) = delete;
+    LockstepLoop& operator=(const LockstepLoop&) = delete;
+    /// The reader keeps its callback (and so the gate) after we are gone; closed, it does
+    /// nothing.
+    ~LockstepLoop() { gate_->close(); }
+
+    int run() {
+        using namespace std::chrono_literals;
+        const auto gate = gate_;
+        s_.link->on_data([gate, this] { gate->notify([this] { pump_guarded(); }); });
+        s_.link->on_beacon([gate, this] { gate->notify([this] { pump_guarded(); }); });
+        return guarded_loop(s_, [&]() -> std::optional<int> {
+            gate_->lock();
+            std::optional<int> rc;
+            try {
+                rc = control();
+            } catch (...) {
+                gate_->unlock([this] { pump_guarded(); });
+                throw;
+            }
+            gate_->unlock([this] { pump_guarded(); });
+            if (rc) return rc;
+            // The gate is free while we wait: states arriving meanwhile are stepped on the
+            // state reader's thread.
+            (void)s_.grants->wait(s_.k == 0 ? 5ms : 2ms);
+            return std::nullopt;
+        });
+    }
+
+  private:
+    void take_states() {
+        s_.states.clear();
+        s_.link->take_states(s_.states, clock_.now());
+        for (const auto& r : s_.states) {
+            if (r.data.id == o_.id && s_.echo.is_echo(r.data)) continue;
+            const auto added = inbox_.add(from_message(r.data));
             if (added != LockstepInbox::Added::kStored &&
                 added != LockstepInbox::Added::kDuplicate && added != LockstepInbox::Added::kOld) {
-                ++refused;
+                ++refused_;
             }
         }
-    };
-    // Computes every step that can be computed now: granted, its command held, x_k of every
-    // other member held. Under the gate, on the main loop or on the state reader's thread (the
-    // last state of a step arrives there: the step runs without waking the main loop).
-    // With interest management the states needed for step k are those of the members in the
-    // interest set of step k, judged once the beacons it is judged on are held from every
-    // member (so the set is a function of the run, not of arrival times).
-    std::vector<std::uint32_t> needed;
-    const auto needed_for = [&](std::int64_t k) -> std::span<const std::uint32_t> {
-        if (!s.link->enabled()) return grant->members;
-        (void)s.link->update(k, core, /*defer=*/true);
-        const auto& ids = s.link->tracker()->ids();
-        needed.clear();
-        std::set_intersection(grant->members.begin(), grant->members.end(), ids.begin(), ids.end(),
-                              std::back_inserter(needed));
-        return needed;
-    };
-    const auto pump = [&] {
+    }
+
+    /// The members whose x_k step k needs. With interest management those in the interest set
+    /// of step k, judged once the beacons it is judged on are held from every member (so the
+    /// set is a function of the run, not of arrival times).
+    std::span<const std::uint32_t> needed_for(std::int64_t k) {
+        if (!s_.link->enabled()) return grant_->members;
+        (void)s_.link->update(k, core_, /*defer=*/true);
+        const auto& ids = s_.link->tracker()->ids();
+        needed_.clear();
+        std::set_intersection(grant_->members.begin(), grant_->members.end(), ids.begin(),
+                              ids.end(), std::back_inserter(needed_));
+        return needed_;
+    }
+
+    /// Computes every step that can be computed now: granted, its command held, x_k of every
+    /// other member held. Under the gate, on the main loop or on the state reader's thread (the
+    /// last state of a step arrives there: the step runs without waking the main loop).
+    void pump() {
         take_states();
-        (void)s.link->take_beacons();
-        while (grant && s.k < total && s.k <= static_cast<std::int64_t>(grant->step) &&
-               s.max_command_seq >= grant->command_seq && s.link->ready_for(s.k, grant->members) &&
-               inbox.complete(static_cast<std::uint64_t>(s.k), needed_for(s.k))) {
-            const double t = static_cast<double>(s.k) * dt;
-            clock.grant(s.k);
+        (void)s_.link->take_beacons();
+        while (grant_ && s_.k < total_ && s_.k <= static_cast<std::int64_t>(grant_->step) &&
+               s_.max_command_seq >= grant_->command_seq &&
+               s_.link->ready_for(s_.k, grant_->members) &&
+               inbox_.complete(static_cast<std::uint64_t>(s_.k), needed_for(s_.k))) {
+            const double t = static_cast<double>(s_.k) * dt_;
+            clock_.grant(s_.k);
             for (const PeerState& p :
-                 inbox.take(static_cast<std::uint64_t>(s.k), needed_for(s.k))) {
-                (void)core.offer(p, clock.latency_base(p.t, 0), clock.now());
+                 inbox_.take(static_cast<std::uint64_t>(s_.k), needed_for(s_.k))) {
+                (void)core_.offer(p, clock_.latency_base(p.t, 0), clock_.now());
             }
-            const AgentStepResult res = core.step(s.k);
-            ++s.k;
-            s.publish(res.state, static_cast<std::uint64_t>(s.k) + 1);
-            last_progress = Clock::now();
-            s.after_step(res, t);
-            if (s.k == total) {
-                s.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total,
-                            std::chrono::duration<double>(Clock::now() - wall0).count(), refused);
+            const AgentStepResult res = core_.step(s_.k);
+            ++s_.k;
+            s_.publish(res.state, static_cast<std::uint64_t>(s_.k) + 1);
+            last_progress_ = Clock::now();
+            s_.after_step(res, t);
+            if (s_.k == total_) {
+                s_.log->info("all {} steps computed in {:.2f} s wall; {} samples refused", total_,
+                             std::chrono::duration<double>(Clock::now() - wall0_).count(),
+                             refused_);
             }
         }
-    };
-    const auto pump_guarded = [&] {
+    }
+
+    void pump_guarded() {
         try {
             pump();
         } catch (const std::exception& e) {  // anything a peer could cause: log, go on
-            if (++callback_errors <= 3) s.log->error("step (state arrival): {}", e.what());
+            if (++callback_errors_ <= 3) s_.log->error("step (state arrival): {}", e.what());
         }
-    };
-    StepGate& gate = *gate_ptr;
-    s.link->on_data([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
-    s.link->on_beacon([gate_ptr, &pump_guarded] { gate_ptr->notify(pump_guarded); });
-    struct Closer {
-        StepGate& g;
-        ~Closer() { g.close(); }
-    } closer{gate};
+    }
 
-    // The main loop: control topics, the start, the horizon, stalls; under the gate.
-    const auto control = [&]() -> std::optional<int> {
-        s.link->housekeeping();
-        s.runs.clear();
-        s.run->take(s.runs);
-        for (const auto& r : s.runs) {
-            if (auto rc = check_time_mode(s, r.data)) return rc;
-            if (r.data.state == 0 && !run_id) {
-                run_id = r.data.run_id;
-                last_progress = Clock::now();  // the master timeout counts from here
-                s.log->info("run {}: lockstep, waiting for grants", r.data.run_id);
-            } else if (r.data.state == 1 && (!run_id || *run_id == r.data.run_id)) {
-                s.stop_reason = "supervisor stop";
+    /// RunControl: the start (run id) or the stop; an exit code ends the run.
+    std::optional<int> take_run_control() {
+        s_.runs.clear();
+        s_.run->take(s_.runs);
+        for (const auto& r : s_.runs) {
+            if (auto rc = check_time_mode(s_, r.data)) return rc;
+            if (r.data.state == 0 && !run_id_) {
+                run_id_ = r.data.run_id;
+                last_progress_ = Clock::now();  // the master timeout counts from here
+                s_.log->info("run {}: lockstep, waiting for grants", r.data.run_id);
+            } else if (r.data.state == 1 && (!run_id_ || *run_id_ == r.data.run_id)) {
+                s_.stop_reason = "supervisor stop";
                 return kExitOk;
             }
         }
-        s.take_commands();
+        return std::nullopt;
+    }
+
+    /// The latest grant in force; removal from its membership ends the run (exit 1).
+    std::optional<int> take_grants() {
         // Grants of a run whose RunControl has not arrived yet are kept, not dropped: the
         // master writes RunControl first, but the two topics are separate readers, and a grant
         // taken in the same pass as a RunControl still in flight would be lost (the next one
         // comes only once the swarm has moved on, which it cannot without us).
-        gbuf.clear();
-        s.grants->take(gbuf);
-        if (!run_id) {
-            gbuf_early.insert(gbuf_early.end(), gbuf.begin(), gbuf.end());
-            if (gbuf_early.size() > 16) {  // bounded whatever is published
-                gbuf_early.erase(gbuf_early.begin(), gbuf_early.end() - 16);
+        gbuf_.clear();
+        s_.grants->take(gbuf_);
+        if (!run_id_) {
+            gbuf_early_.insert(gbuf_early_.end(), gbuf_.begin(), gbuf_.end());
+            if (gbuf_early_.size() > 16) {  // bounded whatever is published
+                gbuf_early_.erase(gbuf_early_.begin(), gbuf_early_.end() - 16);
             }
-            gbuf.clear();
-        } else if (!gbuf_early.empty()) {
-            gbuf.insert(gbuf.begin(), gbuf_early.begin(), gbuf_early.end());
-            gbuf_early.clear();
+            gbuf_.clear();
+        } else if (!gbuf_early_.empty()) {
+            gbuf_.insert(gbuf_.begin(), gbuf_early_.begin(), gbuf_early_.end());
+            gbuf_early_.clear();
         }
-        for (const auto& g : gbuf) {  // in publication order: the last one is in force
-            if (g.data.run_id != *run_id) continue;
-            if (grant && g.data.step < grant->step) continue;  // an older copy
-            if (std::find(g.data.members.begin(), g.data.members.end(), o.id) ==
+        for (const auto& g : gbuf_) {  // in publication order: the last one is in force
+            if (g.data.run_id != *run_id_) continue;
+            if (grant_ && g.data.step < grant_->step) continue;  // an older copy
+            if (std::find(g.data.members.begin(), g.data.members.end(), o_.id) ==
                 g.data.members.end()) {
-                s.log->error("removed from the run's membership at step {} (t = {:.2f} s)", s.k,
-                             static_cast<double>(s.k) * dt);
-                s.stop_reason = "removed from membership";
+                s_.log->error("removed from the run's membership at step {} (t = {:.2f} s)", s_.k,
+                              static_cast<double>(s_.k) * dt_);
+                s_.stop_reason = "removed from membership";
                 return kExitFailure;
             }
-            if (!grant || g.data.step > grant->step || g.data.members != grant->members) {
-                last_progress = Clock::now();
+            if (!grant_ || g.data.step > grant_->step || g.data.members != grant_->members) {
+                last_progress_ = Clock::now();
             }
-            grant = g.data;
+            grant_ = g.data;
         }
-        pump();  // a grant or a command may have unblocked a step
-        const auto now = Clock::now();
-        const double idle = std::chrono::duration<double>(now - last_progress).count();
+        return std::nullopt;
+    }
 
-        if (s.k == 0 && !grant) {  // announce x_0 until the first grant
-            if (now - last_initial >= announce_every) {
-                PeerState x0 = core.state();
-                x0.neighbours = s.link->enabled()
-                                    ? s.link->start_seen()
-                                    : static_cast<std::uint32_t>(inbox.count(0));  // peers seen
-                s.publish(x0, 1);
-                s.link->publish_beacon(x0);
-                last_initial = now;
+    /// Before the first grant: announce x_0 (with the peers seen) and wait for the master.
+    std::optional<int> announce(Clock::time_point now, double idle) {
+        if (now - last_initial_ >= announce_every_) {
+            PeerState x0 = core_.state();
+            x0.neighbours = s_.link->enabled()
+                                ? s_.link->start_seen()
+                                : static_cast<std::uint32_t>(inbox_.count(0));  // peers seen
+            s_.publish(x0, 1);
+            s_.link->publish_beacon(x0);
+            last_initial_ = now;
+        }
+        const double limit = run_id_ ? o_.master_timeout : o_.start_timeout;
+        if (idle > limit) {
+            s_.log->error("no {} from a time master within {} s",
+                          run_id_ ? "ClockGrant" : "RunControl", limit);
+            s_.stop_reason = "no start";
+            return kExitFailure;
+        }
+        return std::nullopt;
+    }
+
+    /// Past the horizon: only a time master that stopped granting (or stopping) ends it.
+    std::optional<int> wait_for_master(double idle) {
+        if (idle > (s_.k >= total_ ? o_.stop_grace : o_.master_timeout)) {
+            s_.log->error("time master lost: no {} for {:.1f} s at step {} (t = {:.2f} s)",
+                          s_.k >= total_ ? "stop" : "ClockGrant", idle, s_.k,
+                          static_cast<double>(s_.k) * dt_);
+            s_.stop_reason = "time master lost";
+            return kExitFailure;
+        }
+        return std::nullopt;
+    }
+
+    /// Step k is granted but its command or some member's x_k is missing. Every x_k is on its
+    /// way (reliable; the time master relays what it holds after a stall) or its member is dead
+    /// and the master removes it, so waiting is right; only a time master that stopped
+    /// answering ends it. (Members do not relay: each stall then cost N^2 sends, and under load
+    /// a 60-agent swarm fed on its own relay storms.)
+    std::optional<int> wait_blocked_step(double idle) {
+        const bool commands_held = s_.max_command_seq >= grant_->command_seq;
+        // (Interest management: the set is judged only once its beacons are all held.)
+        const bool beacons_held = s_.link->ready_for(s_.k, grant_->members);
+        const auto missing =
+            beacons_held ? inbox_.missing(static_cast<std::uint64_t>(s_.k), needed_for(s_.k))
+                         : s_.link->tracker()->missing(
+                               s_.link->tracker()->rule().timing.beacon_step_for(s_.k));
+        if (idle > o_.master_timeout) {
+            if (!commands_held || missing.empty()) {
+                s_.log->error(
+                    "time master lost: FormationCommand {} of step {} not received for {:.1f} s",
+                    grant_->command_seq, s_.k, idle);
+            } else {
+                s_.log->error(
+                    "time master lost: step {} waits {:.1f} s for the {} of {} member(s) "
+                    "(first: agent {})",
+                    s_.k, idle, beacons_held ? "state" : "beacon", missing.size(), missing.front());
             }
-            const double limit = run_id ? o.master_timeout : o.start_timeout;
-            if (idle > limit) {
-                s.log->error("no {} from a time master within {} s",
-                             run_id ? "ClockGrant" : "RunControl", limit);
-                s.stop_reason = "no start";
-                return kExitFailure;
+            s_.stop_reason = "time master lost";
+            return kExitFailure;
+        }
+        if (reported_at_ != s_.k) {
+            std::string ids;
+            for (std::size_t i = 0; i < missing.size() && i < 8; ++i) {
+                ids += (i ? ", " : "") + std::to_string(missing[i]);
             }
-        } else if (!grant || s.k > static_cast<std::int64_t>(grant->step)) {  // past the horizon
-            if (idle > (s.k >= total ? o.stop_grace : o.master_timeout)) {
-                s.log->error("time master lost: no {} for {:.1f} s at step {} (t = {:.2f} s)",
-                             s.k >= total ? "stop" : "ClockGrant", idle, s.k,
-                             static_cast<double>(s.k) * dt);
-                s.stop_reason = "time master lost";
-                return kExitFailure;
-            }
-        } else if (idle > 2.0) {
-            // Step k is granted but its command or some member's x_k is missing. Every x_k is
-            // on its way (reliable; the time master relays what it holds after a stall) or its
-            // member is dead and the master removes it, so waiting is right; only a time
-            // master that stopped answering ends it. (Members do not relay: each stall then
-            // cost N^2 sends, and under load a 60-agent swarm fed on its own relay storms.)
-            const bool commands_held = s.max_command_seq >= grant->command_seq;
-            // (Interest management: the set is judged only once its beacons are all held.)
-            const bool beacons_held = s.link->ready_for(s.k, grant->members);
-            const auto missing =
-                beacons_held ? inbox.missing(static_cast<std::uint64_t>(s.k), needed_for(s.k))
-                             : s.link->tracker()->missing(
-                                   s.link->tracker()->rule().timing.beacon_step_for(s.k));
-            if (idle > o.master_timeout) {
-                if (!commands_held || missing.empty()) {
-                    s.log->error(
-                        "time master lost: FormationCommand {} of step {} not received "
-                        "for {:.1f} s",
-                        grant->command_seq, s.k, idle);
-                } else {
-                    s.log->error(
-                        "time master lost: step {} waits {:.1f} s for the {} of {} "
-                        "member(s) (first: agent {})",
-                        s.k, idle, beacons_held ? "state" : "beacon", missing.size(),
-                        missing.front());
-                }
-                s.stop_reason = "time master lost";
-                return kExitFailure;
-            }
-            if (reported_at != s.k) {
-                std::string ids;
-                for (std::size_t i = 0; i < missing.size() && i < 8; ++i) {
-                    ids += (i ? ", " : "") + std::to_string(missing[i]);
-                }
-                s.log->warn("step {} blocked for {:.1f} s: {}{}", s.k, idle,
-                            commands_held
-                                ? std::string()
-                                : "FormationCommand " + std::to_string(grant->command_seq) +
-                                      " not received; ",
-                            missing.empty()
-                                ? std::string("every state held")
+            s_.log->warn(
+                "step {} blocked for {:.1f} s: {}{}", s_.k, idle,
+                commands_held
+                    ? std::string()
+                    : "FormationCommand " + std::to_string(grant_->command_seq) + " not received; ",
+                missing.empty() ? std::string("every state held")
                                 : std::string("waiting for the ") +
                                       (beacons_held ? "state" : "beacon") + " of agent(s) " + ids);
-                reported_at = s.k;
-            }
+            reported_at_ = s_.k;
         }
         return std::nullopt;
-    };
+    }
 
-    return guarded_loop(s, [&]() -> std::optional<int> {
-        gate.lock();
-        std::optional<int> rc;
-        try {
-            rc = control();
-        } catch (...) {
-            gate.unlock(pump_guarded);
-            throw;
+    /// The main loop's pass: control topics, the start, the horizon, stalls; under the gate.
+    std::optional<int> control() {
+        s_.link->housekeeping();
+        if (auto rc = take_run_control()) return rc;
+        s_.take_commands();
+        if (auto rc = take_grants()) return rc;
+        pump();  // a grant or a command may have unblocked a step
+        const auto now = Clock::now();
+        const double idle = std::chrono::duration<double>(now - last_progress_).count();
+        if (s_.k == 0 && !grant_) return announce(now, idle);  // until the first grant
+        if (!grant_ || s_.k > static_cast<std::int64_t>(grant_->step)) {
+            return wait_for_master(idle);
         }
-        gate.unlock(pump_guarded);
-        if (rc) return rc;
-        // The gate is free while we wait: states arriving meanwhile are stepped on the state
-        // reader's thread.
-        (void)s.grants->wait(s.k == 0 ? 5ms : 2ms);
+        if (idle > 2.0) return wait_blocked_step(idle);
         return std::nullopt;
-    });
+    }
+
+    Session& s_;
+    const AgentOptions& o_;
+    AgentCore& core_;
+    const double dt_;
+    const std::int64_t total_;
+    LockstepInbox inbox_;
+    LockstepClock clock_;
+    std::optional<std::uint64_t> run_id_;
+    std::optional<msg::ClockGrant> grant_;  ///< the latest grant: horizon, members, command_seq
+    std::vector<mw::Received<msg::ClockGrant>> gbuf_;
+    std::vector<mw::Received<msg::ClockGrant>> gbuf_early_;  ///< taken before the RunControl
+    std::vector<std::uint32_t> needed_;                      ///< needed_for's result
+    const Clock::time_point wall0_;
+    Clock::time_point last_progress_;  ///< last grant or step that moved the run on
+    Clock::time_point last_initial_;   ///< last announcement of x_0
+    const std::chrono::milliseconds announce_every_;
+    std::int64_t reported_at_ = -1;  ///< the step whose blocking was last logged
+    std::uint64_t refused_ = 0;
+    std::uint64_t callback_errors_ = 0;
+    const std::shared_ptr<StepGate> gate_ = std::make_shared<StepGate>();
+};
+
+int lockstep_loop(Session& s) {
+    LockstepLoop loop(s);
+    return loop.run();
 }
 
 }  // namespace

@@ -99,31 +99,64 @@ Spec number(std::string path, std::string unit, Range range, std::string descrip
 #define SCN(member) [](Scenario& s, Phase&) -> double& { return s.member; }
 #define PHS(member) [](Scenario&, Phase& p) -> double& { return p.params.member; }
 
-std::vector<Spec> build_specs() {
-    std::vector<Spec> v;
-    const Range any_len{0.0, 1e6, true, false};  // (0, 1e6] m
-    const Range nonneg{0.0, 1e6};                // [0, 1e6]
-    const Range prob{0.0, 1.0};
-    auto str_spec = [&](std::string path, std::string description,
-                        std::function<std::string&(Scenario&)> ref, Kind kind = Kind::kString,
-                        std::vector<std::string> choices = {}) {
-        v.push_back(
-            Spec{std::move(path),
-                 kind,
-                 "-",
-                 {},
-                 std::move(choices),
-                 std::move(description),
-                 [ref](Scenario& s, Phase&, const Value& x) { ref(s) = std::get<std::string>(x); },
-                 [ref](const Scenario& s, const Phase&) -> Value {
-                     return ref(const_cast<Scenario&>(s));
-                 },
-                 {}});
-    };
-    str_spec("name", "scenario name (recorded in summary.json)",
+const Range kPositiveLength{0.0, 1e6, true, false};  // (0, 1e6] m
+const Range kNonNegative{0.0, 1e6};                  // [0, 1e6]
+const Range kProbability{0.0, 1.0};
+
+/// A string field of the scenario (free text, enum or path).
+void add_text(std::vector<Spec>& v, std::string path, std::string description,
+              std::function<std::string&(Scenario&)> ref, Kind kind = Kind::kString,
+              std::vector<std::string> choices = {}) {
+    v.push_back(Spec{
+        std::move(path),
+        kind,
+        "-",
+        {},
+        std::move(choices),
+        std::move(description),
+        [ref](Scenario& s, Phase&, const Value& x) { ref(s) = std::get<std::string>(x); },
+        [ref](const Scenario& s, const Phase&) -> Value { return ref(const_cast<Scenario&>(s)); },
+        {}});
+}
+
+/// A boolean field of the scenario.
+void add_flag(std::vector<Spec>& v, std::string path, std::string description,
+              std::function<bool&(Scenario&)> ref) {
+    v.push_back(Spec{
+        std::move(path),
+        Kind::kBool,
+        "-",
+        {},
+        {},
+        std::move(description),
+        [ref](Scenario& s, Phase&, const Value& x) { ref(s) = std::get<bool>(x); },
+        [ref](const Scenario& s, const Phase&) -> Value { return ref(const_cast<Scenario&>(s)); },
+        {}});
+}
+
+/// A vector field of the scenario or of a phase.
+void add_vec3(std::vector<Spec>& v, std::string path, std::string unit, Range range,
+              std::string description, std::function<Eigen::Vector3d&(Scenario&, Phase&)> ref) {
+    v.push_back(Spec{
+        std::move(path),
+        Kind::kVec3,
+        std::move(unit),
+        range,
+        {},
+        std::move(description),
+        [ref](Scenario& s, Phase& p, const Value& x) { ref(s, p) = std::get<Eigen::Vector3d>(x); },
+        [ref](const Scenario& s, const Phase& p) -> Value {
+            return ref(const_cast<Scenario&>(s), const_cast<Phase&>(p));
+        },
+        {}});
+}
+
+void add_general_specs(std::vector<Spec>& v) {
+    add_text(v, "name", "scenario name (recorded in summary.json)",
              [](Scenario& s) -> std::string& { return s.name; });
     v.back().default_override = "file stem";
-    str_spec("description", "free text", [](Scenario& s) -> std::string& { return s.description; });
+    add_text(v, "description", "free text",
+             [](Scenario& s) -> std::string& { return s.description; });
     v.push_back(Spec{
         "seed",
         Kind::kInteger,
@@ -137,7 +170,9 @@ std::vector<Spec> build_specs() {
         },
         [](const Scenario& s, const Phase&) -> Value { return static_cast<std::int64_t>(s.seed); },
         {}});
-    // agents ------------------------------------------------------------------------------
+}
+
+void add_agents_specs(std::vector<Spec>& v) {
     v.push_back(Spec{"agents.count",
                      Kind::kInteger,
                      "-",
@@ -151,34 +186,18 @@ std::vector<Spec> build_specs() {
                          return static_cast<std::int64_t>(s.agents.count);
                      },
                      {}});
-    str_spec("agents.init.generator",
+    add_text(v, "agents.init.generator",
              "initial-condition generator: positions uniform in the box, "
              "rejecting any closer than min_separation to an earlier one",
              [](Scenario& s) -> std::string& { return s.agents.init.generator; }, Kind::kEnum,
              {"uniform_box"});
-    auto vec_spec = [&](std::string path, std::string unit, Range range, std::string description,
-                        std::function<Eigen::Vector3d&(Scenario&, Phase&)> ref) {
-        v.push_back(Spec{std::move(path),
-                         Kind::kVec3,
-                         std::move(unit),
-                         range,
-                         {},
-                         std::move(description),
-                         [ref](Scenario& s, Phase& p, const Value& x) {
-                             ref(s, p) = std::get<Eigen::Vector3d>(x);
-                         },
-                         [ref](const Scenario& s, const Phase& p) -> Value {
-                             return ref(const_cast<Scenario&>(s), const_cast<Phase&>(p));
-                         },
-                         {}});
-    };
-    vec_spec("agents.init.box_min", "m", Range{-1e5, 1e5},
+    add_vec3(v, "agents.init.box_min", "m", Range{-1e5, 1e5},
              "lower corner of the initial box, formation frame at t = 0 (= world at t = 0)",
              [](Scenario& s, Phase&) -> Eigen::Vector3d& { return s.agents.init.box_min; });
-    vec_spec("agents.init.box_max", "m", Range{-1e5, 1e5},
+    add_vec3(v, "agents.init.box_max", "m", Range{-1e5, 1e5},
              "upper corner of the initial box (each component > box_min's)",
              [](Scenario& s, Phase&) -> Eigen::Vector3d& { return s.agents.init.box_max; });
-    vec_spec("agents.init.velocity", "m/s", Range{-1e3, 1e3},
+    add_vec3(v, "agents.init.velocity", "m/s", Range{-1e3, 1e3},
              "initial velocity of every agent, world frame (sets the heading of 6-DOF models)",
              [](Scenario& s, Phase&) -> Eigen::Vector3d& { return s.agents.init.velocity; });
     v.push_back(number("agents.init.speed", "m/s", Range{-1e3, 1e3},
@@ -203,16 +222,20 @@ std::vector<Spec> build_specs() {
                          return static_cast<std::int64_t>(s.init_seed());
                      },
                      "run seed"});
-    // vehicle -----------------------------------------------------------------------------
-    str_spec("vehicle.model", "vehicle model",
+}
+
+void add_vehicle_specs(std::vector<Spec>& v) {
+    add_text(v, "vehicle.model", "vehicle model",
              [](Scenario& s) -> std::string& { return s.vehicle.model; }, Kind::kEnum,
              {"pointmass", "linear6dof", "nonlinear6dof"});
-    str_spec(
-        "vehicle.airframe", "airframe YAML of the 6-DOF models, relative to the scenario file",
+    add_text(
+        v, "vehicle.airframe", "airframe YAML of the 6-DOF models, relative to the scenario file",
         [](Scenario& s) -> std::string& { return s.vehicle.airframe; }, Kind::kPath);
     v.push_back(number("vehicle.trim_speed", "m/s", Range{0, 1e3, true},
                        "trim speed V_trim of the 6-DOF models", SCN(vehicle.trim_speed)));
-    // time --------------------------------------------------------------------------------
+}
+
+void add_time_specs(std::vector<Spec>& v) {
     v.push_back(number("time.dt", "s", Range{1e-6, 1},
                        "fixed integration step (RK4 "
                        "for the point mass)",
@@ -222,7 +245,9 @@ std::vector<Spec> build_specs() {
     v.push_back(number("time.output_interval", "s", Range{0, 1e4, true},
                        "spacing of output frames, rounded to a multiple of dt (>= dt)",
                        SCN(time.output_interval)));
-    // phases ------------------------------------------------------------------------------
+}
+
+void add_phases_specs(std::vector<Spec>& v) {
     v.push_back(Spec{"phases[].name",
                      Kind::kString,
                      "-",
@@ -249,35 +274,33 @@ std::vector<Spec> build_specs() {
                        PHS(c_e)));
     v.push_back(number("phases[].l_e", "m^2", Range{0, 1e4, true},
                        "exponential length L_e (Eq. 14)", PHS(l_e)));
-    vec_spec("phases[].k", "-", Range{-10, 10},
+    add_vec3(v, "phases[].k", "-", Range{-10, 10},
              "formation vector k = [a, b, c] (Eq. 17); "
              "[1,0,0]: ring in the y-z plane, [0,0,1]: x-y plane, [0,0,0]: sphere",
              [](Scenario&, Phase& p) -> Eigen::Vector3d& { return p.params.k; });
     v.push_back(number("phases[].u_x", "m/s", Range{-100, 100},
                        "formation speed along world x, u_c = [u_x, 0, 0] (Eq. 18)", PHS(u_x)));
-    // perturbation ------------------------------------------------------------------------
-    v.push_back(Spec{
-        "perturbation.enabled",
-        Kind::kBool,
-        "-",
-        {},
-        {},
-        "displace every agent at each phase switch (errata item 8)",
-        [](Scenario& s, Phase&, const Value& x) { s.perturbation.enabled = std::get<bool>(x); },
-        [](const Scenario& s, const Phase&) -> Value { return s.perturbation.enabled; },
-        {}});
+}
+
+void add_perturbation_specs(std::vector<Spec>& v) {
+    add_flag(v, "perturbation.enabled", "displace every agent at each phase switch (errata item 8)",
+             [](Scenario& s) -> bool& { return s.perturbation.enabled; });
     v.push_back(number("perturbation.amplitude", "m", Range{0, 10},
                        "length of the displacement; its direction is uniform on the "
                        "sphere, seeded by (run seed, agent id, phase index)",
                        SCN(perturbation.amplitude)));
-    // constraints -------------------------------------------------------------------------
+}
+
+void add_constraints_specs(std::vector<Spec>& v) {
     v.push_back(number("constraints.max_speed_dev", "m/s", Range{0, kInf, true},
                        "limit on |xdot - u_c| the parameters are designed for",
                        SCN(constraints.max_speed_dev)));
     v.push_back(number("constraints.min_separation", "m", Range{0, 1e3},
                        "required minimum pairwise separation |x_ij|_min",
                        SCN(constraints.min_separation)));
-    // network -----------------------------------------------------------------------------
+}
+
+void add_network_specs(std::vector<Spec>& v) {
     v.push_back(number("network.sensing_radius", "m", Range{0, kInf, true},
                        "repulsion uses neighbours within this distance ('inf': all)",
                        SCN(network.sensing_radius)));
@@ -286,33 +309,19 @@ std::vector<Spec> build_specs() {
     v.push_back(number("network.stale_timeout", "s", Range{0, 1e4},
                        "peer states older than this are ignored (distributed runs)",
                        SCN(network.stale_timeout)));
-    v.push_back(Spec{
-        "network.dead_reckoning",
-        Kind::kBool,
-        "-",
-        {},
-        {},
-        "extrapolate each neighbour's last state by its velocity and age (mitigation)",
-        [](Scenario& s, Phase&, const Value& x) { s.network.dead_reckoning = std::get<bool>(x); },
-        [](const Scenario& s, const Phase&) -> Value { return s.network.dead_reckoning; },
-        {}});
-    v.push_back(Spec{
-        "network.interest.enabled",
-        Kind::kBool,
-        "-",
-        {},
-        {},
-        "interest management: full-rate states only from agents within sensing_radius + "
-        "margin of the latest beacons (docs/middleware.md)",
-        [](Scenario& s, Phase&, const Value& x) { s.network.interest.enabled = std::get<bool>(x); },
-        [](const Scenario& s, const Phase&) -> Value { return s.network.interest.enabled; },
-        {}});
+    add_flag(v, "network.dead_reckoning",
+             "extrapolate each neighbour's last state by its velocity and age (mitigation)",
+             [](Scenario& s) -> bool& { return s.network.dead_reckoning; });
+    add_flag(v, "network.interest.enabled",
+             "interest management: full-rate states only from agents within sensing_radius + "
+             "margin of the latest beacons (docs/middleware.md)",
+             [](Scenario& s) -> bool& { return s.network.interest.enabled; });
     v.push_back(number("network.interest.margin", "m", Range{-1, 1e4},
                        "extra distance beyond sensing_radius; -1: auto = 2 max_speed_dev "
                        "(1/beacon_rate_hz + discovery_delay + latency + jitter)",
                        SCN(network.interest.margin)));
     v.back().default_override = "-1 (auto)";
-    v.push_back(number("network.interest.hysteresis", "m", nonneg,
+    v.push_back(number("network.interest.hysteresis", "m", kNonNegative,
                        "an agent leaves the interest set beyond radius + margin + hysteresis",
                        SCN(network.interest.hysteresis)));
     v.push_back(number("network.interest.beacon_rate_hz", "Hz", Range{0, 1e4, true},
@@ -322,32 +331,25 @@ std::vector<Spec> build_specs() {
                        "a beacon is used this long after its step (time to reach everyone "
                        "and to re-subscribe)",
                        SCN(network.interest.discovery_delay)));
-    v.push_back(number("network.links.loss", "-", prob, "Bernoulli loss probability per sample",
-                       SCN(network.links.loss)));
-    v.push_back(Spec{
-        "network.links.gilbert_elliott",
-        Kind::kBool,
-        "-",
-        {},
-        {},
-        "use the Gilbert-Elliott burst-loss chain",
-        [](Scenario& s, Phase&, const Value& x) {
-            s.network.links.gilbert_elliott = std::get<bool>(x);
-        },
-        [](const Scenario& s, const Phase&) -> Value { return s.network.links.gilbert_elliott; },
-        {}});
-    v.push_back(number("network.links.ge_p_good_to_bad", "-", prob, "P(good -> bad) per sample",
-                       SCN(network.links.ge_p_good_to_bad)));
-    v.push_back(number("network.links.ge_p_bad_to_good", "-", prob, "P(bad -> good) per sample",
-                       SCN(network.links.ge_p_bad_to_good)));
-    v.push_back(number("network.links.ge_loss_good", "-", prob,
+}
+
+void add_links_specs(std::vector<Spec>& v) {
+    v.push_back(number("network.links.loss", "-", kProbability,
+                       "Bernoulli loss probability per sample", SCN(network.links.loss)));
+    add_flag(v, "network.links.gilbert_elliott", "use the Gilbert-Elliott burst-loss chain",
+             [](Scenario& s) -> bool& { return s.network.links.gilbert_elliott; });
+    v.push_back(number("network.links.ge_p_good_to_bad", "-", kProbability,
+                       "P(good -> bad) per sample", SCN(network.links.ge_p_good_to_bad)));
+    v.push_back(number("network.links.ge_p_bad_to_good", "-", kProbability,
+                       "P(bad -> good) per sample", SCN(network.links.ge_p_bad_to_good)));
+    v.push_back(number("network.links.ge_loss_good", "-", kProbability,
                        "loss probability in the good state", SCN(network.links.ge_loss_good)));
-    v.push_back(number("network.links.ge_loss_bad", "-", prob, "loss probability in the bad state",
-                       SCN(network.links.ge_loss_bad)));
-    v.push_back(number("network.links.range_loss_start", "m", nonneg,
+    v.push_back(number("network.links.ge_loss_bad", "-", kProbability,
+                       "loss probability in the bad state", SCN(network.links.ge_loss_bad)));
+    v.push_back(number("network.links.range_loss_start", "m", kNonNegative,
                        "range at which extra loss starts rising from 0",
                        SCN(network.links.range_loss_start)));
-    v.push_back(number("network.links.range_loss_end", "m", nonneg,
+    v.push_back(number("network.links.range_loss_end", "m", kNonNegative,
                        "range at which the extra loss reaches 1 (<= 0: disabled)",
                        SCN(network.links.range_loss_end)));
     v.push_back(number("network.links.latency", "s", Range{0, 10}, "fixed latency",
@@ -380,24 +382,40 @@ std::vector<Spec> build_specs() {
                          }
                      },
                      {}});
-    // metrics -----------------------------------------------------------------------------
-    v.push_back(number("metrics.radius_tol", "m", any_len,
+}
+
+void add_metrics_specs(std::vector<Spec>& v) {
+    v.push_back(number("metrics.radius_tol", "m", kPositiveLength,
                        "|rho_i - expected radius| for an agent to be on a ring",
                        SCN(metrics.radius_tol)));
-    v.push_back(number("metrics.sigma_tol", "m", any_len,
+    v.push_back(number("metrics.sigma_tol", "m", kPositiveLength,
                        "|sigma_i| for an agent to be in the ring plane", SCN(metrics.sigma_tol)));
-    v.push_back(number("metrics.speed_tol", "m/s", any_len,
+    v.push_back(number("metrics.speed_tol", "m/s", kPositiveLength,
                        "|v_i - u_c| for an agent to be at rest in the moving frame",
                        SCN(metrics.speed_tol)));
-    v.push_back(number("metrics.safety_distance", "m", nonneg,
+    v.push_back(number("metrics.safety_distance", "m", kNonNegative,
                        "separation below which a pair counts as a safety violation "
                        "(default: constraints.min_separation if set, else 1)",
                        SCN(metrics.safety_distance)));
-    v.push_back(number("metrics.settle_after", "s", nonneg,
+    v.push_back(number("metrics.settle_after", "s", kNonNegative,
                        "min_separation_after_1s ignores the first settle_after seconds",
                        SCN(metrics.settle_after)));
-    v.push_back(number("metrics.ring_gap", "m", any_len, "radius gap that separates two rings",
-                       SCN(metrics.ring_gap)));
+    v.push_back(number("metrics.ring_gap", "m", kPositiveLength,
+                       "radius gap that separates two rings", SCN(metrics.ring_gap)));
+}
+
+std::vector<Spec> build_specs() {
+    std::vector<Spec> v;
+    add_general_specs(v);
+    add_agents_specs(v);
+    add_vehicle_specs(v);
+    add_time_specs(v);
+    add_phases_specs(v);
+    add_perturbation_specs(v);
+    add_constraints_specs(v);
+    add_network_specs(v);
+    add_links_specs(v);
+    add_metrics_specs(v);
     return v;
 }
 
@@ -678,7 +696,7 @@ class Loader {
         if (yaml_quoted(node)) {
             fail(path, node, "value \"" + node.Scalar() + "\" is quoted: a string, not a number");
         }
-        std::string t = node.Scalar();
+        const std::string& t = node.Scalar();
         std::string lower = t;
         std::transform(lower.begin(), lower.end(), lower.begin(),
                        [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

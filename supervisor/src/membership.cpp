@@ -89,4 +89,23 @@ bool Membership::contains(std::uint32_t id) const noexcept {
     return std::binary_search(members_.begin(), members_.end(), id);
 }
 
+StallPolicy StallPolicy::for_member_timeout(double member_timeout_s) noexcept {
+    StallPolicy p;
+    p.relay_after_s = std::min(2.5, member_timeout_s / 4);
+    p.member_timeout_s = member_timeout_s;
+    p.stall_limit_s = std::max(60.0, 10 * member_timeout_s);
+    return p;
+}
+
+StallDecision decide_stall(const StallPolicy& policy, const StallInput& in) noexcept {
+    StallDecision d;
+    if (!in.blocked) return d;
+    d.relay = !in.relayed && in.since_done_s > policy.relay_after_s;
+    const bool silent_member = in.any_answered && in.since_arrival_s > policy.member_timeout_s;
+    if (silent_member || in.since_done_s > policy.stall_limit_s) {
+        d.action = in.any_answered ? StallAction::kRemoveAndRegrant : StallAction::kAbort;
+    }
+    return d;
+}
+
 }  // namespace swarm::supervisor

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -46,269 +48,363 @@ void write_result(const std::string& file, const nlohmann::json& j) {
     }
 }
 
-/// The lockstep time master (time_master.hpp). Returns the exit code.
-int run_time_master(const SupervisorOptions& o, const sim::Scenario& scenario,
-                    mw::Participant& participant, Endpoints out) {
-    using namespace std::chrono_literals;
+/// The lockstep time master (time_master.hpp): announcements -> members -> grants while the
+/// states arrive, the stall policy (decide_stall) when they do not -> stop and result.
+class TimeMaster {
+  public:
     using Clock = std::chrono::steady_clock;
-    auto log = logger();
-    const double dt = 1.0 / scenario.network.state_rate_hz;
-    const std::int64_t total = std::llround(scenario.time.duration / dt);
-    const auto lead_steps = static_cast<std::int64_t>(std::llround(o.lead / dt));
-    // Every agent's states, whatever partition they are in (interest management).
-    auto states = participant.reader<msg::AgentState>(std::string(mw::kStateTopic),
-                                                      "state_lockstep", mw::kAllPartitions);
-    auto grants = participant.writer<msg::ClockGrant>();
-    // Relays x_k of every member when a step stalls (see below); with interest management into
-    // every agent's partition, so that each relayed state reaches the agents reading its sender.
-    // DDS Security binds agent i to partition agent/i (docs/security.md): the relay writes into
-    // every agent's partition, and a state whose writer may not speak for its id is dropped.
-    const bool secured = o.security_dir.size() > 0;
-    std::vector<std::string> relay_partitions;
-    if (scenario.network.interest.enabled || secured) {
-        for (int i = 0; i < scenario.agents.count; ++i) {
-            relay_partitions.push_back(mw::agent_partition(static_cast<std::uint32_t>(i)));
+
+    TimeMaster(const SupervisorOptions& o, const sim::Scenario& scenario,
+               mw::Participant& participant, Endpoints out)
+        : o_(o),
+          scenario_(scenario),
+          out_(out),
+          dt_(1.0 / scenario.network.state_rate_hz),
+          total_(std::llround(scenario.time.duration / dt_)),
+          lead_steps_(static_cast<std::int64_t>(std::llround(o.lead / dt_))),
+          secured_(o.security_dir.size() > 0),
+          stall_policy_(StallPolicy::for_member_timeout(o.member_timeout)),
+          // Every agent's states, whatever partition they are in (interest management).
+          states_(participant.reader<msg::AgentState>(std::string(mw::kStateTopic),
+                                                      "state_lockstep", mw::kAllPartitions)),
+          grants_(participant.writer<msg::ClockGrant>()),
+          relay_(open_relay(participant)) {}
+
+    /// Runs the whole lockstep run; the exit code.
+    int run() {
+        if (!wait_for_members()) return exit_code_;
+        start_run();
+        while (static_cast<std::int64_t>(done()) < total_) {
+            if (!step()) break;
         }
+        return finish();
     }
-    auto relay = participant.writer<msg::AgentState>(
-        std::string(mw::kStateTopic),
-        scenario.network.interest.enabled ? "state_lockstep_im" : "state_lockstep",
-        relay_partitions);
-    std::vector<mw::Received<msg::AgentState>> buf;
-    std::uint64_t forged = 0;
-    const auto take_states = [&] {
-        buf.clear();
-        states->take(buf);
-        if (secured) forged += mw::drop_forged(buf);
-    };
 
-    // Membership: every agent that announced its x_0. Start once each member holds every
-    // other member's x_0 (its announcement's `neighbours`), so the state topic is fully matched.
-    const int expected = o.wait_agents > 0 ? o.wait_agents : scenario.agents.count;
-    Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
-    const auto t_wait = Clock::now();
-    while (!announced.complete(static_cast<std::size_t>(expected))) {
-        if (o.stop()) return kExitInterrupted;
-        if (Clock::now() - t_wait > std::chrono::duration<double>(o.wait_timeout)) {
-            log->warn(
-                "after {} s: {} of {} agents announced, {} of them do not see every other "
-                "one (non-deterministic start); starting anyway",
-                o.wait_timeout, announced.states().size(), expected, announced.partial());
-            break;
+  private:
+    static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+    [[nodiscard]] std::uint64_t done() const { return members_->done(); }
+
+    /// Relays x_k of every member when a step stalls (see step()); with interest management
+    /// into every agent's partition, so that each relayed state reaches the agents reading its
+    /// sender. DDS Security binds agent i to partition agent/i (docs/security.md): the relay
+    /// writes into every agent's partition, and a state whose writer may not speak for its id
+    /// is dropped.
+    std::unique_ptr<mw::Writer<msg::AgentState>> open_relay(mw::Participant& participant) const {
+        std::vector<std::string> relay_partitions;
+        if (scenario_.network.interest.enabled || secured_) {
+            for (int i = 0; i < scenario_.agents.count; ++i) {
+                relay_partitions.push_back(mw::agent_partition(static_cast<std::uint32_t>(i)));
+            }
         }
-        (void)states->wait(20ms);
-        take_states();
-        for (const auto& r : buf) announced.add(r.data);
+        return participant.writer<msg::AgentState>(
+            std::string(mw::kStateTopic),
+            scenario_.network.interest.enabled ? "state_lockstep_im" : "state_lockstep",
+            relay_partitions);
     }
-    const auto& x0 = announced.states();
-    if (x0.empty()) {
-        log->error("no agent announced itself within {} s: nothing to run", o.wait_timeout);
-        return kExitFailure;
+
+    void take_states() {
+        buf_.clear();
+        states_->take(buf_);
+        if (secured_) forged_ += mw::drop_forged(buf_);
     }
-    std::vector<std::uint32_t> ids;
-    for (const auto& [id, s] : x0) ids.push_back(id);
-    Membership members(ids, kMaxWindow + 4);  // a member is at most `window` steps ahead
-    log->info("lockstep: {} members after {:.2f} s", ids.size(),
-              std::chrono::duration<double>(Clock::now() - t_wait).count());
 
-    msg::RunControl rc;
-    rc.epoch_ns = realtime_ns();
-    rc.run_id = static_cast<std::uint64_t>(rc.epoch_ns) ^ (scenario.seed << 1);
-    rc.duration = scenario.time.duration;
-    rc.state = 0;
-    rc.time_mode = 1;
+    /// Membership: every agent that announced its x_0. Start once each member holds every
+    /// other member's x_0 (its announcement's `neighbours`), so the state topic is fully
+    /// matched. False (exit_code_ set) if interrupted or nobody announced.
+    bool wait_for_members() {
+        using namespace std::chrono_literals;
+        const int expected = o_.wait_agents > 0 ? o_.wait_agents : scenario_.agents.count;
+        Announcements announced(static_cast<std::uint32_t>(scenario_.agents.count));
+        const auto t_wait = Clock::now();
+        while (!announced.complete(static_cast<std::size_t>(expected))) {
+            if (o_.stop()) {
+                exit_code_ = kExitInterrupted;
+                return false;
+            }
+            if (Clock::now() - t_wait > std::chrono::duration<double>(o_.wait_timeout)) {
+                logger()->warn(
+                    "after {} s: {} of {} agents announced, {} of them do not see every other "
+                    "one (non-deterministic start); starting anyway",
+                    o_.wait_timeout, announced.states().size(), expected, announced.partial());
+                break;
+            }
+            (void)states_->wait(20ms);
+            take_states();
+            for (const auto& r : buf_) announced.add(r.data);
+        }
+        x0_ = announced.states();
+        if (x0_.empty()) {
+            logger()->error("no agent announced itself within {} s: nothing to run",
+                            o_.wait_timeout);
+            exit_code_ = kExitFailure;
+            return false;
+        }
+        for (const auto& [id, s] : x0_) ids_.push_back(id);
+        members_.emplace(ids_, kMaxWindow + 4);  // a member is at most `window` steps ahead
+        logger()->info("lockstep: {} members after {:.2f} s", ids_.size(),
+                       seconds(Clock::now() - t_wait));
+        return true;
+    }
 
-    std::uint64_t seq = 0;
-    std::size_t next_command = 0;
-    const auto publish_due_commands = [&](std::int64_t k) {
-        while (next_command < scenario.phases.size()) {
-            const auto start = std::llround(scenario.phases[next_command].t_start / dt);
-            if (next_command > 0 && start - lead_steps > k) break;
-            if (!out.cmd_out.write(phase_command(scenario, next_command, ++seq))) {
-                throw RuntimeError("command of phase " + std::to_string(next_command) +
+    /// Publishes the command of every phase due by step k (`lead` ahead of its start).
+    void publish_due_commands(std::int64_t k) {
+        while (next_command_ < scenario_.phases.size()) {
+            const auto start = std::llround(scenario_.phases[next_command_].t_start / dt_);
+            if (next_command_ > 0 && start - lead_steps_ > k) break;
+            if (!out_.cmd_out.write(phase_command(scenario_, next_command_, ++seq_))) {
+                throw RuntimeError("command of phase " + std::to_string(next_command_) +
                                    " refused by the middleware");
             }
-            ++next_command;
+            ++next_command_;
         }
-    };
-    publish_due_commands(0);
-    if (!out.run_out.write(rc)) throw RuntimeError("RunControl refused by the middleware");
-    log->info("run {}: lockstep, {} agents, {} steps of {} s, {}", rc.run_id, ids.size(), total, dt,
-              o.rtf > 0 ? "paced to " + std::to_string(o.rtf) + "x real time"
-                        : std::string("as fast as possible"));
+    }
 
-    sim::StateHash hash;
-    for (const auto& [id, s] : x0) hash_state(hash, s);
-    nlohmann::json removed = nlohmann::json::array();
-    std::uint64_t relays = 0;
-    std::uint64_t raced = 0;  // removals while a later state was held (see below)
-    std::uint64_t grants_sent = 0;
-    const std::int64_t window = o.window > 0 ? o.window : default_window(ids.size());
-    const std::int64_t regrant = std::max<std::int64_t>(1, window / 4);
-    // Relaying is for a member that died mid-write, rare: a short threshold relayed (2 N
-    // states to N readers) on most steps of a slow 60-agent run.
-    const auto relay_after = std::chrono::duration<double>(std::min(2.5, o.member_timeout / 4));
-    const auto member_timeout = std::chrono::duration<double>(o.member_timeout);
-    const auto stall_limit = std::chrono::duration<double>(std::max(60.0, 10 * o.member_timeout));
-    const auto wall0 = Clock::now();
-    auto last_progress_line = wall0;
-    auto last_done = wall0;     // `done` last advanced
-    auto last_arrival = wall0;  // a state was last stored
-    bool relayed = false;       // relayed since `done` last advanced
-    std::size_t next_switch = 1;
-    int exit_code = kExitOk;
-    std::int64_t horizon = -1;                   // the last step granted
-    std::int64_t paced = total;                  // --rtf: the last step due by now
-    std::vector<msg::AgentState> last_complete;  // x_done of every member, for relaying
-    for (const auto& [id, s] : x0) last_complete.push_back(s);
+    /// The first commands and RunControl{running, lockstep}; the stepping state from x_0.
+    void start_run() {
+        rc_.epoch_ns = realtime_ns();
+        rc_.run_id = static_cast<std::uint64_t>(rc_.epoch_ns) ^ (scenario_.seed << 1);
+        rc_.duration = scenario_.time.duration;
+        rc_.state = 0;
+        rc_.time_mode = 1;
+        publish_due_commands(0);
+        if (!out_.run_out.write(rc_)) throw RuntimeError("RunControl refused by the middleware");
+        logger()->info("run {}: lockstep, {} agents, {} steps of {} s, {}", rc_.run_id, ids_.size(),
+                       total_, dt_,
+                       o_.rtf > 0 ? "paced to " + std::to_string(o_.rtf) + "x real time"
+                                  : std::string("as fast as possible"));
+        for (const auto& [id, s] : x0_) hash_state(hash_, s);
+        window_ = o_.window > 0 ? o_.window : default_window(ids_.size());
+        regrant_ = std::max<std::int64_t>(1, window_ / 4);
+        wall0_ = Clock::now();
+        last_progress_line_ = wall0_;
+        last_done_ = wall0_;
+        last_arrival_ = wall0_;
+        paced_ = total_;
+        for (const auto& [id, s] : x0_) last_complete_.push_back(s);
+    }
 
-    const auto grant = [&](std::int64_t h) {
+    void grant(std::int64_t h) {
         publish_due_commands(h);
         msg::ClockGrant g;
         g.step = static_cast<std::uint64_t>(h);
-        g.t = static_cast<double>(members.done()) * dt;  // time every member has reached
-        g.run_id = rc.run_id;
-        g.command_seq = seq;
-        g.members = members.members();
-        if (!grants->write(g)) throw RuntimeError("ClockGrant refused by the middleware");
-        horizon = h;
-        ++grants_sent;
-    };
+        g.t = static_cast<double>(done()) * dt_;  // time every member has reached
+        g.run_id = rc_.run_id;
+        g.command_seq = seq_;
+        g.members = members_->members();
+        if (!grants_->write(g)) throw RuntimeError("ClockGrant refused by the middleware");
+        horizon_ = h;
+        ++grants_sent_;
+    }
 
-    while (static_cast<std::int64_t>(members.done()) < total) {
-        if (o.stop()) {
-            log->warn("interrupted at step {} (t = {:.2f} s)", members.done(),
-                      static_cast<double>(members.done()) * dt);
-            exit_code = kExitInterrupted;
-            break;
+    /// Grant a horizon `window` steps beyond the confirmed step (every window / 4 steps, so
+    /// that grants are rarer than states), or up to the step due by now under --rtf.
+    void grant_due() {
+        if (o_.rtf > 0) {
+            paced_ = static_cast<std::int64_t>(
+                std::floor(seconds(Clock::now() - wall0_) * o_.rtf / dt_));
         }
-        const auto done = static_cast<std::int64_t>(members.done());
-        // Grant a horizon `window` steps beyond the confirmed step (every window / 4 steps, so
-        // that grants are rarer than states), or up to the step due by now under --rtf.
-        if (o.rtf > 0) {
-            const double elapsed = std::chrono::duration<double>(Clock::now() - wall0).count();
-            paced = static_cast<std::int64_t>(std::floor(elapsed * o.rtf / dt));
-        }
-        const std::int64_t cap = std::min(total - 1, paced);
-        const std::int64_t target = std::min(cap, done + window - 1);
-        if (target > horizon && (target - horizon >= regrant || target == cap)) grant(target);
+        const std::int64_t cap = std::min(total_ - 1, paced_);
+        const std::int64_t target = std::min(cap, static_cast<std::int64_t>(done()) + window_ - 1);
+        if (target > horizon_ && (target - horizon_ >= regrant_ || target == cap)) grant(target);
+    }
 
-        // Collect states. The swarm does not wait for us (up to the horizon): poll, so that
-        // a step's nine arrivals cost one wake-up here, not nine.
-        std::this_thread::sleep_for(std::chrono::microseconds(o.rtf > 0 ? 500 : 1000));
+    /// Collect states. The swarm does not wait for us (up to the horizon): poll, so that a
+    /// step's nine arrivals cost one wake-up here, not nine.
+    void collect() {
+        std::this_thread::sleep_for(std::chrono::microseconds(o_.rtf > 0 ? 500 : 1000));
         take_states();
-        for (const auto& r : buf) {
-            if (members.arrive(r.data)) last_arrival = Clock::now();
-        }
-        bool advanced = false;
-        while (auto complete = members.pop_complete()) {
-            for (const auto& x : *complete) hash_state(hash, x);
-            last_complete = std::move(*complete);
-            advanced = true;
-            const auto k = static_cast<std::int64_t>(members.done());
-            while (next_switch < scenario.phases.size() &&
-                   std::llround(scenario.phases[next_switch].t_start / dt) <= k) {
-                const auto& ph = scenario.phases[next_switch];
-                log->info("phase {} ({}) at t = {:.2f} s: mu {} r {} k ({}, {}, {}) u_x {}",
-                          next_switch, ph.name, ph.t_start, ph.params.mu, ph.params.r,
-                          ph.params.k.x(), ph.params.k.y(), ph.params.k.z(), ph.params.u_x);
-                ++next_switch;
-            }
-        }
-        const auto now = Clock::now();
-        if (advanced) {
-            last_done = now;
-            relayed = false;
-        } else if (static_cast<std::int64_t>(members.done()) <= horizon) {
-            // A member may die right after its x_k reached us but not every peer, which would
-            // leave the others waiting for it forever: after a short stall, republish what we
-            // hold of steps done and done + 1 (the same samples; receivers keep the first copy
-            // of a (step, id)).
-            if (!relayed && now - last_done > relay_after) {
-                for (const auto& x : last_complete) (void)relay->write(x);
-                for (const auto& x : members.held(members.done() + 1)) (void)relay->write(x);
-                relayed = true;
-                ++relays;
-            }
-            // Remove a member only when it is silent long after the others answered (a slow
-            // machine slows every member; a dead one stays silent alone). Every other member
-            // is then blocked at step done + 1, which needs the silent one's state, so none
-            // computed it with the old membership. If nobody answers at all, give up only
-            // after the stall limit.
-            if ((members.any_answered() && now - last_arrival > member_timeout) ||
-                now - last_done > stall_limit) {
-                const double t_stall = static_cast<double>(members.done() + 1) * dt;
-                if (members.any_beyond_next()) {
-                    // A member holds a state of a later step: it computed step done + 1, so it
-                    // had the silent member's state that never reached us. Counted, not hidden.
-                    ++raced;
-                    log->warn(
-                        "membership change at step {} while a later state is held: that "
-                        "step may have been computed with a removed member",
-                        members.done() + 1);
-                }
-                for (std::uint32_t id : members.remove_missing()) {
-                    log->warn(
-                        "agent {} removed from membership at step {} (t = {:.2f} s): no "
-                        "state for {:.1f} s",
-                        id, members.done() + 1, t_stall,
-                        std::chrono::duration<double>(now - last_done).count());
-                    removed.push_back({{"id", id}, {"step", members.done() + 1}, {"t", t_stall}});
-                }
-                if (members.members().empty()) {
-                    log->error("every agent left the run at step {} (t = {:.2f} s)",
-                               members.done() + 1, t_stall);
-                    exit_code = kExitFailure;
-                    break;
-                }
-                grant(std::max(horizon, static_cast<std::int64_t>(members.done()) + 1));
-                last_done = now;
-                last_arrival = now;
-            }
-        }
-        if (o.progress_interval > 0 &&
-            now - last_progress_line >= std::chrono::duration<double>(o.progress_interval)) {
-            const double wall = std::chrono::duration<double>(now - wall0).count();
-            const auto k = members.done();
-            log->info("step {} / {} (t = {:.1f} s), {} members, {:.1f}x real time", k, total,
-                      static_cast<double>(k) * dt, members.members().size(),
-                      static_cast<double>(k) * dt / wall);
-            last_progress_line = now;
+        for (const auto& r : buf_) {
+            if (members_->arrive(r.data)) last_arrival_ = Clock::now();
         }
     }
-    const std::int64_t k = static_cast<std::int64_t>(members.done());
-    const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-    const double simulated = static_cast<double>(k) * dt;
-    rc.state = 1;
-    if (!out.run_out.write(rc)) log->error("stop refused by the middleware");
-    log->info(
-        "stop published after {} steps ({:.1f} simulated s in {:.2f} wall s, {:.1f}x real "
-        "time); {} removed; state hash {} over {} states",
-        k, simulated, wall, wall > 0 ? simulated / wall : 0.0, removed.size(), hash.hex(),
-        hash.count());
-    nlohmann::json result = {{"time_mode", "lockstep"},
-                             {"run_id", rc.run_id},
-                             {"steps", k},
-                             {"total_steps", total},
-                             {"control_dt", dt},
-                             {"initial_members", ids},
-                             {"final_members", members.members()},
-                             {"removed", removed},
-                             {"stalled_steps_relayed", relays},
-                             {"window", window},
-                             {"grants", grants_sent},
-                             {"membership_races", raced},
-                             {"states", {{"count", hash.count()}, {"hash", hash.hex()}}},
-                             {"secured", secured},
-                             {"forged_dropped", forged},
-                             {"wall_time_s", wall},
-                             {"rtf_target", o.rtf},
-                             {"rtf_achieved", wall > 0 ? simulated / wall : 0.0},
-                             {"complete", exit_code == kExitOk && k == total}};
-    write_result(o.result_file, result);
-    std::this_thread::sleep_for(std::chrono::duration<double>(o.linger));
-    return exit_code;
-}
+
+    /// Confirms every step whose states are all held (hash, phase log lines); true if any.
+    bool confirm_complete_steps() {
+        bool advanced = false;
+        while (auto complete = members_->pop_complete()) {
+            for (const auto& x : *complete) hash_state(hash_, x);
+            last_complete_ = std::move(*complete);
+            advanced = true;
+            const auto k = static_cast<std::int64_t>(done());
+            while (next_switch_ < scenario_.phases.size() &&
+                   std::llround(scenario_.phases[next_switch_].t_start / dt_) <= k) {
+                const auto& ph = scenario_.phases[next_switch_];
+                logger()->info("phase {} ({}) at t = {:.2f} s: mu {} r {} k ({}, {}, {}) u_x {}",
+                               next_switch_, ph.name, ph.t_start, ph.params.mu, ph.params.r,
+                               ph.params.k.x(), ph.params.k.y(), ph.params.k.z(), ph.params.u_x);
+                ++next_switch_;
+            }
+        }
+        return advanced;
+    }
+
+    /// A member may die right after its x_k reached us but not every peer, which would leave
+    /// the others waiting for it forever: republish what we hold of steps done and done + 1
+    /// (the same samples; receivers keep the first copy of a (step, id)).
+    void relay_held() {
+        for (const auto& x : last_complete_) (void)relay_->write(x);
+        for (const auto& x : members_->held(done() + 1)) (void)relay_->write(x);
+        relayed_ = true;
+        ++relays_;
+    }
+
+    /// Removes the members whose x_{done+1} is missing. Every other member is then blocked at
+    /// step done + 1, which needs the silent one's state, so none computed it with the old
+    /// membership.
+    void remove_silent(Clock::time_point now) {
+        const double t_stall = static_cast<double>(done() + 1) * dt_;
+        if (members_->any_beyond_next()) {
+            // A member holds a state of a later step: it computed step done + 1, so it had the
+            // silent member's state that never reached us. Counted, not hidden.
+            ++raced_;
+            logger()->warn(
+                "membership change at step {} while a later state is held: that step may have "
+                "been computed with a removed member",
+                done() + 1);
+        }
+        for (std::uint32_t id : members_->remove_missing()) {
+            logger()->warn(
+                "agent {} removed from membership at step {} (t = {:.2f} s): no state for "
+                "{:.1f} s",
+                id, done() + 1, t_stall, seconds(now - last_done_));
+            removed_.push_back({{"id", id}, {"step", done() + 1}, {"t", t_stall}});
+        }
+    }
+
+    /// Applies decide_stall to a step that did not complete; false if the run must end.
+    bool handle_stall(Clock::time_point now) {
+        StallInput in;
+        in.blocked = static_cast<std::int64_t>(done()) <= horizon_;
+        in.since_done_s = seconds(now - last_done_);
+        in.since_arrival_s = seconds(now - last_arrival_);
+        in.relayed = relayed_;
+        in.any_answered = members_->any_answered();
+        const StallDecision d = decide_stall(stall_policy_, in);
+        if (d.relay) relay_held();
+        if (d.action == StallAction::kWait) return true;
+        remove_silent(now);
+        if (d.action == StallAction::kAbort) {
+            logger()->error("every agent left the run at step {} (t = {:.2f} s)", done() + 1,
+                            static_cast<double>(done() + 1) * dt_);
+            exit_code_ = kExitFailure;
+            return false;
+        }
+        grant(std::max(horizon_, static_cast<std::int64_t>(done()) + 1));
+        last_done_ = now;
+        last_arrival_ = now;
+        return true;
+    }
+
+    void progress_line(Clock::time_point now) {
+        if (o_.progress_interval <= 0 ||
+            now - last_progress_line_ < std::chrono::duration<double>(o_.progress_interval)) {
+            return;
+        }
+        const double wall = seconds(now - wall0_);
+        const auto k = done();
+        logger()->info("step {} / {} (t = {:.1f} s), {} members, {:.1f}x real time", k, total_,
+                       static_cast<double>(k) * dt_, members_->members().size(),
+                       static_cast<double>(k) * dt_ / wall);
+        last_progress_line_ = now;
+    }
+
+    /// One pass: grant, collect, confirm, or apply the stall policy; false if the run ends.
+    bool step() {
+        if (o_.stop()) {
+            logger()->warn("interrupted at step {} (t = {:.2f} s)", done(),
+                           static_cast<double>(done()) * dt_);
+            exit_code_ = kExitInterrupted;
+            return false;
+        }
+        grant_due();
+        collect();
+        const bool advanced = confirm_complete_steps();
+        const auto now = Clock::now();
+        if (advanced) {
+            last_done_ = now;
+            relayed_ = false;
+        } else if (!handle_stall(now)) {
+            return false;
+        }
+        progress_line(now);
+        return true;
+    }
+
+    /// RunControl{stop}, the result file, the linger; the exit code.
+    int finish() {
+        const std::int64_t k = static_cast<std::int64_t>(done());
+        const double wall = seconds(Clock::now() - wall0_);
+        const double simulated = static_cast<double>(k) * dt_;
+        rc_.state = 1;
+        if (!out_.run_out.write(rc_)) logger()->error("stop refused by the middleware");
+        logger()->info(
+            "stop published after {} steps ({:.1f} simulated s in {:.2f} wall s, {:.1f}x real "
+            "time); {} removed; state hash {} over {} states",
+            k, simulated, wall, wall > 0 ? simulated / wall : 0.0, removed_.size(), hash_.hex(),
+            hash_.count());
+        nlohmann::json result = {{"time_mode", "lockstep"},
+                                 {"run_id", rc_.run_id},
+                                 {"steps", k},
+                                 {"total_steps", total_},
+                                 {"control_dt", dt_},
+                                 {"initial_members", ids_},
+                                 {"final_members", members_->members()},
+                                 {"removed", removed_},
+                                 {"stalled_steps_relayed", relays_},
+                                 {"window", window_},
+                                 {"grants", grants_sent_},
+                                 {"membership_races", raced_},
+                                 {"states", {{"count", hash_.count()}, {"hash", hash_.hex()}}},
+                                 {"secured", secured_},
+                                 {"forged_dropped", forged_},
+                                 {"wall_time_s", wall},
+                                 {"rtf_target", o_.rtf},
+                                 {"rtf_achieved", wall > 0 ? simulated / wall : 0.0},
+                                 {"complete", exit_code_ == kExitOk && k == total_}};
+        write_result(o_.result_file, result);
+        std::this_thread::sleep_for(std::chrono::duration<double>(o_.linger));
+        return exit_code_;
+    }
+
+    const SupervisorOptions& o_;
+    const sim::Scenario& scenario_;
+    Endpoints out_;
+    const double dt_;
+    const std::int64_t total_;
+    const std::int64_t lead_steps_;
+    const bool secured_;
+    const StallPolicy stall_policy_;
+    std::unique_ptr<mw::Reader<msg::AgentState>> states_;
+    std::unique_ptr<mw::Writer<msg::ClockGrant>> grants_;
+    std::unique_ptr<mw::Writer<msg::AgentState>> relay_;
+    std::vector<mw::Received<msg::AgentState>> buf_;
+
+    std::map<std::uint32_t, msg::AgentState> x0_;  ///< the announcements, by id
+    std::vector<std::uint32_t> ids_;               ///< the initial members
+    std::optional<Membership> members_;
+    msg::RunControl rc_;
+    std::uint64_t seq_ = 0;         ///< the last command's sequence number
+    std::size_t next_command_ = 0;  ///< phases whose command is published
+    std::size_t next_switch_ = 1;   ///< phases whose switch was logged
+    std::int64_t window_ = 1;
+    std::int64_t regrant_ = 1;
+    std::int64_t horizon_ = -1;                   ///< the last step granted
+    std::int64_t paced_ = 0;                      ///< --rtf: the last step due by now
+    std::vector<msg::AgentState> last_complete_;  ///< x_done of every member, for relaying
+    sim::StateHash hash_;
+    nlohmann::json removed_ = nlohmann::json::array();
+    std::uint64_t forged_ = 0;
+    std::uint64_t relays_ = 0;
+    std::uint64_t raced_ = 0;  ///< removals while a later state was held (see remove_silent)
+    std::uint64_t grants_sent_ = 0;
+    Clock::time_point wall0_{};
+    Clock::time_point last_progress_line_{};
+    Clock::time_point last_done_{};     ///< `done` last advanced
+    Clock::time_point last_arrival_{};  ///< a state was last stored
+    bool relayed_ = false;              ///< relayed since `done` last advanced
+    int exit_code_ = kExitOk;
+};
 
 }  // namespace
 
@@ -342,7 +438,8 @@ int run_supervisor(const SupervisorOptions& o) {
         if (!(o.rtf >= 0.0) || !(o.member_timeout > 0.0)) {
             throw ConfigError("--rtf must be >= 0 and --member-timeout > 0 s");
         }
-        return run_time_master(o, scenario, *participant, {*run_out, *cmd_out});
+        TimeMaster master(o, scenario, *participant, {*run_out, *cmd_out});
+        return master.run();
     }
     auto states = o.wait_agents > 0 ? participant->reader<msg::AgentState>(
                                           std::string(mw::kStateTopic), "state", mw::kAllPartitions)

@@ -1,1 +1,2 @@
-swarm_unit_test(supervisor_unit_test SOURCES membership_test.cpp LIBS swarm::supervisor)
+swarm_unit_test(supervisor_unit_test SOURCES membership_test.cpp stall_policy_test.cpp
+                LIBS swarm::supervisor)

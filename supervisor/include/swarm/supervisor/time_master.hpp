@@ -16,7 +16,8 @@
 //   step with the removed one (unless its state reached a member but not us: counted,
 //   membership_races). If nobody answers for max(60 s, 10 x timeout), all are removed.
 //   RunControl{stop}; the result (steps, members, removals, state hash, wall time) as JSON.
-// Membership is the pure bookkeeping of that, unit-tested without DDS.
+// Membership is the pure bookkeeping of that and decide_stall its stall policy, both
+// unit-tested without DDS; the TimeMaster class in supervisor.cpp runs them over DDS.
 
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +39,43 @@ inline constexpr int kMaxWindow = 48;
 [[nodiscard]] constexpr int default_window(std::size_t members) noexcept {
     return members <= 16 ? 32 : members <= 40 ? 4 : 1;
 }
+
+/// The time master's timers for a step that does not complete (wall seconds).
+struct StallPolicy {
+    double relay_after_s = 2.5;      ///< republish the held states after this long without progress
+    double member_timeout_s = 10.0;  ///< remove a member silent this long after the last arrival
+    double stall_limit_s = 100.0;    ///< remove the silent ones even if nobody answered at all
+    /// relay after min(2.5 s, timeout / 4) (relaying is for a member that died mid-write, rare:
+    /// a short threshold relayed 2 N states to N readers on most steps of a slow 60-agent run);
+    /// stall limit max(60 s, 10 x timeout).
+    [[nodiscard]] static StallPolicy for_member_timeout(double member_timeout_s) noexcept;
+};
+
+/// What the time master knows about the step after `done` when it did not just complete.
+struct StallInput {
+    bool blocked = false;       ///< done <= the last granted step: the members wait on each other
+    double since_done_s = 0.0;  ///< since `done` last advanced (or the last removal) [s]
+    double since_arrival_s = 0.0;  ///< since a state was last stored (or the last removal) [s]
+    bool relayed = false;          ///< the held states were republished since `done` advanced
+    bool any_answered = false;     ///< some member's x_{done+1} arrived
+};
+
+enum class StallAction {
+    kWait,              ///< keep waiting for the missing states
+    kRemoveAndRegrant,  ///< declare the silent members gone, grant done + 1 to the rest
+    kAbort,             ///< the removal would leave nobody: the run fails
+};
+
+struct StallDecision {
+    bool relay = false;  ///< republish the held states of steps done and done + 1 (once per stall)
+    StallAction action = StallAction::kWait;
+};
+
+/// The stall policy, pure. Not blocked: wait. Blocked: relay once after relay_after_s; remove
+/// the silent members when some member answered and nothing arrived for member_timeout_s (a
+/// slow machine slows every member, a dead one stays silent alone), or when nothing completed
+/// for stall_limit_s; if nobody answered, that removal is everyone: abort.
+[[nodiscard]] StallDecision decide_stall(const StallPolicy& policy, const StallInput& in) noexcept;
 
 /// The agents' announcements before the start (step-0 states, `neighbours` = peers received):
 /// the mesh is complete once at least `expected` agents announced and every announced one
