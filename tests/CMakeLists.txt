@@ -44,11 +44,15 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(lint.layers PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
-# clang-tidy with the checks of .clang-tidy over every project source (scripts/check-tidy.sh;
-# a few minutes on 2 cores: label lint, in the default test command, not in the unit preset).
+# clang-tidy with the checks of .clang-tidy over the project's own sources (scripts/check-tidy.sh,
+# two files at a time over the compile database): label lint, in the default test command (the
+# default preset excludes only slow and fuzz), not in the unit preset. It takes both cores of CI
+# (PROCESSORS 2), so that no realtime DDS test runs beside it. Needs compile_commands.json
+# (CMAKE_EXPORT_COMPILE_COMMANDS, top CMakeLists.txt) and the built tree (generated IDL headers): ctest runs
+# after the build.
 find_program(SWARM_CLANG_TIDY NAMES clang-tidy clang-tidy-14)
 if(SWARM_CLANG_TIDY)
   add_test(NAME lint.clang_tidy
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-tidy.sh ${PROJECT_BINARY_DIR} ${SWARM_CLANG_TIDY})
-  set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 900)
+  set_tests_properties(lint.clang_tidy PROPERTIES LABELS lint TIMEOUT 900 PROCESSORS 2)
 endif()

@@ -208,7 +208,7 @@ class Core {
     dds::Topic* topic(const std::string& name, const mw::detail::TypeSupport& ts) {
         std::lock_guard lock(m_);
         dds::TypeSupport type(new CodecType(ts));
-        const std::string type_name = type.get_type_name();
+        const std::string& type_name = type.get_type_name();
         if (participant_->find_type(type_name).empty() &&
             type.register_type(participant_) != ReturnCode::RETCODE_OK) {
             throw RuntimeError("Fast DDS could not register type " + type_name);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 #include "swarm/common/error.hpp"
@@ -25,8 +26,9 @@ ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions&
     out.agents = per_agent.size();
     std::vector<double> spacings;
     // Common span (every agent present) and union span (any agent present).
-    double t_begin = -INFINITY, t_end = INFINITY;
-    double u_begin = INFINITY, u_end = -INFINITY;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double t_begin = -kInf, t_end = kInf;
+    double u_begin = kInf, u_end = -kInf;
     for (auto& [id, v] : per_agent) {
         std::stable_sort(v.begin(), v.end(),
                          [](const StateSample& a, const StateSample& b) { return a.t < b.t; });
