@@ -1,7 +1,4 @@
-swarm_unit_test(guidance_potential_test SOURCES potential_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_neighbours_test SOURCES neighbours_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_analysis_test SOURCES analysis_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_commands_test SOURCES commands_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_metrics_test SOURCES metrics_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_formation_sim_test SOURCES formation_sim_test.cpp LIBS swarm::guidance)
-swarm_unit_test(guidance_cell_list_test SOURCES cell_list_test.cpp LIBS swarm::guidance)
+swarm_unit_test(guidance_unit_test
+                SOURCES potential_test.cpp neighbours_test.cpp analysis_test.cpp commands_test.cpp
+                        metrics_test.cpp formation_sim_test.cpp cell_list_test.cpp
+                LIBS swarm::guidance)

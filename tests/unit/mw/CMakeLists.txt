@@ -1,10 +1,13 @@
-swarm_unit_test(mw_codec_test SOURCES codec_test.cpp LIBS swarm::codec)
+# One binary: the codec, its byte equality with each built vendor's own serializer, and the
+# participant factory.
+set(mw_unit_sources codec_test.cpp participant_test.cpp)
+set(mw_unit_libs swarm::codec swarm::mw)
 if(SWARM_WITH_FASTDDS)
-  swarm_unit_test(mw_codec_fastdds_test SOURCES codec_fastdds_test.cpp
-                  LIBS swarm::codec swarm::idl_fastdds)
+  list(APPEND mw_unit_sources codec_fastdds_test.cpp)
+  list(APPEND mw_unit_libs swarm::idl_fastdds)
 endif()
 if(SWARM_WITH_CYCLONEDDS)
-  swarm_unit_test(mw_codec_cyclone_test SOURCES codec_cyclone_test.cpp
-                  LIBS swarm::mw swarm_mw_cyclonedds_internal)
+  list(APPEND mw_unit_sources codec_cyclone_test.cpp)
+  list(APPEND mw_unit_libs swarm_mw_cyclonedds_internal)
 endif()
-swarm_unit_test(mw_participant_test SOURCES participant_test.cpp LIBS swarm::mw)
+swarm_unit_test(mw_unit_test SOURCES ${mw_unit_sources} LIBS ${mw_unit_libs})

@@ -1,1 +1,1 @@
-swarm_unit_test(security_keys_test SOURCES keys_test.cpp LIBS swarm::security swarm::mw)
+swarm_unit_test(security_unit_test SOURCES keys_test.cpp LIBS swarm::security swarm::mw)
