@@ -8,15 +8,23 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every binary the `unit` tests run: `cmake --build DIR --target swarm_unit_tests` builds just
-# those (the sanitizer run of scripts/test.sh in build-asan/).
+# those. PURE marks the tests of the pure libraries (no DDS): they also get the label `pure`, and
+# the target swarm_pure_unit_tests builds them (the sanitizer run of scripts/test.sh, build-asan/).
 add_custom_target(swarm_unit_tests)
+add_custom_target(swarm_pure_unit_tests)
 
-# swarm_unit_test(<name> SOURCES ... LIBS ...): a gtest binary whose cases get the `unit` label.
+# swarm_unit_test(<name> [PURE] SOURCES ... LIBS ...): a gtest binary whose cases get the `unit`
+# label (and `pure` with PURE).
 function(swarm_unit_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "PURE" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
                         swarm::warnings swarm::sanitizers)
+  if(ARG_PURE)
+    # A directory label reaches the discovered tests too (one unit directory per component).
+    set_property(DIRECTORY APPEND PROPERTY LABELS pure)
+    add_dependencies(swarm_pure_unit_tests ${name})
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 30)
   add_dependencies(swarm_unit_tests ${name})
 endfunction()

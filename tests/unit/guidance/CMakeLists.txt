@@ -1,4 +1,4 @@
-swarm_unit_test(guidance_unit_test
+swarm_unit_test(guidance_unit_test PURE
                 SOURCES potential_test.cpp neighbours_test.cpp analysis_test.cpp commands_test.cpp
                         metrics_test.cpp formation_sim_test.cpp cell_list_test.cpp
                 LIBS swarm::guidance)

@@ -1,1 +1,1 @@
-swarm_unit_test(link_unit_test SOURCES link_model_test.cpp LIBS swarm::guidance)
+swarm_unit_test(link_unit_test PURE SOURCES link_model_test.cpp LIBS swarm::guidance)
