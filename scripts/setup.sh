@@ -23,6 +23,8 @@ PACKAGES=(
   python3-scipy
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
+  # real transport loss in a network namespace (scripts/lossy-netns.sh: iptables statistic match)
+  iptables
   # browser for the viewer test (`swarm view` pages in headless chromium)
   chromium
   # DDS Security keystores (`swarm keys` runs the openssl command line)
