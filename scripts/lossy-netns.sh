@@ -24,8 +24,9 @@
 #
 # Cleanup: on normal exit, error, SIGINT, SIGTERM (forwarded to CMD first) and SIGHUP the
 # namespace is deleted after every process left inside it is killed. A SIGKILLed wrapper cannot
-# clean up: the next start (with the same prefix) deletes every namespace of that prefix whose
-# owner process (pid + start time in its name) no longer exists.
+# clean up: CMD dies with it (parent-death signal), and the next start (with the same prefix)
+# deletes every namespace of that prefix whose owner process (pid + start time in its name) no
+# longer exists, killing whatever might still run inside.
 # Exit code: CMD's (128 + signal if it died of one); 2 for bad arguments or setup failure.
 set -euo pipefail
 
@@ -113,7 +114,10 @@ trap 'forward INT' INT
 trap 'forward TERM' TERM
 # An asynchronous command of a non-interactive shell starts with SIGINT ignored: undo that, so
 # that a forwarded SIGINT reaches it (swarm commands stop cleanly on it and exit 130).
-( trap - INT QUIT; exec ip netns exec "$ns" "$@" ) &
+# `ip netns exec` execs without forking, so CMD is this shell's child: setpriv gives it
+# PR_SET_PDEATHSIG = SIGKILL, and a SIGKILLed wrapper takes CMD (and the swarm's children, which
+# have the same) with it; only the namespace itself is left for the next start to remove.
+( trap - INT QUIT; exec ip netns exec "$ns" setpriv --pdeathsig KILL -- "$@" ) &
 child=$!
 rc=0
 while :; do

@@ -145,9 +145,12 @@ struct Session {
         const bool secured = pc.security.has_value();
         // Lockstep with interest management: a reader subscribed to a new peer's partition
         // must still get the states that peer wrote before the match (TRANSIENT_LOCAL).
-        const char* state_qos = !lockstep  ? "state"
-                                : interest ? "state_lockstep_im"
-                                           : "state_lockstep";
+        const std::string realtime_qos = scenario.network.state_qos == "best_effort"
+                                             ? std::string("state")
+                                             : "state_" + scenario.network.state_qos;
+        const std::string state_qos = !lockstep  ? realtime_qos
+                                      : interest ? "state_lockstep_im"
+                                                 : "state_lockstep";
         // With interest management every agent writes its states into a partition of its own
         // and reads the partitions of the agents in its interest set (interest_link.hpp).
         state_out = participant->writer<msg::AgentState>(

@@ -28,13 +28,18 @@ Profile keep_last(std::string name, Reliability rel, Durability dur, std::int32_
     return p;
 }
 
-const std::array<Profile, 9>& table() {
+const std::array<Profile, 11>& table() {
     using enum Reliability;
     using enum Durability;
     // Periodic state: the latest sample per agent is all that matters; a lost one is superseded
     // 20 ms later, so no retransmission (and BEST_EFFORT keeps Fast DDS on UDP, see dds-facts).
-    static const std::array<Profile, 9> t{
+    static const std::array<Profile, 11> t{
         keep_last("state", kBestEffort, kVolatile, 1, kMaxAgents),
+        // The state topic made reliable (issue 19, scenario network.state_qos): under real
+        // packet loss a lost sample is repaired by retransmission, which turns loss into
+        // latency; depth 1 repairs only the latest sample, depth 8 the last 160 ms.
+        keep_last("state_reliable_1", kReliable, kVolatile, 1, kMaxAgents),
+        keep_last("state_reliable_8", kReliable, kVolatile, 8, kMaxAgents),
         // Lockstep: a fast peer may publish step k+1 before a slow reader took step k, so keep
         // several samples per instance and repair losses. Deep enough that a recorder lagging
         // by a few dozen steps loses nothing (a KEEP_LAST writer drops unacknowledged samples

@@ -322,6 +322,15 @@ std::vector<Spec> build_specs() {
                        "a beacon is used this long after its step (time to reach everyone "
                        "and to re-subscribe)",
                        SCN(network.interest.discovery_delay)));
+    str_spec("network.state_qos",
+             "state topic QoS of realtime agents: best_effort (profile state), reliable_1 / "
+             "reliable_8 (RELIABLE, KEEP_LAST 1 / 8)",
+             [](Scenario& s) -> std::string& { return s.network.state_qos; }, Kind::kEnum,
+             {"best_effort", "reliable_1", "reliable_8"});
+    v.push_back(number("network.transport_loss", "-", Range{0.0, 1.0, false, true},
+                       "real UDP datagram loss in the run's network namespace (swarm sweep "
+                       "--engine realtime|lockstep; scripts/lossy-netns.sh)",
+                       SCN(network.transport_loss)));
     v.push_back(number("network.links.loss", "-", prob, "Bernoulli loss probability per sample",
                        SCN(network.links.loss)));
     v.push_back(Spec{

@@ -102,11 +102,13 @@ std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     }
     out += ",min_separation,t_end";
     for (const auto& k : kLinkKeys) out += ",links_" + k;
-    out += ",states_hash\n";
+    out +=
+        ",states_hash,reproducible,udp_received,udp_dropped,udp_drop_fraction,"
+        "delivered_fraction\n";
 
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& run = runs[i];
-        const RunResult none{"pending", std::nullopt};
+        const RunResult none{"pending", std::nullopt, std::nullopt};
         const RunResult& res = i < results.size() ? results[i] : none;
         out += quote(run.id);
         for (const auto& [field, name] : spec.fields) {
@@ -150,9 +152,39 @@ std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
         const auto& links = get(summary, "links");
         for (const auto& k : kLinkKeys) out += "," + csv_cell(get(links, k.c_str()));
         out += "," + csv_cell(get(get(summary, "states"), "hash"));
+        out += engine == "realtime" ? ",0" : ",1";
+        const json& tr = res.transport ? *res.transport : kNull;
+        const auto& rx = get(tr, "udp_received");
+        const auto& dr = get(tr, "udp_dropped");
+        out += "," + csv_cell(rx) + "," + csv_cell(dr) + ",";
+        if (rx.is_number() && dr.is_number() && rx.get<double>() > 0) {
+            out += csv_cell(dr.get<double>() / rx.get<double>());
+        }
+        out += "," + csv_cell(get(tr, "delivered_fraction"));
         out += "\n";
     }
     return out;
+}
+
+std::optional<double> delivered_fraction(const std::vector<json>& counters) {
+    if (counters.size() < 2) return std::nullopt;
+    double offered = 0, steps = 0;
+    for (const auto& c : counters) {
+        const auto& id = get(c, "id");
+        const auto& st = get(c, "steps");
+        if (st.is_number()) steps += st.get<double>();
+        const auto& links = get(c, "links");
+        if (!links.is_array()) continue;
+        for (const auto& l : links) {
+            const auto& sender = get(l, "sender");
+            const auto& o = get(l, "offered");
+            if (!o.is_number() || (sender.is_number() && id.is_number() && sender == id)) continue;
+            offered += o.get<double>();
+        }
+    }
+    const double expected = static_cast<double>(counters.size() - 1) * steps;
+    if (!(expected > 0)) return std::nullopt;
+    return offered / expected;
 }
 
 }  // namespace swarm::sweep

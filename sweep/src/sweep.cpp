@@ -36,6 +36,8 @@ const std::map<std::string, std::string>& builtin_ideal() {
         {"network.links.gilbert_elliott", "false"},
         {"network.sensing_radius", "inf"},
         {"network.dead_reckoning", "false"},
+        {"network.transport_loss", "0"},
+        {"network.state_qos", "best_effort"},
     };
     return m;
 }
@@ -130,7 +132,9 @@ class Parser {
             }
             if (a.name == "seed" || a.name == "engine" ||
                 (a.name == "vendor" && a.field != "vendor") || a.name == "status" ||
-                a.name == "run_id" || a.name == "reference_id") {
+                a.name == "run_id" || a.name == "reference_id" || a.name == "reproducible" ||
+                a.name == "udp_received" || a.name == "udp_dropped" ||
+                a.name == "udp_drop_fraction" || a.name == "delivered_fraction") {
                 fail(n, p + ".name", "'" + a.name + "' is a reserved column name");
             }
             const auto values = n["values"];

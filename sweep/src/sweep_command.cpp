@@ -9,6 +9,11 @@
 // Resume: a run whose directory holds `done` with the same run key (the child's arguments
 // without executable and DDS domain) is not redone; any other existing directory is removed and
 // the run is redone.
+//
+// Real transport loss (issue 19): when any run has network.transport_loss > 0, every DDS run of
+// the sweep (engines realtime and lockstep) runs under scripts/lossy-netns.sh in a network
+// namespace of its own whose loopback drops that fraction of UDP datagrams (0 for the others:
+// same setting, counted); the namespace counters go to runs/<id>/transport.json.
 #include <fcntl.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -20,6 +25,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -55,7 +61,20 @@ struct Options {
     double grace = 10;
     bool progress = true;
     bool dry_run = false;
+    std::string netns_wrapper;  ///< scripts/lossy-netns.sh (transport loss)
 };
+
+#ifndef SWARM_SOURCE_DIR
+#error "SWARM_SOURCE_DIR must be defined by sweep/CMakeLists.txt"
+#endif
+
+// The wrapper of runs with transport loss: --netns-wrapper, else $SWARM_LOSSY_NETNS, else the
+// source tree's script.
+std::string netns_wrapper(const Options& o) {
+    if (!o.netns_wrapper.empty()) return o.netns_wrapper;
+    if (const char* e = std::getenv("SWARM_LOSSY_NETNS"); e && *e) return e;
+    return std::string(SWARM_SOURCE_DIR) + "/scripts/lossy-netns.sh";
+}
 
 std::shared_ptr<spdlog::logger> logger() {
     static const auto log = [] {
@@ -164,12 +183,31 @@ int run_sweep(const Options& o) {
     const auto runs = sweep::expand(spec);
 
     // Validate every run's scenario before starting anything (bad values exit 2 up front).
-    for (const auto& r : runs) {
+    std::vector<double> transport_loss(runs.size(), 0.0);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const auto& r = runs[i];
         try {
-            (void)sim::load_scenario(spec.scenario, sweep::run_overrides(spec, r));
+            transport_loss[i] = sim::load_scenario(spec.scenario, sweep::run_overrides(spec, r))
+                                    .network.transport_loss;
         } catch (const ConfigError& e) {
             throw ConfigError(sweep_file.string() + ": run " + r.id + ": " + e.what());
         }
+        if (transport_loss[i] > 0 && o.engine == "sim") {
+            throw ConfigError(
+                sweep_file.string() + ": run " + r.id +
+                ": network.transport_loss = " + sweep::format_number(transport_loss[i]) +
+                " is real UDP loss under DDS: it needs --engine realtime or "
+                "lockstep (swarm sim has no transport)");
+        }
+    }
+    // One transport-loss run wraps every DDS run of the sweep, so that its loss-0 runs are
+    // measured the same way (namespace, counters) as the lossy ones.
+    const bool wrap =
+        std::any_of(transport_loss.begin(), transport_loss.end(), [](double p) { return p > 0; });
+    const std::string wrapper = wrap ? netns_wrapper(o) : std::string();
+    if (wrap && access(wrapper.c_str(), X_OK) != 0) {
+        throw ConfigError("network.transport_loss > 0: the namespace wrapper '" + wrapper +
+                          "' is not an executable file (--netns-wrapper)");
     }
     if (o.dry_run) {
         for (const auto& r : runs) {
@@ -199,12 +237,19 @@ int run_sweep(const Options& o) {
     // The child's arguments; `key` leaves out what may differ between resumes (exe, domain).
     auto child_args = [&](const sweep::RunSpec& r, int slot, std::string* key) {
         const fs::path rundir = dir / "runs" / r.id;
-        std::vector<std::string> a{exe};
+        std::vector<std::string> a;
         std::vector<std::string> k;
         auto both = [&](const std::string& s) {
             a.push_back(s);
             k.push_back(s);
         };
+        if (wrap) {
+            const std::size_t i = static_cast<std::size_t>(&r - runs.data());
+            a.insert(a.end(), {wrapper, "--loss", sweep::format_number(transport_loss[i]),
+                               "--stats", (rundir / "transport.json").string(), "--"});
+            k.push_back("lossy-netns");
+        }
+        a.push_back(exe);
         if (o.engine == "sim") {
             both("sim");
             both(spec.scenario.string());
@@ -215,7 +260,7 @@ int run_sweep(const Options& o) {
             both("launch");
             both(spec.scenario.string());
             both("--time");
-            both("lockstep");
+            both(o.engine);
             both("--dds");
             both(r.vendor);
             a.push_back("--domain");
@@ -237,16 +282,40 @@ int run_sweep(const Options& o) {
         return a;
     };
 
-    std::vector<sweep::RunResult> results(runs.size(), sweep::RunResult{"pending", std::nullopt});
+    std::vector<sweep::RunResult> results(runs.size(),
+                                          sweep::RunResult{"pending", std::nullopt, std::nullopt});
     std::vector<double> wall(runs.size(), -1.0);
     auto load_result = [&](std::size_t i) {
         const fs::path rundir = dir / "runs" / runs[i].id;
         try {
             std::ifstream in(rundir / "summary.json");
-            results[i] = {"ok", nlohmann::json::parse(in)};
+            results[i] = {"ok", nlohmann::json::parse(in), std::nullopt};
         } catch (const std::exception&) {
-            results[i] = {"failed", std::nullopt};
+            results[i] = {"failed", std::nullopt, std::nullopt};
+            return;
         }
+        // Measured transport facts: namespace counters and the agents' received states.
+        nlohmann::json t = nlohmann::json::object();
+        try {
+            if (fs::exists(rundir / "transport.json")) {
+                std::ifstream in(rundir / "transport.json");
+                const auto j = nlohmann::json::parse(in);
+                t["udp_received"] = j.at("udp_received");
+                t["udp_dropped"] = j.at("udp_dropped");
+            }
+            std::vector<nlohmann::json> counters;
+            for (const auto& e : fs::directory_iterator(rundir)) {
+                const auto name = e.path().filename().string();
+                if (name.rfind("agent_", 0) == 0 && name.ends_with(".counters.json")) {
+                    std::ifstream in(e.path());
+                    counters.push_back(nlohmann::json::parse(in));
+                }
+            }
+            if (const auto f = sweep::delivered_fraction(counters)) t["delivered_fraction"] = *f;
+        } catch (const std::exception& e) {
+            logger()->warn("run {}: unreadable transport counters ({})", runs[i].id, e.what());
+        }
+        if (!t.empty()) results[i].transport = t;
     };
 
     // Resume: what is done stays; anything else is redone from an empty directory.
@@ -356,7 +425,7 @@ int run_sweep(const Options& o) {
             if (rc == 0) {
                 load_result(i);
             } else {
-                results[i] = {stopping ? "pending" : "failed", std::nullopt};
+                results[i] = {stopping ? "pending" : "failed", std::nullopt, std::nullopt};
             }
             if (results[i].status == "ok") {
                 std::string key;
@@ -396,8 +465,10 @@ const swarm::app::CommandRegistrar kRegisterSweep{
         cmd.add_option("--out", o->out, "Output directory (reused to resume)")->required();
         cmd.add_option("--engine", o->engine,
                        "lockstep: `swarm launch --time lockstep` over DDS (default); sim: "
-                       "`swarm sim` in-process runs (same numbers, much faster)")
-            ->check(CLI::IsMember({"sim", "lockstep"}))
+                       "`swarm sim` in-process runs (same numbers, much faster); realtime: "
+                       "`swarm launch --time realtime` (wall clock, not bit-reproducible; the "
+                       "engine for network.transport_loss)")
+            ->check(CLI::IsMember({"sim", "lockstep", "realtime"}))
             ->capture_default_str();
         cmd.add_option("--jobs,-j", o->jobs, "Runs at a time (default: number of cores)")
             ->check(CLI::NonNegativeNumber);
@@ -417,6 +488,9 @@ const swarm::app::CommandRegistrar kRegisterSweep{
             ->check(CLI::NonNegativeNumber);
         cmd.add_option("--grace", o->grace, "SIGKILL a run this long after SIGINT [s]")
             ->capture_default_str();
+        cmd.add_option("--netns-wrapper", o->netns_wrapper,
+                       "Runs with network.transport_loss > 0: the namespace wrapper (default "
+                       "$SWARM_LOSSY_NETNS, else scripts/lossy-netns.sh of the source tree)");
         cmd.add_flag("!--no-progress", o->progress, "No progress line on stderr");
         cmd.add_flag("--dry-run", o->dry_run, "Validate and list the run ids, run nothing");
         cmd.footer(

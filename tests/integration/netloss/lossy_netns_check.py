@@ -148,12 +148,19 @@ def check_signals(src):
         if os.path.exists(f"/proc/{child}"):
             fail(f"{sig.name}: command (pid {child}) still running")
         print(f"{sig.name}: exit {rc}, namespace removed, command gone")
-    # SIGKILL: nothing can clean up then; the next start removes the orphan and its processes.
-    p = subprocess.Popen(wrapper(src, "--loss", "0", "--", "sleep", "60"))
-    wait_for(lambda: ours(), 10, "the namespace")
+    # SIGKILL: the wrapper cannot clean up; the command dies with it (parent-death signal), the
+    # namespace stays until the next start removes it.
+    marker = f"/tmp/{PREFIX}-{os.getpid()}-child"
+    p = subprocess.Popen(wrapper(src, "--loss", "0", "--", "sh", "-c",
+                                 f"echo $$ > {marker}; exec sleep 60"))
+    wait_for(lambda: os.path.exists(marker) and os.path.getsize(marker) > 0 and ours(), 10,
+             "the namespace and the command")
+    child = int(open(marker).read())
+    os.unlink(marker)
     stale = ours()
     p.kill()
     p.wait()
+    wait_for(lambda: not os.path.exists(f"/proc/{child}"), 5, "the command to die with the wrapper")
     if ours() != stale:
         fail(f"after SIGKILL expected the namespace {stale} to remain, got {ours()}")
     r = subprocess.run(wrapper(src, "--loss", "0", "--", "true"), capture_output=True, text=True,

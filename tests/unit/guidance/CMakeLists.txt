@@ -5,3 +5,13 @@ swarm_unit_test(guidance_commands_test SOURCES commands_test.cpp LIBS swarm::gui
 swarm_unit_test(guidance_metrics_test SOURCES metrics_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_formation_sim_test SOURCES formation_sim_test.cpp LIBS swarm::guidance)
 swarm_unit_test(guidance_cell_list_test SOURCES cell_list_test.cpp LIBS swarm::guidance)
+# The delay theory (issue 19): scripts/ring_delay_theory.py --check compares its linearisation of
+# the ring with the finite-difference Jacobian of guidance::velocity_field computed by this probe.
+add_executable(ring_jacobian_probe ring_jacobian_probe.cpp)
+target_link_libraries(ring_jacobian_probe PRIVATE swarm::guidance nlohmann_json::nlohmann_json
+                      swarm::warnings)
+add_test(NAME theory.ring_delay_check
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/ring_delay_theory.py
+          ${PROJECT_SOURCE_DIR}/scenarios/paper_table2_pointmass.yaml
+          --check $<TARGET_FILE:ring_jacobian_probe>)
+set_tests_properties(theory.ring_delay_check PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,1 +1,1 @@
-swarm_unit_test(sweep_test SOURCES sweep_test.cpp results_test.cpp LIBS swarm::sweep swarm::common)
+swarm_unit_test(sweep_test SOURCES sweep_test.cpp results_test.cpp threshold_test.cpp LIBS swarm::sweep swarm::common)

@@ -72,10 +72,10 @@ TEST(SweepResults, EnergyGapIsAgainstTheReferenceOfTheSameSeed) {
     const auto spec = two_by_two();
     const auto runs = expand(spec);  // seed=1, seed=2, loss=0.3+seed=1, loss=0.3+seed=2
     ASSERT_EQ(runs.size(), 4u);
-    std::vector<RunResult> results{{"ok", summary(10.0, 20.0, true)},
-                                   {"ok", summary(11.0, 21.0, true)},
-                                   {"ok", summary(12.5, 20.25, false)},
-                                   {"failed", std::nullopt}};
+    std::vector<RunResult> results{{"ok", summary(10.0, 20.0, true), std::nullopt},
+                                   {"ok", summary(11.0, 21.0, true), std::nullopt},
+                                   {"ok", summary(12.5, 20.25, false), std::nullopt},
+                                   {"failed", std::nullopt, std::nullopt}};
     const auto rows = parse_csv(results_csv(spec, runs, results, "sim"));
     ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[0][0], "run_id");
@@ -105,7 +105,8 @@ TEST(SweepResults, EnergyGapIsAgainstTheReferenceOfTheSameSeed) {
 TEST(SweepResults, SameInputsGiveTheSameText) {
     const auto spec = two_by_two();
     const auto runs = expand(spec);
-    std::vector<RunResult> results(runs.size(), RunResult{"ok", summary(1.0 / 3.0, 2.0, true)});
+    std::vector<RunResult> results(runs.size(),
+                                   RunResult{"ok", summary(1.0 / 3.0, 2.0, true), std::nullopt});
     const auto a = results_csv(spec, runs, results, "sim");
     const auto b = results_csv(spec, runs, results, "sim");
     EXPECT_EQ(a, b);
@@ -119,6 +120,40 @@ TEST(SweepResults, CsvCells) {
     EXPECT_EQ(csv_cell(json(0.1)), "0.1");
     EXPECT_EQ(csv_cell(json("a,b")), "\"a,b\"");
     EXPECT_EQ(csv_cell(json("abc")), "abc");
+}
+
+TEST(SweepResults, TransportColumnsAndReproducibility) {
+    const auto spec = two_by_two();
+    const auto runs = expand(spec);
+    std::vector<RunResult> results(runs.size(), RunResult{"ok", summary(1.0, 2.0, true), {}});
+    results[2].transport =
+        json{{"udp_received", 4000}, {"udp_dropped", 1200}, {"delivered_fraction", 0.6875}};
+    const auto rt = parse_csv(results_csv(spec, runs, results, "realtime"));
+    EXPECT_EQ(column(rt, 1, "reproducible"), "0");
+    EXPECT_EQ(column(rt, 3, "udp_received"), "4000");
+    EXPECT_EQ(column(rt, 3, "udp_dropped"), "1200");
+    EXPECT_EQ(column(rt, 3, "udp_drop_fraction"), "0.3");
+    EXPECT_EQ(column(rt, 3, "delivered_fraction"), "0.6875");
+    EXPECT_EQ(column(rt, 1, "udp_drop_fraction"), "");  // not wrapped: empty
+    for (const auto& r : rt) EXPECT_EQ(r.size(), rt[0].size());
+    const auto sim = parse_csv(results_csv(spec, runs, results, "sim"));
+    EXPECT_EQ(column(sim, 1, "reproducible"), "1");
+}
+
+TEST(SweepResults, DeliveredFractionCountsPeersOnly) {
+    // 3 agents, 100 steps each: 2 x 300 = 600 states could be received; own (sender == id)
+    // entries do not count.
+    auto agent = [](int id, std::vector<int> offered) {
+        json links = json::array();
+        for (int j = 0; j < 3; ++j) links.push_back({{"sender", j}, {"offered", offered[j]}});
+        return json{{"id", id}, {"steps", 100}, {"links", links}};
+    };
+    const std::vector<json> c{agent(0, {100, 90, 80}), agent(1, {70, 100, 60}),
+                              agent(2, {50, 40, 100})};
+    const auto f = delivered_fraction(c);
+    ASSERT_TRUE(f.has_value());
+    EXPECT_DOUBLE_EQ(*f, (90.0 + 80 + 70 + 60 + 50 + 40) / 600.0);
+    EXPECT_FALSE(delivered_fraction({agent(0, {1, 2, 3})}).has_value());
 }
 
 }  // namespace

@@ -92,6 +92,14 @@ struct NetworkConfig {
     /// received state by its velocity times the state's age (dead reckoning).
     bool dead_reckoning = false;
     InterestConfig interest;
+    /// Real UDP loss under DDS (issue 19): each datagram received is dropped with this
+    /// probability in a network namespace of the run (scripts/lossy-netns.sh). Only `swarm sweep`
+    /// acts on it (engines realtime and lockstep wrap the run); other commands ignore it [-].
+    double transport_loss = 0.0;
+    /// QoS of the state topic in realtime runs (issue 19): "best_effort" (profile `state`, the
+    /// default), "reliable_1" / "reliable_8" (profiles `state_reliable_1` / `state_reliable_8`:
+    /// RELIABLE, KEEP_LAST 1 / 8). Lockstep runs keep their own reliable profile.
+    std::string state_qos = "best_effort";
 };
 
 struct Scenario {

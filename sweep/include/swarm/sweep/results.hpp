@@ -11,7 +11,12 @@
 //   min_separation [m] (whole run), t_end [s],
 //   links_offered, links_dropped, links_delayed, links_used, links_rejected, links_expired
 //   [samples],
-//   states_hash
+//   states_hash,
+//   reproducible (1: sim/lockstep, a pure function of scenario and seed; 0: realtime, wall-clock
+//   scheduling enters), udp_received, udp_dropped, udp_drop_fraction (the run's network namespace
+//   counters, scripts/lossy-netns.sh; empty when the run was not wrapped), delivered_fraction
+//   (states the agents received over states their peers published: sum of the agents'
+//   counters.json `offered` over (N - 1) x sum of their `steps`; empty for sim)
 // P_energy_gap = E_end(run, P) - E_end(reference run of the same seed, P): the potential
 // minimum of a phase is the energy the ideal-communication run reaches at its end
 // (docs/study.md). Numbers: shortest round-trip decimal; missing/null/NaN: empty; inf: "inf".
@@ -30,7 +35,15 @@ namespace swarm::sweep {
 struct RunResult {
     std::string status;                     ///< "ok", "failed", "pending"
     std::optional<nlohmann::json> summary;  ///< summary.json when status == "ok"
+    /// Measured transport facts: {"udp_received", "udp_dropped", "delivered_fraction"} (any
+    /// subset), gathered by the sweep command from the run directory.
+    std::optional<nlohmann::json> transport;
 };
+
+/// The delivered fraction of a DDS run from its agents' counters.json contents (one per
+/// agent): sum over agents i and senders j != i of links[j].offered, over (N - 1) x the sum of
+/// the agents' steps. nullopt when fewer than 2 agents or no steps.
+[[nodiscard]] std::optional<double> delivered_fraction(const std::vector<nlohmann::json>& counters);
 
 /// results.csv text; results[i] belongs to runs[i]. `engine` is the sweep's engine name.
 [[nodiscard]] std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,

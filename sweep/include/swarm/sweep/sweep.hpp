@@ -33,7 +33,9 @@
 // network.links.{loss, latency, jitter, range_loss_start, range_loss_end, ge_p_good_to_bad,
 // ge_loss_good, ge_loss_bad} = 0, ge_p_bad_to_good = 1, network.links.gilbert_elliott = false,
 // network.sensing_radius = inf,
-// network.dead_reckoning = false; plus reference.set) set to it. Axis fields under `network.`
+// network.dead_reckoning = false, network.transport_loss = 0, network.state_qos = best_effort;
+// plus reference.set) set to it.
+// Axis fields under `network.`
 // without an ideal value are a ConfigError. Errors are ConfigError `FILE:LINE: field '...': ...`.
 
 #include <cstdint>
