@@ -51,7 +51,9 @@ def main():
     print()
     print("| theory (scripts/ring_delay_theory.py) | value |")
     print("|---|---|")
-    rows = [("steady ring deformed beyond the 0.5 m radius tolerance", "tau_static_radius"),
+    rows = [("an agent of phase A's outer ring stays out of the ring for the whole phase "
+             "(shifted flow, N-1 ring + 1 at 12 m)", "tau_stuck"),
+            ("steady ring deformed beyond the 0.5 m radius tolerance", "tau_static_radius"),
             ("steady ring's min separation below 2 m", "tau_static_separation"),
             ("deformed ring unstable (characteristic equation)", "tau_dynamic"),
             ("pure delay, no shift (u_x = 0): ring unstable", "tau_dynamic_pure_delay"),

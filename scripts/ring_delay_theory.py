@@ -51,9 +51,12 @@ def load(scenario, phase_name):
     with open(scenario) as f:
         s = yaml.safe_load(f)
     p = {}
-    for ph in s["phases"]:  # later phases inherit every field they do not set (sim/scenario)
+    phases = s["phases"]
+    for i, ph in enumerate(phases):  # later phases inherit every field they do not set
         p.update({k: v for k, v in ph.items()})
         if ph["name"] == phase_name:
+            t_end = phases[i + 1]["t_start"] if i + 1 < len(phases) else s["time"]["duration"]
+            phase_length = float(t_end) - float(ph.get("t_start", 0.0))
             break
     else:
         sys.exit(f"{scenario}: no phase {phase_name}")
@@ -69,6 +72,7 @@ def load(scenario, phase_name):
         "stale_timeout": float(net.get("stale_timeout", 0.5)),
         "min_separation": float((s.get("constraints", {}) or {}).get("min_separation", 0.0)),
         "radius_tol": 0.5,  # guidance::MetricsOptions::radius_tol
+        "phase_length": phase_length,
     }
 
 
@@ -264,6 +268,36 @@ def critical_delay(spec_of_tau, lo, hi, step):
     return None
 
 
+def stuck_branch(p, radius, taus, outer=12.0, horizon=None):
+    """Beyond the linear theory: the runs that fail first keep one agent outside the ring (the
+    outer ring of phase A never fully joins). Does such an N-1 ring + 1 outside state persist
+    under the shifted (not delayed) flow? Relax from N-1 agents on the ring and one at `outer`
+    m, in front of / beside / behind the ring (angles 0, 90, 180, 270 deg from +x), for
+    `horizon` s (default: the phase's length, the time a run has to converge); it persists if an
+    agent is still more than radius_tol off the ring radius then."""
+    horizon = horizon or p["phase_length"]
+    rows = []
+    e1, e2, _ = ring_axes(p)
+    n = p["n"]
+    for t in taus:
+        shift = np.array([p["u_x"] * t, 0, 0])
+
+        def rhs(_t, v):
+            x = v.reshape(-1, 3)
+            return field(x, x - shift, p).ravel()
+        worst = 0.0
+        for ang in (0.0, 90.0, 180.0, 270.0):
+            a = np.radians(ang)
+            ring = uniform_ring(dict(p, n=n - 1), radius, a + np.pi / (n - 1))
+            x0 = np.vstack([ring, outer * (np.cos(a) * e1 + np.sin(a) * e2)])
+            x = solve_ivp(rhs, (0, horizon), x0.ravel(), rtol=1e-8, atol=1e-10,
+                          method="LSODA").y[:, -1].reshape(-1, 3)
+            worst = max(worst, float(np.max(np.abs(np.linalg.norm(x, axis=1) - radius))))
+        rows.append({"tau": float(t), "max_radius_error": worst,
+                     "persists": bool(worst > p["radius_tol"])})
+    return rows
+
+
 # --- analysis -------------------------------------------------------------------------------
 def analyse(p, tau_max=1.0, step=0.02, tau_max_linear=3.0):
     ring, radius = balanced_ring(p)
@@ -330,9 +364,11 @@ def analyse(p, tau_max=1.0, step=0.02, tau_max_linear=3.0):
                        "per_mode": [rightmost(modes, drop_zero=True).real,
                                     rightmost(modes, drop_zero=True).imag]})
     res["per_mode_check"] = checks
+    res["stuck"] = stuck_branch(p, radius, np.round(np.arange(0, 0.2 + 1e-9, 0.01), 10))
+    res["tau_stuck"] = next((r["tau"] for r in res["stuck"] if r["persists"]), None)
     st = p["stale_timeout"]
     cands = [v for v in (res["tau_static_radius"], res["tau_static_separation"],
-                         res["tau_dynamic"]) if v is not None]
+                         res["tau_dynamic"], res["tau_stuck"]) if v is not None]
     res["predicted_no_dr"] = min(cands) if cands else None
     res["predicted_dr"] = min(v for v in (res["tau_dynamic_dr"], st) if v is not None)
     return res
@@ -441,7 +477,7 @@ def main():
             json.dump(res, f, indent=1)
     if a.figure:
         figure(res, a.figure)
-    for key in ("ring_radius", "tau_static_radius", "tau_static_separation", "tau_dynamic",
+    for key in ("ring_radius", "tau_stuck", "tau_static_radius", "tau_static_separation", "tau_dynamic",
                 "tau_dynamic_pure_delay", "tau_dynamic_dr", "predicted_no_dr", "predicted_dr"):
         print(f"{key}: {res[key]}")
     print("rightmost undelayed eigenvalues (1/s):", [round(v, 5) for v in
