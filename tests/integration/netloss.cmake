@@ -10,7 +10,7 @@ foreach(what drop signals)
                        SKIP_RETURN_CODE 77 RESOURCE_LOCK sf19-netns)
 endforeach()
 
-# `swarm sweep --engine realtime` with a transport-loss axis (both vendors x loss 0, 0.3, 0.6):
+# `swarm sweep --engine realtime` with a transport-loss axis (both vendors x loss 0, 0.1, 0.3):
 # real DDS processes in namespaces sf19-sw-*, domains 207-208 (isolated by the namespaces).
 if(TARGET swarm_cmd_agent)
   add_test(NAME netloss.sweep

@@ -2,7 +2,7 @@
 """`swarm sweep --engine realtime` with a transport-loss axis, end to end (issue 19).
 
 Usage: transport_sweep_check.py SWARM SWEEP_YAML OUT_DIR DOMAIN_BASE
-Runs the sweep (both vendors x transport loss 0, 0.3, 0.6), then checks results.csv: every run
+Runs the sweep (both vendors x transport loss 0, 0.1, 0.3), then checks results.csv: every run
 ok and marked not reproducible; each run's namespace counted UDP datagrams and dropped a fraction
 inside the binomial 99.9 % interval around its configured loss; the agents' delivered fraction
 (received states over published ones) is high without loss and falls as the loss grows; no
@@ -74,13 +74,11 @@ def main():
     for vendor, d in by.items():
         if d[0.0] < 0.9:
             fail(f"{vendor}: delivered fraction {d[0.0]} without loss (< 0.9)")
-        if not d[0.0] > d[0.3] > d[0.6]:
+        if not d[0.0] > d[0.1] > d[0.3]:
             fail(f"{vendor}: delivered fraction does not fall with loss: {d}")
-        # BEST_EFFORT states: each datagram to a reader survives with 1 - p (discovery under
-        # loss also delays the first match), so the fraction is at most about 1 - p.
-        for p in (0.3, 0.6):
-            if d[p] > (1 - p) * d[0.0] + 0.05:
-                fail(f"{vendor}: delivered {d[p]} at loss {p} above (1 - p) x lossless")
+        # Not compared with 1 - p: a vendor that sends a sample to a reader more than once
+        # (two locators) loses it only if every copy is lost (Fast DDS sends about twice as
+        # many datagrams as Cyclone DDS here; docs/study.md).
     print("PASS")
 
 

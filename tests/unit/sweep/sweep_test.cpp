@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <set>
 #include <string>
@@ -128,6 +129,32 @@ axes:
     EXPECT_FALSE(runs[4].grid);
     EXPECT_EQ(runs[4].id, "loss=0+count=4+seed=5");
     EXPECT_EQ(runs[4].reference_id, runs[4].id);
+}
+
+TEST(SweepExpand, TransportLossAndStateQosAxesHaveIdealReferences) {
+    // Issue 19: real UDP loss and the state topic's QoS are communication fields whose ideal
+    // values (0, best_effort) make the reference run.
+    const std::string text = R"(scenario: base.yaml
+seeds: [1]
+axes:
+  - {field: network.transport_loss, values: [0.3]}
+  - {name: qos, field: network.state_qos, values: [reliable_8]}
+)";
+    const auto runs = expand(parse_sweep(text, "t.yaml"));
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[0].id, "transport_loss=0.3+qos=reliable_8+seed=1");
+    EXPECT_EQ(runs[0].reference_id, "transport_loss=0+qos=best_effort+seed=1");
+    EXPECT_FALSE(runs[1].grid);
+    const auto set = run_overrides(parse_sweep(text, "t.yaml"), runs[0]);
+    EXPECT_NE(std::find(set.begin(), set.end(), "network.transport_loss=0.3"), set.end());
+    EXPECT_NE(std::find(set.begin(), set.end(), "network.state_qos=reliable_8"), set.end());
+}
+
+TEST(SweepSchema, NewTransportColumnNamesAreReserved) {
+    EXPECT_NE(error_of("scenario: b.yaml\nseeds: [1]\naxes:\n  - {name: reproducible, field: "
+                       "network.links.loss, values: [0]}\n")
+                  .find("reserved column name"),
+              std::string::npos);
 }
 
 TEST(SweepExpand, VendorAxisAndDefault) {
