@@ -104,7 +104,7 @@ std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
     for (const auto& k : kLinkKeys) out += ",links_" + k;
     out +=
         ",states_hash,reproducible,udp_received,udp_dropped,udp_drop_fraction,"
-        "delivered_fraction\n";
+        "delivered_fraction,state_age_p50,state_age_p99\n";
 
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& run = runs[i];
@@ -161,6 +161,8 @@ std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
             out += csv_cell(dr.get<double>() / rx.get<double>());
         }
         out += "," + csv_cell(get(tr, "delivered_fraction"));
+        out += "," + csv_cell(get(tr, "state_age_p50"));
+        out += "," + csv_cell(get(tr, "state_age_p99"));
         out += "\n";
     }
     return out;
@@ -185,6 +187,20 @@ std::optional<double> delivered_fraction(const std::vector<json>& counters) {
     const double expected = static_cast<double>(counters.size() - 1) * steps;
     if (!(expected > 0)) return std::nullopt;
     return offered / expected;
+}
+
+std::optional<double> mean_state_age(const std::vector<json>& counters, const std::string& key) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& c : counters) {
+        const auto& v = get(get(get(c, "timing"), "state_age_s"), key.c_str());
+        if (v.is_number()) {
+            sum += v.get<double>();
+            ++n;
+        }
+    }
+    if (n == 0) return std::nullopt;
+    return sum / n;
 }
 
 }  // namespace swarm::sweep

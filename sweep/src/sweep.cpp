@@ -134,7 +134,8 @@ class Parser {
                 (a.name == "vendor" && a.field != "vendor") || a.name == "status" ||
                 a.name == "run_id" || a.name == "reference_id" || a.name == "reproducible" ||
                 a.name == "udp_received" || a.name == "udp_dropped" ||
-                a.name == "udp_drop_fraction" || a.name == "delivered_fraction") {
+                a.name == "udp_drop_fraction" || a.name == "delivered_fraction" ||
+                a.name == "state_age_p50" || a.name == "state_age_p99") {
                 fail(n, p + ".name", "'" + a.name + "' is a reserved column name");
             }
             const auto values = n["values"];

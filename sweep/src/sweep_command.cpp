@@ -312,6 +312,11 @@ int run_sweep(const Options& o) {
                 }
             }
             if (const auto f = sweep::delivered_fraction(counters)) t["delivered_fraction"] = *f;
+            for (const char* k : {"p50", "p99"}) {
+                if (const auto a = sweep::mean_state_age(counters, k)) {
+                    t[std::string("state_age_") + k] = *a;
+                }
+            }
         } catch (const std::exception& e) {
             logger()->warn("run {}: unreadable transport counters ({})", runs[i].id, e.what());
         }

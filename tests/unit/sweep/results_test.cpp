@@ -154,6 +154,11 @@ TEST(SweepResults, DeliveredFractionCountsPeersOnly) {
     ASSERT_TRUE(f.has_value());
     EXPECT_DOUBLE_EQ(*f, (90.0 + 80 + 70 + 60 + 50 + 40) / 600.0);
     EXPECT_FALSE(delivered_fraction({agent(0, {1, 2, 3})}).has_value());
+    const std::vector<json> aged{{{"timing", {{"state_age_s", {{"p50", 0.01}, {"p99", 0.04}}}}}},
+                                 {{"timing", {{"state_age_s", {{"p50", 0.03}, {"p99", 0.08}}}}}}};
+    EXPECT_DOUBLE_EQ(*mean_state_age(aged, "p50"), 0.02);
+    EXPECT_DOUBLE_EQ(*mean_state_age(aged, "p99"), 0.06);
+    EXPECT_FALSE(mean_state_age(c, "p50").has_value());
 }
 
 }  // namespace

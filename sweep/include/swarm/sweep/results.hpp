@@ -16,7 +16,9 @@
 //   scheduling enters), udp_received, udp_dropped, udp_drop_fraction (the run's network namespace
 //   counters, scripts/lossy-netns.sh; empty when the run was not wrapped), delivered_fraction
 //   (states the agents received over states their peers published: sum of the agents'
-//   counters.json `offered` over (N - 1) x sum of their `steps`; empty for sim)
+//   counters.json `offered` over (N - 1) x sum of their `steps`; empty for sim), state_age_p50,
+//   state_age_p99 [s] (mean over the agents of the percentiles of their counters.json
+//   timing.state_age_s: how old a neighbour's state is when used; empty for sim)
 // P_energy_gap = E_end(run, P) - E_end(reference run of the same seed, P): the potential
 // minimum of a phase is the energy the ideal-communication run reaches at its end
 // (docs/study.md). Numbers: shortest round-trip decimal; missing/null/NaN: empty; inf: "inf".
@@ -35,8 +37,9 @@ namespace swarm::sweep {
 struct RunResult {
     std::string status;                     ///< "ok", "failed", "pending"
     std::optional<nlohmann::json> summary;  ///< summary.json when status == "ok"
-    /// Measured transport facts: {"udp_received", "udp_dropped", "delivered_fraction"} (any
-    /// subset), gathered by the sweep command from the run directory.
+    /// Measured transport facts: {"udp_received", "udp_dropped", "delivered_fraction",
+    /// "state_age_p50", "state_age_p99"} (any subset), gathered by the sweep command from the
+    /// run directory.
     std::optional<nlohmann::json> transport;
 };
 
@@ -44,6 +47,11 @@ struct RunResult {
 /// agent): sum over agents i and senders j != i of links[j].offered, over (N - 1) x the sum of
 /// the agents' steps. nullopt when fewer than 2 agents or no steps.
 [[nodiscard]] std::optional<double> delivered_fraction(const std::vector<nlohmann::json>& counters);
+
+/// Mean over the agents' counters.json of timing.state_age_s.<key> (key "p50", "p99") [s];
+/// nullopt when no agent reports it.
+[[nodiscard]] std::optional<double> mean_state_age(const std::vector<nlohmann::json>& counters,
+                                                   const std::string& key);
 
 /// results.csv text; results[i] belongs to runs[i]. `engine` is the sweep's engine name.
 [[nodiscard]] std::string results_csv(const SweepSpec& spec, const std::vector<RunSpec>& runs,
