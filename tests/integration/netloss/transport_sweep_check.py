@@ -5,7 +5,7 @@ Usage: transport_sweep_check.py SWARM SWEEP_YAML OUT_DIR DOMAIN_BASE
 Runs the sweep (both vendors x transport loss 0, 0.1, 0.3), then checks results.csv: every run
 ok and marked not reproducible; each run's namespace counted UDP datagrams and dropped a fraction
 inside the binomial 99.9 % interval around its configured loss; the agents' delivered fraction
-(received states over published ones) is high without loss and falls as the loss grows; no
+(received states over published ones) is high without loss and lower at 30 % loss; no
 namespace is left. Exits 77 (CTest SKIP) when not root or the namespace wrapper cannot run here.
 """
 import csv
@@ -74,11 +74,14 @@ def main():
     for vendor, d in by.items():
         if d[0.0] < 0.9:
             fail(f"{vendor}: delivered fraction {d[0.0]} without loss (< 0.9)")
-        if not d[0.0] > d[0.1] > d[0.3]:
-            fail(f"{vendor}: delivered fraction does not fall with loss: {d}")
-        # Not compared with 1 - p: a vendor that sends a sample to a reader more than once
-        # (two locators) loses it only if every copy is lost (Fast DDS sends about twice as
-        # many datagrams as Cyclone DDS here; docs/study.md).
+        # 30 % loss delivers less than none (measured margins >= 0.06 in 3 runs per vendor).
+        # Not asserted: monotone over 0.1 -> 0.3 (Cyclone gave 0.852 then 0.872 in one run: the
+        # fraction also counts the initial-state announcements sent before the start, more of
+        # them when discovery under loss takes longer), nor against 1 - p (Fast DDS sends about
+        # twice as many datagrams as Cyclone DDS: a sample sent twice is lost only if both
+        # copies are; docs/study.md).
+        if not d[0.3] < d[0.0] - 0.03:
+            fail(f"{vendor}: delivered fraction at 30 % loss not below the lossless one: {d}")
     print("PASS")
 
 

@@ -200,7 +200,9 @@ def lockstep(swarm, sweep_dir, out):
     check(p.returncode == 0, f"lockstep sweep exit code {p.returncode}: {p.stderr[-2000:]}")
     a, b = rows(sim_dir), rows(ls_dir)
     check(len(a) == len(b) == 3, f"3 runs each ({len(a)}, {len(b)})")
-    skip = {"engine", "vendor"}
+    # Transport measurements (issue 19) exist only for DDS runs: empty for sim by design.
+    skip = {"engine", "vendor", "reproducible", "udp_received", "udp_dropped", "udp_drop_fraction",
+            "delivered_fraction", "state_age_p50", "state_age_p99"}
     for ra, rb in zip(a, b):
         check(rb["engine"] == "lockstep" and rb["vendor"] == "cyclonedds", "engine/vendor columns")
         check(ra["states_hash"] != "", "states hash reported")
