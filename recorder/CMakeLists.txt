@@ -47,16 +47,24 @@ endif()
 # Subcommands of `swarm` (self-registering OBJECT libraries).
 swarm_add_command(swarm_cmd_info SOURCES src/info_command.cpp LIBS swarm::recorder_storage)
 swarm_add_command(swarm_cmd_record SOURCES src/record_command.cpp
-                  LIBS swarm::recorder swarm::sim spdlog::spdlog)
+                  LIBS swarm::recorder swarm::recorder_mcap swarm::sim spdlog::spdlog)
 target_compile_definitions(swarm_cmd_record PRIVATE SWARM_MW_VERSIONS="${mw_versions}")
 swarm_add_command(swarm_cmd_replay SOURCES src/replay_command.cpp
                   LIBS swarm::recorder spdlog::spdlog)
 # MCAP export (writer: pure bytes, in recorder_storage; the mapping of swarm messages to JSON
 # channels and the 3D scene: swarm_recorder_mcap).
-add_library(swarm_recorder_mcap STATIC src/mcap_export.cpp)
+add_library(swarm_recorder_mcap STATIC src/mcap_export.cpp src/json_channels.cpp)
 add_library(swarm::recorder_mcap ALIAS swarm_recorder_mcap)
 target_link_libraries(swarm_recorder_mcap PUBLIC swarm::recorder_storage
                       PRIVATE swarm::codec swarm::warnings swarm::sanitizers)
+
+# The live view (`swarm view --live`): our RFC 6455 server (websocket.cpp: handshake, frames;
+# foxglove_server.cpp: the Foxglove WebSocket protocol over POSIX sockets) fed by a Recorder.
+add_library(swarm_recorder_live STATIC src/websocket.cpp src/foxglove_server.cpp src/live_view.cpp)
+add_library(swarm::recorder_live ALIAS swarm_recorder_live)
+target_link_libraries(swarm_recorder_live PUBLIC swarm::recorder_mcap swarm::recorder_storage
+                      PRIVATE swarm::codec nlohmann_json::nlohmann_json swarm::warnings
+                              swarm::sanitizers)
 
 swarm_add_command(swarm_cmd_export SOURCES src/export_command.cpp
                   LIBS swarm::recorder_storage swarm::recorder_mcap swarm::recorder_analysis

@@ -39,7 +39,8 @@ add_library(swarm_viewer_assets STATIC ${assets_cpp})
 target_include_directories(swarm_viewer_assets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 swarm_add_command(swarm_cmd_view SOURCES src/view_command.cpp
-                  LIBS swarm_viewer_assets swarm::recorder_analysis swarm::sim
+                  LIBS swarm_viewer_assets swarm::recorder_analysis swarm::recorder_live
+                       swarm::recorder swarm::sim
                        nlohmann_json::nlohmann_json spdlog::spdlog)
 if(have_three)
   target_compile_definitions(swarm_cmd_view PRIVATE SWARM_VIEWER_HAVE_THREE)

@@ -20,6 +20,7 @@
 #include "swarm/common/log.hpp"
 #include "swarm/common/version.hpp"
 #include "swarm/mw/participant.hpp"
+#include "swarm/recorder/json_channels.hpp"
 #include "swarm/recorder/recorder.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -45,6 +46,8 @@ struct RecordOptions {
     std::string network_config;
     std::string security_dir;  // DDS Security keystore; empty = off
     std::string identity;
+    std::string format = "sqlite";  // sqlite | mcap
+    std::uint64_t mcap_chunk_size = 1u << 20;
     bool overwrite = false;
     bool ignore_run_stop = false;
     double run_stop_grace = 0.5;
@@ -83,7 +86,18 @@ int run_record(const RecordOptions& o) {
     auto participant = mw::make_participant(pc);
     recorder::StorageWriterOptions so;
     so.overwrite = o.overwrite;
-    auto storage = recorder::open_writer(o.out, so);
+    // MCAP straight from DDS: the same channels and JSON as `swarm export --mcap` (no scene).
+    std::unique_ptr<recorder::StorageWriter> storage;
+    recorder::McapStorageWriter* mcap = nullptr;
+    if (o.format == "mcap") {
+        recorder::McapRecordOptions mo;
+        mo.chunk_size = o.mcap_chunk_size;
+        auto w = std::make_unique<recorder::McapStorageWriter>(o.out, so, mo);
+        mcap = w.get();
+        storage = std::move(w);
+    } else {
+        storage = recorder::open_writer(o.out, so, o.format);
+    }
     char host[256] = {};
     gethostname(host, sizeof host - 1);
     storage->set_metadata(recorder::meta::kVendor, std::string(mw::vendor_name(pc.vendor)));
@@ -154,6 +168,12 @@ int run_record(const RecordOptions& o) {
         total += c.stored;
     }
     log->info("stopped ({}): {} samples in {}", reason, total, o.out);
+    if (mcap) {
+        const auto secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        log->info("mcap: {} messages written, {} skipped (not decodable), {} bytes, {:.1f} s",
+                  mcap->message_count(), mcap->skipped_messages(), mcap->bytes(), secs);
+    }
     return kExitOk;
 }
 
@@ -198,6 +218,16 @@ const swarm::app::CommandRegistrar kRecord{
                        "DDS Security keystore made by `swarm keys` (default: off)");
         cmd.add_option("--identity", o->identity,
                        "Security identity in the keystore (default: recorder)");
+        cmd.add_option("--format", o->format,
+                       "Storage format: sqlite (a .swrec that swarm info/replay/analyze read) | "
+                       "mcap (MCAP with JSON channels, as swarm export --mcap; read by Foxglove "
+                       "and the MCAP tools, not by swarm info/replay/analyze)")
+            ->check(CLI::IsMember({"sqlite", "mcap"}))
+            ->capture_default_str();
+        cmd.add_option("--mcap-chunk-size", o->mcap_chunk_size,
+                       "MCAP chunk size [B] (--format mcap)")
+            ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+            ->capture_default_str();
         cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
         cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,
                      "Keep recording after the run's RunControl stop");

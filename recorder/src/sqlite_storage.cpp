@@ -119,6 +119,15 @@ CREATE TABLE messages (
 CREATE INDEX messages_by_reception ON messages(reception_ts);
 )sql";
 
+namespace {
+bool looks_like_mcap(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    char magic[8] = {};
+    f.read(magic, sizeof magic);
+    return f.gcount() == 8 && std::memcmp(magic, "\x89MCAP0\r\n", 8) == 0;
+}
+}  // namespace
+
 // ------------------------------------------------------------------------------------------
 class SqliteWriter final : public StorageWriter {
   public:
@@ -452,6 +461,13 @@ class SqliteReader final : public StorageReader {
                                        "': empty file (not a swarm recording)");
         }
         if (!looks_like_sqlite(path)) {
+            if (looks_like_mcap(path)) {
+                throw RecordingFormatError(
+                    "recording '" + path +
+                    "': an MCAP file (swarm record --format mcap); swarm info, replay, analyze, "
+                    "export and view read SQLite recordings (.swrec) only: open it in Foxglove or "
+                    "with the MCAP tools, or record with --format sqlite");
+            }
             throw RecordingFormatError("recording '" + path +
                                        "': not an SQLite database (not a swarm recording)");
         }

@@ -21,3 +21,12 @@ add_test(NAME viewer.mcap_1e6
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench-mcap.sh --build ${PROJECT_BINARY_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/viewer/mcap_1e6)
 set_tests_properties(viewer.mcap_1e6 PROPERTIES LABELS slow TIMEOUT 1200)
+# The live view (Foxglove WebSocket protocol) with @foxglove/ws-protocol's client against a
+# running 9-agent realtime swarm, and `swarm record --format mcap` of the same run. DDS domain 56
+# (range 56-65). Realtime: the rate assertion allows a loaded machine (>= 50 % of 50 Hz).
+add_test(NAME viewer.live_ws
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/viewer/live_ws_it.py
+                 --swarm ${SWARM_BIN} --node ${SWARM_NODE} --tools ${PROJECT_SOURCE_DIR}/tools/node
+                 --source ${PROJECT_SOURCE_DIR} --domain 56
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/viewer/live_ws)
+set_tests_properties(viewer.live_ws PROPERTIES LABELS integration TIMEOUT 300 PROCESSORS 2)

@@ -22,8 +22,12 @@
 
 #include "swarm/app/command.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
 #include "swarm/common/log.hpp"
+#include "swarm/mw/participant.hpp"
 #include "swarm/recorder/analysis.hpp"
+#include "swarm/recorder/live_view.hpp"
+#include "swarm/recorder/recorder.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "swarm/sim/output.hpp"
 #include "viewer_assets.hpp"
@@ -37,6 +41,19 @@ using nlohmann::json;
 struct ViewOptions {
     std::string input;
     std::string out;
+    // --live: Foxglove WebSocket server fed from DDS
+    bool live = false;
+    std::string dds = "cyclonedds";
+    std::uint32_t domain = 0;
+    std::string host = "127.0.0.1";
+    int port = 8765;
+    std::string ready_file;
+    std::string network_config;
+    std::string security_dir;
+    bool no_scene = false;
+    double scene_dt = 0.1;
+    double duration = 0.0;
+    std::size_t client_buffer_kib = 4096;
 };
 
 std::shared_ptr<spdlog::logger> logger() {
@@ -143,8 +160,71 @@ std::string replace_once(std::string page, const std::string& marker, const std:
     return page;
 }
 
+// `swarm view --live`: a Recorder (every swarm topic from DDS, as `swarm record`) feeding a
+// LiveView (the Foxglove WebSocket server) instead of a file.
+int run_live(const ViewOptions& o) {
+    auto log = logger();
+    if (!o.input.empty()) throw ConfigError("--live takes no input file (it reads DDS)");
+    if (o.duration < 0.0) throw ConfigError("--duration must be >= 0 s (0 = until stopped)");
+    mw::ParticipantConfig pc;
+    pc.vendor = mw::parse_vendor(o.dds);
+    pc.domain = o.domain;
+    pc.name = "swarm_view_live";
+    pc.network_config = o.network_config;
+    pc.security = mw::maybe_security(o.security_dir, mw::kRecorderIdentity);
+
+    recorder::LiveViewOptions lo;
+    lo.server.host = o.host;
+    lo.server.port = static_cast<std::uint16_t>(o.port);
+    lo.server.client_buffer_bytes = o.client_buffer_kib * 1024;
+    lo.server.log = [log](int level, const std::string& line) {
+        if (level > 0) {
+            log->warn("{}", line);
+        } else {
+            log->info("{}", line);
+        }
+    };
+    lo.scene = !o.no_scene;
+    lo.scene_dt = o.scene_dt;
+    recorder::LiveView live(lo);  // listens now: a taken port fails before any DDS work
+    auto participant = mw::make_participant(pc);
+    recorder::RecorderOptions ro;
+    ro.flush_interval_ms = 10;  // the hand-over period from the DDS readers: latency, not I/O
+    ro.on_error = [log](const std::string& e) { log->error("live view: {}", e); };
+    recorder::Recorder rec(*participant, live, ro);
+    rec.start();
+    log->info(
+        "live view on ws://{}:{} (Foxglove: Open connection -> Foxglove WebSocket), DDS {} "
+        "domain {}",
+        o.host, live.port(), mw::vendor_name(pc.vendor), o.domain);
+    if (!o.ready_file.empty() &&
+        !write_file_atomic(o.ready_file, std::to_string(live.port()) + '\n')) {
+        throw RuntimeError("--ready-file " + o.ready_file + ": cannot be written");
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    live.run([&] {
+        return app::stop_requested() ||
+               (o.duration > 0.0 &&
+                std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(o.duration));
+    });
+    rec.stop();
+    const auto st = live.server_stats();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& [topic, n] : live.published()) log->info("  {}: {} messages", topic, n);
+    log->info(
+        "stopped after {:.1f} s: {} messages from DDS ({} skipped), {} frames to clients, {} "
+        "dropped (slow clients), {} clients ({} refused, {} closed for bad input), {} bytes",
+        secs, live.message_count(), live.skipped(), st.frames_queued, st.frames_dropped,
+        st.clients_accepted, st.clients_refused, st.clients_closed_bad_input, st.bytes_sent);
+    return kExitOk;
+}
+
 int run_view(const ViewOptions& o) {
     auto log = logger();
+    if (o.live) return run_live(o);
+    if (o.input.empty())
+        throw ConfigError("swarm view: give a recording or run directory, or --live");
     if (!viewer::kHaveThree) {
         throw RuntimeError(
             "swarm view: this build has no three.js inlined (tools/node/node_modules was missing "
@@ -229,10 +309,41 @@ const app::CommandRegistrar kView{
     [](CLI::App& cmd) {
         auto o = std::make_shared<ViewOptions>();
         cmd.add_option("input", o->input,
-                       "Recording (.swrec) or run directory (trajectory.csv + summary.json)")
-            ->required();
+                       "Recording (.swrec) or run directory (trajectory.csv + summary.json)");
         cmd.add_option("-o,--out", o->out,
                        "Output HTML (default: RUN_DIR/viewer.html, RECORDING_view.html)");
+        cmd.add_flag("--live", o->live,
+                     "Serve the running swarm live over Foxglove's WebSocket protocol "
+                     "(foxglove.websocket.v1) from DDS");
+        cmd.add_option("--dds", o->dds, "--live: middleware vendor: fastdds | cyclonedds")
+            ->capture_default_str();
+        cmd.add_option("--domain", o->domain, "--live: DDS domain id")->capture_default_str();
+        cmd.add_option("--host", o->host, "--live: IPv4 address to listen on")
+            ->capture_default_str();
+        cmd.add_option("--port", o->port, "--live: TCP port (0 = any free port)")
+            ->check(CLI::Range(0, 65535))
+            ->capture_default_str();
+        cmd.add_option("--ready-file", o->ready_file,
+                       "--live: write the listening port to this file once serving");
+        cmd.add_option("--duration", o->duration,
+                       "--live: stop after this long [s] (0 = until "
+                       "SIGINT/SIGTERM)")
+            ->capture_default_str();
+        cmd.add_flag("--no-scene", o->no_scene,
+                     "--live: no /swarm/scene and /swarm/formation_frame channels");
+        cmd.add_option("--scene-dt", o->scene_dt,
+                       "--live: one scene update per this much simulation time [s]")
+            ->check(swarm::app::finite_range(0.01, 10.0))
+            ->capture_default_str();
+        cmd.add_option("--client-buffer", o->client_buffer_kib,
+                       "--live: output buffer per client [KiB]; a message that does not fit is "
+                       "dropped for that client (counted)")
+            ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 20))
+            ->capture_default_str();
+        cmd.add_option("--network-config", o->network_config,
+                       "--live: vendor network XML (default: loopback only)");
+        cmd.add_option("--security", o->security_dir,
+                       "--live: DDS Security keystore made by `swarm keys` (identity: recorder)");
         return [o] { return run_view(*o); };
     }};
 

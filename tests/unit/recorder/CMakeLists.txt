@@ -8,3 +8,5 @@ target_include_directories(recorder_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/recor
 swarm_unit_test(recorder_mcap_writer_test SOURCES mcap_writer_test.cpp
                 LIBS swarm::recorder_storage swarm::codec nlohmann_json::nlohmann_json)
 target_include_directories(recorder_mcap_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
+swarm_unit_test(recorder_websocket_test SOURCES websocket_test.cpp
+                LIBS swarm::recorder_live nlohmann_json::nlohmann_json)
