@@ -13,6 +13,24 @@ add_library(swarm_recorder_storage STATIC
   src/mcap_writer.cpp
 )
 add_library(swarm::recorder_storage ALIAS swarm_recorder_storage)
+# MCAP chunk compression (optional: libzstd-dev, liblz4-dev from Debian, see scripts/setup.sh).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ZSTD QUIET IMPORTED_TARGET libzstd)
+  pkg_check_modules(LZ4 QUIET IMPORTED_TARGET liblz4)
+endif()
+if(ZSTD_FOUND)
+  target_compile_definitions(swarm_recorder_storage PRIVATE SWARM_MCAP_ZSTD)
+  target_link_libraries(swarm_recorder_storage PRIVATE PkgConfig::ZSTD)
+else()
+  message(WARNING "libzstd not found: MCAP files are written without zstd compression")
+endif()
+if(LZ4_FOUND)
+  target_compile_definitions(swarm_recorder_storage PRIVATE SWARM_MCAP_LZ4)
+  target_link_libraries(swarm_recorder_storage PRIVATE PkgConfig::LZ4)
+else()
+  message(WARNING "liblz4 not found: MCAP files are written without lz4 compression")
+endif()
 target_include_directories(swarm_recorder_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_recorder_storage
                       PUBLIC swarm::common swarm::guidance nlohmann_json::nlohmann_json

@@ -11,6 +11,8 @@ PACKAGES=(
   # maths, neighbour search, logging, config, command line, JSON, storage
   libeigen3-dev libnanoflann-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev sqlite3
+  # MCAP chunk compression (swarm export/record --mcap-compression zstd|lz4)
+  libzstd-dev liblz4-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # habits checked by the tests: formatting and static analysis

@@ -38,6 +38,7 @@ struct ExportOptions {
     bool no_scene = false;
     double scene_dt = 0.1;
     std::uint64_t chunk_size = 1u << 20;
+    std::string compression = "none";
     std::vector<std::string> topics;
 };
 
@@ -106,6 +107,11 @@ int run_mcap(const ExportOptions& o) {
     mo.scene = !o.no_scene;
     mo.scene_dt = o.scene_dt;
     mo.chunk_size = o.chunk_size;
+    mo.compression = o.compression == "none" ? "" : o.compression;
+    if (!recorder::mcap::compression_available(mo.compression)) {
+        throw ConfigError("--mcap-compression " + o.compression +
+                          ": not in this build (libzstd-dev / liblz4-dev were missing)");
+    }
     if (mo.scene) mo.phases = scene_phases(o.file);
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = recorder::export_mcap(*reader, o.file, o.mcap, mo);
@@ -117,6 +123,12 @@ int run_mcap(const ExportOptions& o) {
     log->info("{}: {} messages ({} scene updates) in {} chunks, {} bytes, {:.3f} s ({:.0f} msg/s)",
               o.mcap, r.stats.messages, r.scene_updates, r.stats.chunks, r.stats.bytes, s,
               s > 0 ? static_cast<double>(r.stats.messages) / s : 0.0);
+    if (!mo.compression.empty() && r.stats.chunk_bytes_stored > 0) {
+        log->info("{}: chunks {} -> {} bytes ({}, ratio {:.2f})", o.mcap,
+                  r.stats.chunk_bytes_uncompressed, r.stats.chunk_bytes_stored, mo.compression,
+                  static_cast<double>(r.stats.chunk_bytes_uncompressed) /
+                      static_cast<double>(r.stats.chunk_bytes_stored));
+    }
     return kExitOk;
 }
 
@@ -218,6 +230,10 @@ const app::CommandRegistrar kExport{
             ->check(CLI::Range(0.001, 10.0));
         cmd.add_option("--chunk-size", o->chunk_size, "MCAP: chunk size [B]")
             ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+            ->capture_default_str();
+        cmd.add_option("--mcap-compression", o->compression,
+                       "MCAP: chunk compression none | zstd | lz4")
+            ->check(CLI::IsMember({"none", "zstd", "lz4"}))
             ->capture_default_str();
         cmd.add_option("--topics", o->topics, "Topics to export (default: all recorded)");
         return [o] { return run_export(*o); };

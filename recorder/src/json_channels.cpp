@@ -68,7 +68,9 @@ struct McapStorageWriter::Impl {
     std::string json;
 
     Impl(const std::string& p, const McapRecordOptions& o)
-        : path(p), writer(p, mcap::WriterOptions{o.chunk_size, "", "swarmfield mcap_writer"}) {}
+        : path(p),
+          writer(p,
+                 mcap::WriterOptions{o.chunk_size, o.compression, "", "swarmfield mcap_writer"}) {}
 
     std::uint16_t channel(const SerializedMessage& m) {
         const auto it = channels.find(m.topic);
@@ -149,7 +151,10 @@ void McapStorageWriter::close() {
     impl_->metadata[meta::kClosed] = "1";
     impl_->metadata[meta::kClosedNs] = std::to_string(realtime_ns());
     impl_->writer.add_metadata("swarm.recording", impl_->metadata);
-    bytes_ = impl_->writer.close().bytes;
+    const auto st = impl_->writer.close();
+    bytes_ = st.bytes;
+    raw_ = st.chunk_bytes_uncompressed;
+    stored_ = st.chunk_bytes_stored;
 }
 
 }  // namespace swarm::recorder

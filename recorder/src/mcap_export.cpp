@@ -124,6 +124,7 @@ McapExportResult export_mcap(const StorageReader& reader, const std::string& sou
 
     mcap::WriterOptions wo;
     wo.chunk_size = o.chunk_size;
+    wo.compression = o.compression;
     mcap::Writer w(out, wo);
     {
         const auto md = reader.metadata();

@@ -9,6 +9,13 @@
 
 #include "swarm/recorder/storage.hpp"
 
+#ifdef SWARM_MCAP_ZSTD
+#include <zstd.h>
+#endif
+#ifdef SWARM_MCAP_LZ4
+#include <lz4frame.h>
+#endif
+
 namespace swarm::recorder::mcap {
 
 namespace {
@@ -99,6 +106,46 @@ void channel_record(std::vector<std::uint8_t>& b, std::uint16_t id, std::uint16_
     end_record(b, at);
 }
 
+std::string available_compressions() {
+    std::string s = "none";
+#ifdef SWARM_MCAP_ZSTD
+    s += ", zstd";
+#endif
+#ifdef SWARM_MCAP_LZ4
+    s += ", lz4";
+#endif
+    return s;
+}
+
+// Compresses `in` into `out` (replaced) as one zstd or lz4 frame (the spec's chunk encodings).
+void compress(std::string_view name, const std::vector<std::uint8_t>& in,
+              std::vector<std::uint8_t>& out) {
+#ifdef SWARM_MCAP_ZSTD
+    if (name == "zstd") {
+        out.resize(ZSTD_compressBound(in.size()));
+        const std::size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 3);
+        if (ZSTD_isError(n)) {
+            throw StorageWriteError(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
+        }
+        out.resize(n);
+        return;
+    }
+#endif
+#ifdef SWARM_MCAP_LZ4
+    if (name == "lz4") {
+        out.resize(LZ4F_compressFrameBound(in.size(), nullptr));
+        const std::size_t n =
+            LZ4F_compressFrame(out.data(), out.size(), in.data(), in.size(), nullptr);
+        if (LZ4F_isError(n)) {
+            throw StorageWriteError(std::string("mcap: lz4: ") + LZ4F_getErrorName(n));
+        }
+        out.resize(n);
+        return;
+    }
+#endif
+    throw std::invalid_argument("mcap: unknown compression '" + std::string(name) + "'");
+}
+
 }  // namespace
 
 std::uint32_t crc32(std::span<const std::uint8_t> data, std::uint32_t crc) {
@@ -126,9 +173,25 @@ std::uint32_t crc32(std::string_view data, std::uint32_t crc) {
                  crc);
 }
 
+bool compression_available(std::string_view name) {
+    if (name.empty()) return true;
+#ifdef SWARM_MCAP_ZSTD
+    if (name == "zstd") return true;
+#endif
+#ifdef SWARM_MCAP_LZ4
+    if (name == "lz4") return true;
+#endif
+    return false;
+}
+
 Writer::Writer(const std::string& path, WriterOptions options)
     : path_(path), options_(std::move(options)) {
     if (options_.chunk_size == 0) options_.chunk_size = 1;
+    if (!compression_available(options_.compression)) {
+        throw std::invalid_argument(
+            "mcap: chunk compression '" + options_.compression +
+            "' is not available (this build has: " + available_compressions() + ")");
+    }
     file_ = std::fopen(path.c_str(), "wb");
     if (!file_) {
         throw StorageWriteError("cannot create '" + path + "': " + std::strerror(errno));
@@ -250,18 +313,25 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std
 
 void Writer::flush_chunk() {
     if (chunk_.empty()) return;
-    // Chunk header; its records follow straight from chunk_ (no copy).
+    const std::string_view compression = options_.compression;
+    const std::vector<std::uint8_t>* records = &chunk_;
+    if (!compression.empty()) {
+        compress(compression, chunk_, packed_);
+        records = &packed_;
+    }
+    // Chunk header; its records follow straight from chunk_ / packed_ (no copy).
     std::vector<std::uint8_t> h;
-    const std::string_view compression;  // "" = uncompressed
     u8(h, static_cast<std::uint8_t>(Op::kChunk));
-    const std::uint64_t content = 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + chunk_.size();
+    const std::uint64_t content = 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + records->size();
     u64(h, content);
     u64(h, chunk_messages_ ? chunk_start_ : 0);
     u64(h, chunk_messages_ ? chunk_end_ : 0);
     u64(h, chunk_.size());
-    u32(h, crc32(chunk_));
+    u32(h, crc32(chunk_));  // of the uncompressed records
     str(h, compression);
-    u64(h, chunk_.size());
+    u64(h, records->size());
+    stats_.chunk_bytes_uncompressed += chunk_.size();
+    stats_.chunk_bytes_stored += records->size();
 
     ChunkIndexRec ci{};
     ci.start_time = chunk_messages_ ? chunk_start_ : 0;
@@ -269,8 +339,9 @@ void Writer::flush_chunk() {
     ci.offset = offset_;
     ci.length = 1 + 8 + content;
     ci.size = chunk_.size();
+    ci.stored_size = records->size();
     out(h);
-    out(chunk_);
+    out(*records);
 
     std::vector<std::uint8_t> idx;
     const std::uint64_t idx_start = offset_;
@@ -364,8 +435,8 @@ WriterStats Writer::close() {
                 u64(s, off);
             }
             u64(s, ci.index_length);
-            str(s, "");
-            u64(s, ci.size);  // compressed size = uncompressed size (no compression)
+            str(s, options_.compression);
+            u64(s, ci.stored_size);
             u64(s, ci.size);
             end_record(s, at);
         }

@@ -21,6 +21,7 @@
 #include "swarm/common/version.hpp"
 #include "swarm/mw/participant.hpp"
 #include "swarm/recorder/json_channels.hpp"
+#include "swarm/recorder/mcap_writer.hpp"
 #include "swarm/recorder/recorder.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -48,6 +49,7 @@ struct RecordOptions {
     std::string identity;
     std::string format = "sqlite";  // sqlite | mcap
     std::uint64_t mcap_chunk_size = 1u << 20;
+    std::string mcap_compression = "none";
     bool overwrite = false;
     bool ignore_run_stop = false;
     double run_stop_grace = 0.5;
@@ -92,6 +94,11 @@ int run_record(const RecordOptions& o) {
     if (o.format == "mcap") {
         recorder::McapRecordOptions mo;
         mo.chunk_size = o.mcap_chunk_size;
+        mo.compression = o.mcap_compression == "none" ? "" : o.mcap_compression;
+        if (!recorder::mcap::compression_available(mo.compression)) {
+            throw ConfigError("--mcap-compression " + o.mcap_compression +
+                              ": not in this build (libzstd-dev / liblz4-dev were missing)");
+        }
         auto w = std::make_unique<recorder::McapStorageWriter>(o.out, so, mo);
         mcap = w.get();
         storage = std::move(w);
@@ -171,8 +178,11 @@ int run_record(const RecordOptions& o) {
     if (mcap) {
         const auto secs =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        log->info("mcap: {} messages written, {} skipped (not decodable), {} bytes, {:.1f} s",
-                  mcap->message_count(), mcap->skipped_messages(), mcap->bytes(), secs);
+        log->info(
+            "mcap: {} messages written, {} skipped (not decodable), {} bytes, {:.1f} s; "
+            "chunks {} -> {} bytes ({})",
+            mcap->message_count(), mcap->skipped_messages(), mcap->bytes(), secs,
+            mcap->chunk_bytes_uncompressed(), mcap->chunk_bytes_stored(), o.mcap_compression);
     }
     return kExitOk;
 }
@@ -227,6 +237,10 @@ const swarm::app::CommandRegistrar kRecord{
         cmd.add_option("--mcap-chunk-size", o->mcap_chunk_size,
                        "MCAP chunk size [B] (--format mcap)")
             ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+            ->capture_default_str();
+        cmd.add_option("--mcap-compression", o->mcap_compression,
+                       "MCAP chunk compression (--format mcap): none | zstd | lz4")
+            ->check(CLI::IsMember({"none", "zstd", "lz4"}))
             ->capture_default_str();
         cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
         cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,

@@ -1,9 +1,10 @@
 // Connects to `swarm view --live` with Foxglove's own client (@foxglove/ws-protocol's
 // FoxgloveClient over the `ws` WebSocket, subprotocol foxglove.websocket.v1): usage
-//   node live-check.mjs ws://127.0.0.1:PORT --agents N [--seconds S] [--wait W]
+//   node live-check.mjs ws://127.0.0.1:PORT --agents N [--seconds S] [--wait W] [--settle T]
 // Checks serverInfo and the advertised channels (every swarm topic and the scene, each with a
 // non-empty jsonschema schema), subscribes to swarm_state and /swarm/scene, waits (up to W s)
-// until every agent 0..N-1 has sent a state, then counts states per agent for S seconds:
+// until every agent 0..N-1 has sent a state, lets T more seconds pass (the run's start: agents
+// publish at their full rate only once the run has begun), then counts states per agent for S s:
 // every message must decode as JSON with a finite 3-vector position and an id below N. Then it
 // unsubscribes and checks that the states stop. Prints one JSON line; exits 1 naming the first
 // failed check (the rate itself is asserted by the caller).
@@ -20,14 +21,15 @@ const opt = (name, dflt) => {
 const agents = opt("--agents", 9);
 const seconds = opt("--seconds", 5);
 const waitS = opt("--wait", 60);
+const settle = opt("--settle", 3);
 
 function fail(msg) {
   console.error(`live-check: ${url}: ${msg}`);
   process.exit(1);
 }
 const t_start = Date.now();
-const overall = setTimeout(() => fail(`no result after ${waitS + seconds + 10} s`),
-  (waitS + seconds + 10) * 1000);
+const overall = setTimeout(() => fail(`no result after ${waitS + settle + seconds + 10} s`),
+  (waitS + settle + seconds + 10) * 1000);
 
 const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
 const decoder = new TextDecoder();
@@ -83,9 +85,12 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   if (!(Number.isInteger(m.id) && m.id >= 0 && m.id < agents)) fail(`state with id ${m.id}`);
   seen.add(m.id);
   if (phase === "wait" && seen.size === agents) {
-    phase = "count";
-    windowStart = Date.now();
-    setTimeout(finish, seconds * 1000);
+    phase = "settle";
+    setTimeout(() => {
+      phase = "count";
+      windowStart = Date.now();
+      setTimeout(finish, seconds * 1000);
+    }, settle * 1000);
     return;
   }
   if (phase === "count") {

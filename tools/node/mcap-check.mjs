@@ -1,6 +1,6 @@
 // Checks an MCAP file written by `swarm export --mcap` with the official TypeScript reader
 // (@mcap/core): usage
-//   node mcap-check.mjs FILE.mcap [--info INFO.json] [--agents N] [--scene]
+//   node mcap-check.mjs FILE.mcap [--info INFO.json] [--agents N] [--scene] [--compression C]
 // INFO.json is `swarm info RUN.swrec --json`. Exits 1 naming the first failed check; prints one
 // JSON line of what it found. Checks:
 //  1. McapStreamReader (validateCrcs) parses every record from magic to magic: chunk CRCs,
@@ -13,6 +13,16 @@
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32, crc32Init, crc32Update, crc32Final } from "@foxglove/crc";
 import { openSync, readSync, fstatSync, readFileSync, closeSync } from "node:fs";
+import { decompress as zstdDecompress } from "fzstd";
+import lz4 from "lz4js";
+
+// Chunk decompression for compressed files (`--mcap-compression zstd|lz4`): pure-JS decoders
+// (fzstd, lz4js) that work in Node 20 without native modules. The reader checks every
+// decompressed chunk against its uncompressed CRC.
+const decompressHandlers = {
+  zstd: (buf, size) => zstdDecompress(buf, new Uint8Array(Number(size))),
+  lz4: (buf, size) => Uint8Array.from(lz4.decompress(buf, Number(size))),
+};
 
 const args = process.argv.slice(2);
 const file = args[0];
@@ -23,6 +33,7 @@ const opt = (name) => {
 const infoPath = opt("--info");
 const agents = opt("--agents") ? Number(opt("--agents")) : undefined;
 const wantScene = args.includes("--scene");
+const wantCompression = opt("--compression"); // every chunk must use it ("" = none)
 
 function fail(msg) {
   console.error(`mcap-check: ${file}: ${msg}`);
@@ -47,7 +58,7 @@ const readable = {
 };
 
 // ---- 1. the whole stream -----------------------------------------------------------------
-const stream = new McapStreamReader({ validateCrcs: true, includeChunks: true });
+const stream = new McapStreamReader({ validateCrcs: true, includeChunks: true, decompressHandlers });
 const counts = {}; // record type -> count
 const perChannel = new Map();
 const schemas = new Map();
@@ -116,7 +127,7 @@ check(footer && footer.summaryStart > 0n, "no summary section");
 
 // ---- 2. the index ------------------------------------------------------------------------
 bytesRead = 0;
-const reader = await McapIndexedReader.Initialize({ readable });
+const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
 const stats = reader.statistics;
 check(stats, "no Statistics record");
 check(reader.dataSectionCrc === dataEnd.dataSectionCrc, "Data End CRC differs between readers");
@@ -138,6 +149,14 @@ for (const [id, ch] of reader.channelsById) {
   check(BigInt(perChannel.get(id) ?? 0) === (stats.channelMessageCounts.get(id) ?? 0n),
     `channel ${ch.topic}: statistics ${stats.channelMessageCounts.get(id)}, stream ${perChannel.get(id)}`);
 }
+const compressions = [...new Set(reader.chunkIndexes.map((c) => c.compression))];
+if (wantCompression !== undefined) {
+  const want = wantCompression === "none" ? "" : wantCompression;
+  check(compressions.length === 1 && compressions[0] === want,
+    `chunk compression ${JSON.stringify(compressions)}, expected "${want}"`);
+}
+const chunkBytes = reader.chunkIndexes.reduce((a, c) => a + c.uncompressedSize, 0n);
+const chunkStored = reader.chunkIndexes.reduce((a, c) => a + c.compressedSize, 0n);
 const byTopic = {};
 for (const [id, ch] of reader.channelsById) byTopic[ch.topic] = Number(stats.channelMessageCounts.get(id) ?? 0n);
 if (infoPath) {
@@ -207,5 +226,6 @@ closeSync(fd2);
 console.log(JSON.stringify({
   file, bytes: size, records: counts, messages: msgs.time.length, chunks: stats.chunkCount,
   schemas: reader.schemasById.size, channels: byTopic, json_checked: jsonChecked,
+  compression: compressions, chunk_bytes: Number(chunkBytes), chunk_bytes_stored: Number(chunkStored),
   seek: { start: String(t0), end: String(t1), messages: seekAll.n, bytes_read: seekAll.bytes, state_messages: seekState?.n },
 }));

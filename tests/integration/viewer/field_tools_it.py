@@ -83,6 +83,19 @@ if a.case == "mcap":
         got = json.loads(r.stdout.strip().splitlines()[-1])
         if got["chunks"] < 8:
             fails.append(f"only {got['chunks']} chunks: the seek test needs several")
+    # Compressed chunks (zstd, lz4): the same checks through @mcap/core's decompression hooks.
+    for comp in ("zstd", "lz4"):
+        packed = os.path.join(a.work, f"run-{comp}.mcap")
+        must([a.swarm, "export", rec, "--mcap", packed, "--chunk-size", "65536",
+              "--mcap-compression", comp], 120)
+        r = run([a.node, os.path.join(a.tools, "mcap-check.mjs"), packed, "--info", info_path,
+                 "--agents", "9", "--scene", "--compression", comp], 180)
+        if r.returncode != 0:
+            fails.append(f"mcap-check failed on the {comp} export")
+        else:
+            got = json.loads(r.stdout.strip().splitlines()[-1])
+            if got["chunk_bytes_stored"] >= got["chunk_bytes"]:
+                fails.append(f"{comp}: chunks not smaller ({got['chunk_bytes_stored']} bytes)")
     # --topics selects channels; the recording's other topics are left out.
     sel = os.path.join(a.work, "states.mcap")
     must([a.swarm, "export", rec, "--mcap", sel, "--topics", "swarm_state", "--no-scene"], 120)

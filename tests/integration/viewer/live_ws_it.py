@@ -13,7 +13,8 @@ Real processes over real DDS on loopback (domain range 56-65):
   4. bad clients (a non-WebSocket request, a frame that is not JSON) are refused / closed with a
      reason and the server keeps serving;
   5. SIGINT stops the live view cleanly (exit 0);
-  6. the MCAP recording passes tools/node/mcap-check.mjs (CRCs, index, seek) with per-channel
+  6. the MCAP recording (zstd chunks) passes tools/node/mcap-check.mjs (CRCs of the decompressed
+     chunks, index, seek) with per-channel
      counts equal to what the recorder says it stored; `swarm info` on it exits 2 naming MCAP.
 """
 import argparse, base64, json, os, re, shutil, signal, socket, struct, subprocess, sys, time
@@ -73,7 +74,8 @@ try:
     live = start([a.swarm, "view", "--live", "--dds", "cyclonedds", "--domain", a.domain,
                   "--port", "0", "--ready-file", ready], "live")
     mcap = os.path.join(a.work, "run.mcap")
-    rec = start([a.swarm, "record", "--format", "mcap", "--mcap-chunk-size", "65536", "--out", mcap,
+    rec = start([a.swarm, "record", "--format", "mcap", "--mcap-chunk-size", "65536",
+                 "--mcap-compression", "zstd", "--out", mcap,
                  "--dds", "fastdds", "--domain", a.domain, "--duration", "60"], "record")
     deadline = time.time() + 30
     while not os.path.exists(ready) and time.time() < deadline and live.poll() is None:
@@ -88,9 +90,14 @@ try:
     launch = start([a.swarm, "launch", scenario, "--agents", str(a.agents), "--duration", "25",
                     "--dds", "mixed", "--domain", a.domain, "--seed", "4", "--no-record",
                     "--out", os.path.join(a.work, "run"), "--no-progress"], "launch")
+    def cpu_s(pid):  # user + system CPU of a process [s]
+        f = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+        return (int(f[11]) + int(f[12])) / os.sysconf("SC_CLK_TCK")
+    cpu0, wall0 = cpu_s(live.pid), time.time()
     check = subprocess.run([a.node, os.path.join(a.tools, "live-check.mjs"), f"ws://127.0.0.1:{port}",
-                            "--agents", str(a.agents), "--seconds", str(a.seconds), "--wait", "60"],
-                           capture_output=True, text=True, timeout=120)
+                            "--agents", str(a.agents), "--seconds", str(a.seconds), "--wait", "60",
+                            "--settle", "3"], capture_output=True, text=True, timeout=120)
+    live_cpu = (cpu_s(live.pid) - cpu0) / (time.time() - wall0)
     print(check.stdout.strip()[-2000:])
     print(check.stderr.strip()[-2000:])
     got = None
@@ -107,7 +114,9 @@ try:
             fails.append(f"scene: {got['scene_updates']} updates, {got['scene_uavs']} UAVs")
         print(f"live: {got['rate_per_s']:.0f} states/s delivered to the client "
               f"({a.agents} agents x 50 Hz = {50 * a.agents}), latency p50 "
-              f"{got['latency_ms']['p50']:.1f} ms p95 {got['latency_ms']['p95']:.1f} ms")
+              f"{got['latency_ms']['p50']:.1f} ms p95 {got['latency_ms']['p95']:.1f} ms (DDS reception "
+              f"in the live view -> the client), CPU of swarm view --live {100 * live_cpu:.1f} % "
+              f"of a core while serving")
 
     # Bad clients: a plain HTTP request gets 400 naming the missing upgrade ...
     s = socket.create_connection(("127.0.0.1", port), timeout=5)
@@ -193,7 +202,8 @@ try:
     info = {"topics": [{"name": t, "message_count": n} for t, n in stored.items() if n > 0]}
     info_path = os.path.join(a.work, "stored.json")
     json.dump(info, open(info_path, "w"))
-    r = subprocess.run([a.node, os.path.join(a.tools, "mcap-check.mjs"), mcap, "--info", info_path],
+    r = subprocess.run([a.node, os.path.join(a.tools, "mcap-check.mjs"), mcap, "--info", info_path,
+                        "--compression", "zstd"],
                        capture_output=True, text=True, timeout=180)
     print(r.stdout.strip()[-1500:])
     if r.returncode != 0:
@@ -203,7 +213,8 @@ try:
     else:
         res = json.loads(r.stdout.strip().splitlines()[-1])
         print(f"record --format mcap: {res['messages']} messages, {res['bytes']} bytes, "
-              f"{res['chunks']} chunks")
+              f"{res['chunks']} zstd chunks, {res['chunk_bytes']} -> {res['chunk_bytes_stored']} "
+              f"bytes (ratio {res['chunk_bytes'] / res['chunk_bytes_stored']:.2f})")
     r = subprocess.run([a.swarm, "info", mcap], capture_output=True, text=True, timeout=60)
     if r.returncode != 2 or "MCAP" not in r.stderr:
         fails.append(f"swarm info on an MCAP file: exit {r.returncode}, {r.stderr.strip()!r}")

@@ -40,6 +40,7 @@ struct JsonChannel {
 
 struct McapRecordOptions {
     std::uint64_t chunk_size = 1u << 20;  ///< [B]
+    std::string compression;              ///< "" | "zstd" | "lz4" (mcap::WriterOptions)
 };
 
 /// A StorageWriter that writes an MCAP file directly (`swarm record --format mcap`): the same
@@ -60,11 +61,14 @@ class McapStorageWriter : public StorageWriter {
     [[nodiscard]] std::uint64_t message_count() const noexcept override { return count_; }
     [[nodiscard]] std::uint64_t skipped_messages() const noexcept { return skipped_; }
     [[nodiscard]] std::uint64_t bytes() const noexcept { return bytes_; }
+    /// Chunk records before / after compression (after close()) [B].
+    [[nodiscard]] std::uint64_t chunk_bytes_uncompressed() const noexcept { return raw_; }
+    [[nodiscard]] std::uint64_t chunk_bytes_stored() const noexcept { return stored_; }
 
   private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    std::uint64_t count_ = 0, skipped_ = 0, bytes_ = 0;
+    std::uint64_t count_ = 0, skipped_ = 0, bytes_ = 0, raw_ = 0, stored_ = 0;
 };
 
 }  // namespace swarm::recorder

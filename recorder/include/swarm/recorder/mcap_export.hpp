@@ -38,6 +38,7 @@ struct McapExportOptions {
     /// FormationCommands (x_o(t) = integral of u_x, world x).
     std::vector<ScenePhase> phases;
     std::uint64_t chunk_size = 1u << 20;  ///< [B]
+    std::string compression;              ///< "" | "zstd" | "lz4" (mcap::WriterOptions)
 };
 
 struct McapExportResult {

@@ -1,9 +1,9 @@
 #pragma once
 // A small MCAP writer (https://mcap.dev/spec, major version 0), written from the public
-// specification: chunked (uncompressed), with a Message Index per channel after every chunk, a
-// summary section (Schema, Channel, Statistics, Chunk Index, Metadata Index records, grouped by
-// opcode), Summary Offset records, the Data End record with the data section's CRC-32 and a
-// Footer with the summary's CRC-32. Every Chunk carries the CRC-32 of its records.
+// specification: chunked (uncompressed, or zstd / lz4 compressed), with a Message Index per channel
+// after every chunk, a summary section (Schema, Channel, Statistics, Chunk Index, Metadata Index
+// records, grouped by opcode), Summary Offset records, the Data End record with the data section's
+// CRC-32 and a Footer with the summary's CRC-32. Every Chunk carries the CRC-32 of its records.
 //
 // Pure: no DDS, no JSON, no printing; knows only bytes. Errors are StorageWriteError (I/O) and
 // std::invalid_argument (misuse: unknown channel, more than 65535 channels or schemas).
@@ -57,9 +57,17 @@ enum class Op : std::uint8_t {
 [[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc = 0);
 [[nodiscard]] std::uint32_t crc32(std::string_view bytes, std::uint32_t crc = 0);
 
+/// True if this build can compress chunks with `name` ("" always; "zstd", "lz4" with libzstd /
+/// liblz4 found at build time).
+[[nodiscard]] bool compression_available(std::string_view name);
+
 struct WriterOptions {
     /// A chunk is closed once its records reach this many bytes (uncompressed) [B].
     std::uint64_t chunk_size = 1u << 20;
+    /// Chunk compression: "" (none), "zstd" (Zstandard frame, level 3) or "lz4" (LZ4 frame), the
+    /// spec's well-known names. Unknown or not built in (see compression_available()):
+    /// std::invalid_argument from the constructor.
+    std::string compression;
     std::string profile;  ///< Header.profile ("" = none of the well-known profiles)
     std::string library = "swarmfield mcap_writer";
 };
@@ -71,7 +79,9 @@ struct WriterStats {
     std::uint16_t schemas = 0;
     std::uint32_t channels = 0;
     std::uint32_t metadata = 0;
-    std::uint64_t bytes = 0;  ///< file size after close() [B]
+    std::uint64_t bytes = 0;                     ///< file size after close() [B]
+    std::uint64_t chunk_bytes_uncompressed = 0;  ///< records in chunks, before compression [B]
+    std::uint64_t chunk_bytes_stored = 0;        ///< ... as stored (compressed) [B]
     std::map<std::uint16_t, std::uint64_t> per_channel;
 };
 
@@ -115,7 +125,7 @@ class Writer {
         bool in_chunk = false;
     };
     struct ChunkIndexRec {
-        std::uint64_t start_time, end_time, offset, length, index_length, size;
+        std::uint64_t start_time, end_time, offset, length, index_length, size, stored_size;
         std::vector<std::pair<std::uint16_t, std::uint64_t>> index_offsets;
     };
     struct MetadataIndexRec {
@@ -139,6 +149,7 @@ class Writer {
     std::vector<SchemaRec> schemas_;    // id = index + 1
     std::vector<ChannelRec> channels_;  // id = index
     std::vector<std::uint8_t> chunk_;   // records of the open chunk
+    std::vector<std::uint8_t> packed_;  // the open chunk compressed
     std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
     std::uint64_t chunk_messages_ = 0;
     std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
