@@ -11,10 +11,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "swarm/mw/messages.hpp"
+#include "swarm/recorder/json_channels.hpp"
 #include "swarm/recorder/mcap_export.hpp"
 #include "swarm/recorder/storage.hpp"
 #include "typed.hpp"
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
                        ("swarm_mcap_bench_" + std::to_string(::getpid()) + ".mcap"))
                           .string();
     std::string rec;
+    std::string storage = "sqlite", compression;
     bool keep_mcap = false, scene = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -45,16 +48,22 @@ int main(int argc, char** argv) {
             keep_mcap = true;
         } else if (a == "--keep-recording" && i + 1 < argc) {
             rec = argv[++i];
+        } else if (a == "--storage" && i + 1 < argc) {
+            storage = argv[++i];
+        } else if (a == "--compression" && i + 1 < argc) {
+            compression = argv[++i];
         } else if (a == "--no-scene") {
             scene = false;
         } else {
             std::fprintf(stderr,
                          "usage: %s [--messages N] [--out FILE.mcap] "
-                         "[--keep-recording FILE] [--no-scene]\n",
+                         "[--keep-recording FILE] [--no-scene] [--storage sqlite|mcap] "
+                         "[--compression none|zstd|lz4]\n",
                          argv[0]);
             return 2;
         }
     }
+    if (compression == "none") compression.clear();
     const bool keep_rec = !rec.empty();
     if (rec.empty()) {
         rec = (std::filesystem::temp_directory_path() /
@@ -66,7 +75,16 @@ int main(int argc, char** argv) {
     {
         recorder::StorageWriterOptions wo;
         wo.overwrite = true;
-        auto w = recorder::open_writer(rec, wo);
+        // --storage mcap: the storage side of `swarm record --format mcap` (JSON channels, MCAP
+        // chunks, optionally compressed), timed on the same messages.
+        std::unique_ptr<recorder::StorageWriter> w;
+        if (storage == "mcap") {
+            recorder::McapRecordOptions mo;
+            mo.compression = compression;
+            w = std::make_unique<recorder::McapStorageWriter>(rec, wo, mo);
+        } else {
+            w = recorder::open_writer(rec, wo);
+        }
         std::vector<recorder::SerializedMessage> batch;
         const std::int64_t t0 = 1'700'000'000'000'000'000;
         {
@@ -116,6 +134,18 @@ int main(int argc, char** argv) {
         w->close();
     }
     const double write_s = seconds_since(t_write);
+    if (storage == "mcap") {
+        std::printf(
+            "{\"storage\": \"mcap\", \"compression\": \"%s\", \"messages\": %llu, "
+            "\"bytes\": %llu, \"write_s\": %.3f, \"write_msg_per_s\": %.0f, \"out\": "
+            "\"%s\"}\n",
+            compression.empty() ? "none" : compression.c_str(), static_cast<unsigned long long>(n),
+            static_cast<unsigned long long>(std::filesystem::file_size(rec)), write_s,
+            static_cast<double>(n) / write_s, keep_rec ? rec.c_str() : "");
+        std::error_code ec;
+        if (!keep_rec) std::filesystem::remove(rec, ec);
+        return 0;
+    }
 
     auto reader = recorder::open_reader(rec);
     recorder::McapExportOptions o;
