@@ -8,5 +8,15 @@ target_include_directories(recorder_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/recor
 swarm_unit_test(recorder_mcap_writer_test SOURCES mcap_writer_test.cpp
                 LIBS swarm::recorder_storage swarm::codec nlohmann_json::nlohmann_json)
 target_include_directories(recorder_mcap_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
+# The compression test decompresses the chunks with the libraries themselves.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(TEST_ZSTD QUIET IMPORTED_TARGET libzstd)
+  pkg_check_modules(TEST_LZ4 QUIET IMPORTED_TARGET liblz4)
+endif()
+if(TEST_ZSTD_FOUND AND TEST_LZ4_FOUND)
+  target_compile_definitions(recorder_mcap_writer_test PRIVATE SWARM_TEST_ZSTD SWARM_TEST_LZ4)
+  target_link_libraries(recorder_mcap_writer_test PRIVATE PkgConfig::TEST_ZSTD PkgConfig::TEST_LZ4)
+endif()
 swarm_unit_test(recorder_websocket_test SOURCES websocket_test.cpp
                 LIBS swarm::recorder_live nlohmann_json::nlohmann_json)

@@ -297,4 +297,115 @@ TEST(JsonFields, StringsAreEscaped) {
     EXPECT_EQ(nlohmann::json::parse(out).get<std::string>(), "a\"b\\c\n\x01");
 }
 
+// ---- chunk compression ---------------------------------------------------------------------
+#if defined(SWARM_TEST_ZSTD) && defined(SWARM_TEST_LZ4)
+}  // namespace
+#include <lz4frame.h>
+#include <zstd.h>
+namespace {
+
+struct ChunkView {
+    std::uint64_t uncompressed_size;
+    std::uint32_t crc;
+    std::string compression;
+    Bytes records;
+};
+
+// Every Chunk record of the data section, parsed independently of the writer.
+std::vector<ChunkView> chunks_of(const Bytes& b) {
+    std::vector<ChunkView> out;
+    std::size_t at = 8;
+    while (at < b.size() - 8) {
+        const std::uint8_t op = b[at];
+        const std::uint64_t len = le(b, at + 1, 8);
+        if (op == 0x0F) break;  // Data End
+        if (op == 0x06) {
+            std::size_t c = at + 9 + 16;
+            ChunkView v;
+            v.uncompressed_size = le(b, c, 8);
+            v.crc = static_cast<std::uint32_t>(le(b, c + 8, 4));
+            c += 12;
+            v.compression = str_at(b, c);
+            const std::uint64_t n = le(b, c, 8);
+            v.records.assign(b.begin() + static_cast<std::ptrdiff_t>(c + 8),
+                             b.begin() + static_cast<std::ptrdiff_t>(c + 8 + n));
+            EXPECT_EQ(c + 8 + n, at + 9 + len) << "chunk records overrun the chunk";
+            out.push_back(std::move(v));
+        }
+        at += 9 + len;
+    }
+    return out;
+}
+
+Bytes unpack(const ChunkView& v) {
+    Bytes out(v.uncompressed_size);
+    if (v.compression == "zstd") {
+        const std::size_t n =
+            ZSTD_decompress(out.data(), out.size(), v.records.data(), v.records.size());
+        EXPECT_FALSE(ZSTD_isError(n));
+        EXPECT_EQ(n, out.size());
+    } else if (v.compression == "lz4") {
+        LZ4F_dctx* ctx = nullptr;
+        EXPECT_FALSE(LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)));
+        std::size_t dst = out.size(), src = v.records.size();
+        const std::size_t r =
+            LZ4F_decompress(ctx, out.data(), &dst, v.records.data(), &src, nullptr);
+        EXPECT_EQ(r, 0u);  // 0: the frame is complete
+        EXPECT_EQ(dst, out.size());
+        EXPECT_EQ(src, v.records.size());
+        LZ4F_freeDecompressionContext(ctx);
+    } else {
+        out = v.records;
+    }
+    return out;
+}
+
+TEST_F(McapWriterTest, CompressedChunksDecompressToTheUncompressedRecords) {
+    auto write = [&](const std::string& compression) {
+        mcap::WriterOptions o;
+        o.chunk_size = 4096;
+        o.compression = compression;
+        mcap::Writer w(path_, o);
+        const auto s = w.add_schema("swarm::State", "jsonschema", R"({"type":"object"})");
+        const auto ch = w.add_channel(s, "swarm_state", "json");
+        for (int i = 0; i < 500; ++i) {
+            const auto t = 1000 + static_cast<std::uint64_t>(i);
+            w.write_message(ch, static_cast<std::uint32_t>(i), t, t,
+                            R"({"id":)" + std::to_string(i % 9) + R"(,"position":[1.5,2.5,3.5]})");
+        }
+        const auto st = w.close();
+        return std::make_pair(read_all(path_), st);
+    };
+    const auto [plain, plain_stats] = write("");
+    const auto base = chunks_of(plain);
+    ASSERT_GT(base.size(), 3u);
+    EXPECT_EQ(plain_stats.chunk_bytes_stored, plain_stats.chunk_bytes_uncompressed);
+    for (const std::string c : {"zstd", "lz4"}) {
+        ASSERT_TRUE(mcap::compression_available(c));
+        const auto [packed, st] = write(c);
+        const auto chunks = chunks_of(packed);
+        ASSERT_EQ(chunks.size(), base.size()) << c;
+        for (std::size_t i = 0; i < chunks.size(); ++i) {
+            EXPECT_EQ(chunks[i].compression, c);
+            EXPECT_LT(chunks[i].records.size(), base[i].records.size()) << c << " chunk " << i;
+            const Bytes raw = unpack(chunks[i]);
+            EXPECT_EQ(raw, base[i].records) << c << " chunk " << i;
+            EXPECT_EQ(chunks[i].crc, base[i].crc);
+            EXPECT_EQ(mcap::crc32(raw), chunks[i].crc);
+        }
+        EXPECT_EQ(st.chunk_bytes_uncompressed, plain_stats.chunk_bytes_uncompressed);
+        EXPECT_LT(st.chunk_bytes_stored * 2, st.chunk_bytes_uncompressed) << c;
+        EXPECT_LT(packed.size(), plain.size());
+    }
+}
+#endif
+
+TEST_F(McapWriterTest, UnknownCompressionIsRefused) {
+    mcap::WriterOptions o;
+    o.compression = "brotli";
+    EXPECT_FALSE(mcap::compression_available("brotli"));
+    EXPECT_TRUE(mcap::compression_available(""));
+    EXPECT_THROW(mcap::Writer(path_, o), std::invalid_argument);
+}
+
 }  // namespace
