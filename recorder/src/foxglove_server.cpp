@@ -149,6 +149,7 @@ struct Server::Impl {
         ws::Opcode message_op = ws::Opcode::kText;
         std::uint64_t dropped = 0, dropped_logged = 0, queued = 0;
         std::chrono::steady_clock::time_point close_by{};
+        std::chrono::steady_clock::time_point accepted{};
         [[nodiscard]] std::size_t pending() const { return out.size() - out_sent; }
     };
 
@@ -398,6 +399,7 @@ struct Server::Impl {
             ::inet_ntop(AF_INET, &a.sin_addr, ip, sizeof ip);
             Client c;
             c.fd = fd;
+            c.accepted = std::chrono::steady_clock::now();
             c.peer = std::string(ip) + ":" + std::to_string(ntohs(a.sin_port));
             std::size_t open = 0;
             for (const auto& [f, other] : clients) open += other.state != State::kClosing;
@@ -530,6 +532,10 @@ void Server::run(const std::function<bool()>& stop) {
                 s.log(1, "client " + c.peer + ": " + std::to_string(c.dropped - c.dropped_logged) +
                              " messages dropped in the last 5 s (it reads too slowly)");
                 c.dropped_logged = c.dropped;
+            }
+            if (c.state == Impl::State::kHandshake &&
+                now - c.accepted > std::chrono::milliseconds(s.o.handshake_timeout_ms)) {
+                s.refuse(c, 408, "Request Timeout", "no complete handshake in time");
             }
             if (c.state == Impl::State::kClosing && (c.pending() == 0 || now >= c.close_by)) {
                 auto next = std::next(it);

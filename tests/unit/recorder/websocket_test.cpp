@@ -243,6 +243,7 @@ class ServerTest : public ::testing::Test {
         foxglove::ServerOptions o;
         o.port = 0;
         o.client_buffer_bytes = buffer;
+        o.handshake_timeout_ms = 300;
         o.log = [this](int, const std::string& l) {
             std::lock_guard lock(log_mutex_);
             log_.push_back(l);
@@ -406,10 +407,16 @@ TEST_F(ServerTest, BadInputClosesTheClientWithAReason) {
     ASSERT_GT(::recv(fd, resp, sizeof resp - 1, 0), 0);
     EXPECT_EQ(std::string(resp).rfind("HTTP/1.1 400", 0), 0u);
     EXPECT_NE(std::string(resp).find("Upgrade"), std::string::npos);
+    // A client that never completes its handshake is refused after the timeout (408).
+    const int idle = connect_raw();
+    send_all(idle, bytes("GET / HTTP/1.1\r\n"));
+    char idle_resp[256] = {};
+    ASSERT_GT(::recv(idle, idle_resp, sizeof idle_resp - 1, 0), 0);
+    EXPECT_EQ(std::string(idle_resp).rfind("HTTP/1.1 408", 0), 0u);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto st = server_->stats();
     EXPECT_EQ(st.clients_closed_bad_input, 5u);
-    EXPECT_EQ(st.clients_refused, 1u);
+    EXPECT_EQ(st.clients_refused, 2u);
     EXPECT_TRUE(logged("unmasked client frame"));
     // The server still serves.
     Bytes buf;

@@ -73,6 +73,8 @@ struct ServerOptions {
     std::size_t max_clients = 16;                ///< more are refused with HTTP 503
     std::size_t client_buffer_bytes = 4u << 20;  ///< output buffer per client [B]
     std::size_t max_client_message = 64u << 10;  ///< largest client frame / message [B]
+    /// A client that has not completed the opening handshake by then is refused (HTTP 408) [ms].
+    int handshake_timeout_ms = 5000;
     /// Event log: level 0 info, 1 warning; one line per event (connect, close and why, drops).
     std::function<void(int level, const std::string& line)> log;
 };
