@@ -30,6 +30,10 @@ ap.add_argument("--agents", type=int, default=9)
 ap.add_argument("--seconds", type=float, default=5.0)
 a = ap.parse_args()
 
+for pkg in ("@foxglove/ws-protocol", "ws", "@mcap/core", "fzstd"):
+    if not os.path.isdir(os.path.join(a.tools, "node_modules", pkg)):
+        print(f"FAIL: {a.tools}/node_modules/{pkg} is missing: run scripts/setup.sh (npm ci in tools/node)")
+        sys.exit(1)
 fails = []
 procs = []
 shutil.rmtree(a.work, ignore_errors=True)
