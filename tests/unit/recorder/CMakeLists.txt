@@ -1,22 +1,17 @@
 find_package(SQLite3 REQUIRED)
-swarm_unit_test(recorder_storage_test SOURCES storage_test.cpp LIBS swarm::recorder_storage SQLite::SQLite3)
-swarm_unit_test(recorder_info_test SOURCES info_test.cpp LIBS swarm::recorder_storage)
-swarm_unit_test(recorder_player_test SOURCES player_test.cpp LIBS swarm::recorder_storage)
-swarm_unit_test(recorder_resample_test SOURCES resample_test.cpp LIBS swarm::recorder_storage)
-swarm_unit_test(recorder_csv_test SOURCES csv_test.cpp LIBS swarm::codec)
-target_include_directories(recorder_csv_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
-swarm_unit_test(recorder_mcap_writer_test SOURCES mcap_writer_test.cpp
-                LIBS swarm::recorder_storage swarm::codec nlohmann_json::nlohmann_json)
-target_include_directories(recorder_mcap_writer_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
-# The compression test decompresses the chunks with the libraries themselves.
+swarm_unit_test(recorder_unit_test
+                SOURCES storage_test.cpp info_test.cpp player_test.cpp resample_test.cpp
+                        csv_test.cpp mcap_writer_test.cpp websocket_test.cpp
+                LIBS swarm::recorder_storage swarm::recorder_live swarm::codec SQLite::SQLite3
+                     nlohmann_json::nlohmann_json)
+target_include_directories(recorder_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
+# The compression test (mcap_writer_test.cpp) decompresses the chunks with the libraries themselves.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(TEST_ZSTD QUIET IMPORTED_TARGET libzstd)
   pkg_check_modules(TEST_LZ4 QUIET IMPORTED_TARGET liblz4)
 endif()
 if(TEST_ZSTD_FOUND AND TEST_LZ4_FOUND)
-  target_compile_definitions(recorder_mcap_writer_test PRIVATE SWARM_TEST_ZSTD SWARM_TEST_LZ4)
-  target_link_libraries(recorder_mcap_writer_test PRIVATE PkgConfig::TEST_ZSTD PkgConfig::TEST_LZ4)
+  target_compile_definitions(recorder_unit_test PRIVATE SWARM_TEST_ZSTD SWARM_TEST_LZ4)
+  target_link_libraries(recorder_unit_test PRIVATE PkgConfig::TEST_ZSTD PkgConfig::TEST_LZ4)
 endif()
-swarm_unit_test(recorder_websocket_test SOURCES websocket_test.cpp
-                LIBS swarm::recorder_live nlohmann_json::nlohmann_json)
