@@ -18,9 +18,6 @@ namespace swarm::recorder {
 
 namespace {
 
-using detail::json_number;
-using detail::json_string;
-
 using detail::kFrameTopic;
 using detail::kSceneTopic;
 using detail::OriginTrack;
