@@ -11,6 +11,8 @@ PACKAGES=(
   # maths, neighbour search, logging, config, command line, JSON, storage
   libeigen3-dev libnanoflann-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev sqlite3
+  # MCAP chunk compression (swarm export/record --mcap-compression zstd|lz4)
+  libzstd-dev liblz4-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # habits checked by the tests: formatting and static analysis
@@ -23,6 +25,8 @@ PACKAGES=(
   python3-scipy
   # deployment checks: compose validation and network namespaces
   docker-compose iproute2 procps
+  # real transport loss in a network namespace (scripts/lossy-netns.sh: iptables statistic match)
+  iptables
   # browser for the viewer test (`swarm view` pages in headless chromium)
   chromium
   # DDS Security keystores (`swarm keys` runs the openssl command line)

@@ -9,6 +9,11 @@
 // Resume: a run whose directory holds `done` with the same run key (the child's arguments
 // without executable and DDS domain) is not redone; any other existing directory is removed and
 // the run is redone.
+//
+// Real transport loss (issue 19): when any run has network.transport_loss > 0, every DDS run of
+// the sweep (engines realtime and lockstep) runs under scripts/lossy-netns.sh in a network
+// namespace of its own whose loopback drops that fraction of UDP datagrams (0 for the others:
+// same setting, counted); the namespace counters go to runs/<id>/transport.json.
 #include <fcntl.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -21,6 +26,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -56,7 +62,20 @@ struct Options {
     double grace = 10;
     bool progress = true;
     bool dry_run = false;
+    std::string netns_wrapper;  ///< scripts/lossy-netns.sh (transport loss)
 };
+
+#ifndef SWARM_SOURCE_DIR
+#error "SWARM_SOURCE_DIR must be defined by sweep/CMakeLists.txt"
+#endif
+
+// The wrapper of runs with transport loss: --netns-wrapper, else $SWARM_LOSSY_NETNS, else the
+// source tree's script.
+std::string netns_wrapper(const Options& o) {
+    if (!o.netns_wrapper.empty()) return o.netns_wrapper;
+    if (const char* e = std::getenv("SWARM_LOSSY_NETNS"); e && *e) return e;
+    return std::string(SWARM_SOURCE_DIR) + "/scripts/lossy-netns.sh";
+}
 
 std::shared_ptr<spdlog::logger> logger() {
     static const auto log = [] {
@@ -161,6 +180,11 @@ struct Plan {
     fs::path sweep_file;
     swarm::sweep::SweepSpec spec;
     std::vector<swarm::sweep::RunSpec> runs;
+    std::vector<double> transport_loss;  ///< per run: network.transport_loss
+    /// Some run has transport loss > 0: every DDS run goes through `wrapper`, so that its
+    /// loss-0 runs are measured the same way (namespace, counters) as the lossy ones.
+    bool wrap = false;
+    std::string wrapper;
 };
 
 Plan make_plan(const Options& o) {
@@ -171,11 +195,31 @@ Plan make_plan(const Options& o) {
     if (!o.vendor.empty()) p.spec.vendor = o.vendor;
     p.spec.scenario = fs::absolute(p.spec.scenario);
     p.runs = sweep::expand(p.spec);
-    for (const auto& r : p.runs) {
+    p.transport_loss.assign(p.runs.size(), 0.0);
+    for (std::size_t i = 0; i < p.runs.size(); ++i) {
+        const auto& r = p.runs[i];
         try {
-            (void)sim::load_scenario(p.spec.scenario, sweep::run_overrides(p.spec, r));
+            p.transport_loss[i] =
+                sim::load_scenario(p.spec.scenario, sweep::run_overrides(p.spec, r))
+                    .network.transport_loss;
         } catch (const ConfigError& e) {
             throw ConfigError(p.sweep_file.string() + ": run " + r.id + ": " + e.what());
+        }
+        if (p.transport_loss[i] > 0 && o.engine == "sim") {
+            throw ConfigError(
+                p.sweep_file.string() + ": run " + r.id +
+                ": network.transport_loss = " + sweep::format_number(p.transport_loss[i]) +
+                " is real UDP loss under DDS: it needs --engine realtime or "
+                "lockstep (swarm sim has no transport)");
+        }
+    }
+    p.wrap = std::any_of(p.transport_loss.begin(), p.transport_loss.end(),
+                         [](double x) { return x > 0; });
+    if (p.wrap) {
+        p.wrapper = netns_wrapper(o);
+        if (access(p.wrapper.c_str(), X_OK) != 0) {
+            throw ConfigError("network.transport_loss > 0: the namespace wrapper '" + p.wrapper +
+                              "' is not an executable file (--netns-wrapper)");
         }
     }
     return p;
@@ -193,7 +237,7 @@ class Sweep {
           dir_(fs::absolute(o.out)),
           jobs_(o.jobs > 0 ? o.jobs
                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
-          results_(runs_.size(), swarm::sweep::RunResult{"pending", std::nullopt}),
+          results_(runs_.size(), swarm::sweep::RunResult{"pending", std::nullopt, std::nullopt}),
           wall_(runs_.size(), -1.0),
           slot_busy_(static_cast<std::size_t>(jobs_), false) {
         // Threads per `swarm sim` child: the cores shared out among the runs at a time (so 1 per
@@ -250,12 +294,20 @@ class Sweep {
     std::vector<std::string> child_args(const swarm::sweep::RunSpec& r, int slot,
                                         std::string* key) const {
         const fs::path rundir = dir_ / "runs" / r.id;
-        std::vector<std::string> a{exe_};
+        std::vector<std::string> a;
         std::vector<std::string> k;
         auto both = [&](const std::string& s) {
             a.push_back(s);
             k.push_back(s);
         };
+        if (plan_.wrap) {
+            const auto i = static_cast<std::size_t>(&r - runs_.data());
+            a.insert(a.end(),
+                     {plan_.wrapper, "--loss", swarm::sweep::format_number(plan_.transport_loss[i]),
+                      "--stats", (rundir / "transport.json").string(), "--"});
+            k.push_back("lossy-netns");
+        }
+        a.push_back(exe_);
         if (o_.engine == "sim") {
             both("sim");
             both(spec_.scenario.string());
@@ -266,7 +318,7 @@ class Sweep {
             both("launch");
             both(spec_.scenario.string());
             both("--time");
-            both("lockstep");
+            both(o_.engine);
             both("--dds");
             both(r.vendor);
             a.push_back("--domain");
@@ -297,10 +349,45 @@ class Sweep {
     void load_result(std::size_t i) {
         try {
             std::ifstream in(run_dir(i) / "summary.json");
-            results_[i] = {"ok", nlohmann::json::parse(in)};
+            results_[i] = {"ok", nlohmann::json::parse(in), std::nullopt};
         } catch (const std::exception&) {
-            results_[i] = {"failed", std::nullopt};
+            results_[i] = {"failed", std::nullopt, std::nullopt};
+            return;
         }
+        load_transport(i);
+    }
+
+    /// Measured transport facts: namespace counters and the agents' received states.
+    void load_transport(std::size_t i) {
+        const fs::path rundir = run_dir(i);
+        nlohmann::json t = nlohmann::json::object();
+        try {
+            if (fs::exists(rundir / "transport.json")) {
+                std::ifstream in(rundir / "transport.json");
+                const auto j = nlohmann::json::parse(in);
+                t["udp_received"] = j.at("udp_received");
+                t["udp_dropped"] = j.at("udp_dropped");
+            }
+            std::vector<nlohmann::json> counters;
+            for (const auto& e : fs::directory_iterator(rundir)) {
+                const auto name = e.path().filename().string();
+                if (name.starts_with("agent_") && name.ends_with(".counters.json")) {
+                    std::ifstream in(e.path());
+                    counters.push_back(nlohmann::json::parse(in));
+                }
+            }
+            if (const auto f = swarm::sweep::delivered_fraction(counters)) {
+                t["delivered_fraction"] = *f;
+            }
+            for (const char* k : {"p50", "p99"}) {
+                if (const auto a = swarm::sweep::mean_state_age(counters, k)) {
+                    t[std::string("state_age_") + k] = *a;
+                }
+            }
+        } catch (const std::exception& e) {
+            logger()->warn("run {}: unreadable transport counters ({})", runs_[i].id, e.what());
+        }
+        if (!t.empty()) results_[i].transport = t;
     }
 
     /// A run whose `done` holds its key and whose summary.json loads is kept (with its wall
@@ -405,7 +492,7 @@ class Sweep {
         if (rc == 0) {
             load_result(i);
         } else {
-            results_[i] = {stopping_ ? "pending" : "failed", std::nullopt};
+            results_[i] = {stopping_ ? "pending" : "failed", std::nullopt, std::nullopt};
         }
         if (results_[i].status == "ok") {
             write_text(rundir / "done",
@@ -484,8 +571,10 @@ const swarm::app::CommandRegistrar kRegisterSweep{
         cmd.add_option("--out", o->out, "Output directory (reused to resume)")->required();
         cmd.add_option("--engine", o->engine,
                        "lockstep: `swarm launch --time lockstep` over DDS (default); sim: "
-                       "`swarm sim` in-process runs (same numbers, much faster)")
-            ->check(CLI::IsMember({"sim", "lockstep"}))
+                       "`swarm sim` in-process runs (same numbers, much faster); realtime: "
+                       "`swarm launch --time realtime` (wall clock, not bit-reproducible; the "
+                       "engine for network.transport_loss)")
+            ->check(CLI::IsMember({"sim", "lockstep", "realtime"}))
             ->capture_default_str();
         cmd.add_option("--jobs,-j", o->jobs, "Runs at a time (default: number of cores)")
             ->check(CLI::NonNegativeNumber);
@@ -505,6 +594,9 @@ const swarm::app::CommandRegistrar kRegisterSweep{
             ->check(CLI::NonNegativeNumber);
         cmd.add_option("--grace", o->grace, "SIGKILL a run this long after SIGINT [s]")
             ->capture_default_str();
+        cmd.add_option("--netns-wrapper", o->netns_wrapper,
+                       "Runs with network.transport_loss > 0: the namespace wrapper (default "
+                       "$SWARM_LOSSY_NETNS, else scripts/lossy-netns.sh of the source tree)");
         cmd.add_flag("!--no-progress", o->progress, "No progress line on stderr");
         cmd.add_flag("--dry-run", o->dry_run, "Validate and list the run ids, run nothing");
         cmd.footer(
