@@ -12,3 +12,6 @@ add_test(NAME theory.ring_delay_check
           ${PROJECT_SOURCE_DIR}/scenarios/paper_table2_pointmass.yaml
           --check $<TARGET_FILE:ring_jacobian_probe>)
 set_tests_properties(theory.ring_delay_check PROPERTIES LABELS unit TIMEOUT 300)
+# The targets that build every binary the unit (and pure) tests run (tests/CMakeLists.txt).
+add_dependencies(swarm_unit_tests ring_jacobian_probe)
+add_dependencies(swarm_pure_unit_tests ring_jacobian_probe)
