@@ -31,11 +31,7 @@ struct SimOptions {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    static const auto log = [] {
-        auto l = swarm::named_logger("sim");
-        l->set_pattern("%n: %v");
-        return l;
-    }();
+    static const auto log = swarm::named_logger("sim", "%n: %v");
     return log;
 }
 

@@ -22,19 +22,7 @@ const swarm::app::CommandRegistrar kRegisterAgent{
         auto cli = std::make_shared<Cli>();
         auto& o = cli->options;
         cmd.add_option("--id", o.id, "Agent id, 0 .. agents.count-1")->required();
-        cmd.add_option("--scenario", o.scenario, "Scenario YAML")->required();
-        cmd.add_option("--dds", cli->vendor, "Middleware: fastdds | cyclonedds")
-            ->capture_default_str();
-        cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
-        cmd.add_option("--seed", o.seed, "Run seed (overrides the scenario's)");
-        cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
-        cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
-        cmd.add_option("--network-config", o.network_config,
-                       "Vendor network XML (default: loopback-only files in qos/)");
-        cmd.add_option("--security", o.security_dir,
-                       "DDS Security keystore made by `swarm keys` (default: off)");
-        cmd.add_option("--identity", o.identity,
-                       "Security identity in the keystore (default: agent_<id>)");
+        swarm::app::add_run_member_options(cmd, o, cli->vendor, "agent_<id>");
         cmd.add_option("--counters", o.counters_file,
                        "Write the per-link counters as JSON to this file every report");
         cmd.add_option("--stats-interval", o.stats_interval, "LinkStats period [s]")
@@ -62,12 +50,7 @@ const swarm::app::CommandRegistrar kRegisterAgent{
         cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
             ->capture_default_str();
         return [cli] {
-            const auto level = spdlog::level::from_str(cli->log_level);
-            if (level == spdlog::level::off && cli->log_level != "off") {
-                throw swarm::ConfigError("--log-level " + cli->log_level +
-                                         ": unknown (trace|debug|info|warn|error|off)");
-            }
-            spdlog::set_level(level);
+            swarm::app::set_log_level(cli->log_level);
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
             cli->options.time = cli->time == "lockstep" ? swarm::agent::TimeMode::kLockstep
                                                         : swarm::agent::TimeMode::kRealtime;

@@ -4,25 +4,29 @@
 
 namespace swarm::agent {
 
+namespace {
+
+/// Adds the counts of a LinkCounters or of another LinkTotals (the same field names).
+template <class Counts>
+void add_counts(LinkTotals& to, const Counts& c) noexcept {
+    to.offered += c.offered;
+    to.dropped += c.dropped;
+    to.delayed += c.delayed;
+    to.used += c.used;
+    to.rejected += c.rejected;
+    to.expired += c.expired;
+    to.forgotten += c.forgotten;
+}
+
+}  // namespace
+
 LinkTotals& LinkTotals::operator+=(const LinkCounters& c) noexcept {
-    offered += c.offered;
-    dropped += c.dropped;
-    delayed += c.delayed;
-    used += c.used;
-    rejected += c.rejected;
-    expired += c.expired;
-    forgotten += c.forgotten;
+    add_counts(*this, c);
     return *this;
 }
 
 LinkTotals& LinkTotals::operator+=(const LinkTotals& t) noexcept {
-    offered += t.offered;
-    dropped += t.dropped;
-    delayed += t.delayed;
-    used += t.used;
-    rejected += t.rejected;
-    expired += t.expired;
-    forgotten += t.forgotten;
+    add_counts(*this, t);
     return *this;
 }
 

@@ -1,10 +1,14 @@
 #include "swarm/app/command.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+
+#include "swarm/common/error.hpp"
 
 namespace swarm::app {
 
@@ -38,6 +42,14 @@ CLI::Validator finite_range(double lo, double hi, bool lo_open) {
             return std::string();
         },
         "FINITE in " + desc);
+}
+
+void set_log_level(const std::string& level) {
+    const auto l = spdlog::level::from_str(level);
+    if (l == spdlog::level::off && level != "off") {
+        throw ConfigError("--log-level " + level + ": unknown (trace|debug|info|warn|error|off)");
+    }
+    spdlog::set_level(l);
 }
 
 bool stop_requested() noexcept { return g_stop.load(std::memory_order_relaxed); }

@@ -15,19 +15,12 @@
 #include "qos_map.hpp"
 #include "swarm/common/clock.hpp"
 #include "swarm/common/error.hpp"
+#include "swarm/common/file.hpp"
 
 namespace swarm::mw::cyclonedds {
 namespace {
 
 std::string error_text(dds_return_t rc) { return dds_strretcode(rc); }
-
-std::string read_file(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw ConfigError("cannot read Cyclone DDS configuration '" + path + "'");
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-}
 
 // A Cyclone domain can be configured only once per process: the first participant on a domain
 // id creates it with its configuration, later ones share it (their configuration is ignored).
@@ -41,7 +34,7 @@ class DomainRegistry {
         std::lock_guard lock(m_);
         auto& d = domains_[id];
         if (d.refs++ > 0) return;
-        const std::string xml = read_file(config_path);
+        const std::string xml = read_config_file(config_path, "Cyclone DDS configuration");
         d.handle = dds_create_domain(id, xml.c_str());
         if (d.handle < 0) {
             const auto rc = d.handle;

@@ -96,11 +96,7 @@ std::vector<recorder::ScenePhase> scene_phases(const std::string& file) {
 int run_mcap(const ExportOptions& o) {
     auto log = logger();
     auto reader = recorder::open_reader(o.file);
-    for (const auto& want : o.topics) {
-        bool found = false;
-        for (const auto& t : reader->topics()) found = found || t.name == want;
-        if (!found) throw ConfigError("--topics: '" + want + "' is not in " + o.file);
-    }
+    recorder::require_topics(*reader, o.topics, o.file);
     recorder::McapExportOptions mo;
     mo.topics = o.topics;
     mo.scene = !o.no_scene;
@@ -129,12 +125,8 @@ int run_export(const ExportOptions& o) {
         if (o.csv_dir.empty()) return kExitOk;
     }
     auto reader = recorder::open_reader(o.file);
+    recorder::require_topics(*reader, o.topics, o.file);
     const auto topics = reader->topics();
-    for (const auto& want : o.topics) {
-        bool found = false;
-        for (const auto& t : topics) found = found || t.name == want;
-        if (!found) throw ConfigError("--topics: '" + want + "' is not in " + o.file);
-    }
     std::error_code ec;
     std::filesystem::create_directories(o.csv_dir, ec);
     if (ec) throw RuntimeError("--csv '" + o.csv_dir + "': cannot create: " + ec.message());

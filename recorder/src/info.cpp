@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "swarm/common/error.hpp"
+
 namespace swarm::recorder {
 
 std::string guid_to_hex(const WriterGuid& guid) {
@@ -195,6 +197,16 @@ std::string to_text(const RecordingSummary& s) {
     }
     o << "Total missing: " << total_missing;
     return o.str();
+}
+
+void require_topics(const StorageReader& reader, const std::vector<std::string>& wanted,
+                    const std::string& path) {
+    const auto topics = reader.topics();
+    for (const auto& want : wanted) {
+        const bool found = std::any_of(topics.begin(), topics.end(),
+                                       [&](const TopicInfo& t) { return t.name == want; });
+        if (!found) throw ConfigError("--topics: '" + want + "' is not in " + path);
+    }
 }
 
 }  // namespace swarm::recorder

@@ -192,12 +192,7 @@ const swarm::app::CommandRegistrar kRecord{
                        "Scenario override FIELD=VALUE of the run (repeatable, stored with the "
                        "scenario; swarm analyze applies them)");
         cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
-        cmd.add_option("--network-config", o->network_config,
-                       "Vendor network XML (default: loopback only)");
-        cmd.add_option("--security", o->security_dir,
-                       "DDS Security keystore made by `swarm keys` (default: off)");
-        cmd.add_option("--identity", o->identity,
-                       "Security identity in the keystore (default: recorder)");
+        swarm::app::add_security_options(cmd, *o, "recorder");
         cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
         cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,
                      "Keep recording after the run's RunControl stop");

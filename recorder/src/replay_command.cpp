@@ -100,12 +100,8 @@ int run_replay(const ReplayOptions& o) {
         mw::maybe_security(o.security_dir, o.identity.empty() ? mw::kReplayIdentity : o.identity);
 
     auto reader = recorder::open_reader(o.file);
+    recorder::require_topics(*reader, o.topics, o.file);
     const auto topics = reader->topics();
-    for (const auto& want : o.topics) {
-        bool found = false;
-        for (const auto& t : topics) found = found || t.name == want;
-        if (!found) throw ConfigError("--topics: '" + want + "' is not in " + o.file);
-    }
     const auto summary = recorder::summarize(*reader, o.file);
 
     auto participant = mw::make_participant(pc);
@@ -178,12 +174,7 @@ const app::CommandRegistrar kReplay{
         cmd.add_option("--dds", o->dds, "Middleware vendor: fastdds | cyclonedds")
             ->capture_default_str();
         cmd.add_option("--domain", o->domain, "DDS domain id")->capture_default_str();
-        cmd.add_option("--network-config", o->network_config,
-                       "Vendor network XML (default: loopback only)");
-        cmd.add_option("--security", o->security_dir,
-                       "DDS Security keystore made by `swarm keys` (default: off)");
-        cmd.add_option("--identity", o->identity,
-                       "Security identity in the keystore (default: replay)");
+        swarm::app::add_security_options(cmd, *o, "replay");
         cmd.add_option("--match-timeout", o->match_timeout,
                        "Wait at most this long for readers before playing [s]")
             ->capture_default_str();

@@ -24,18 +24,7 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
     [](CLI::App& cmd) {
         auto cli = std::make_shared<Cli>();
         auto& o = cli->options;
-        cmd.add_option("--scenario", o.scenario, "Scenario YAML")->required();
-        cmd.add_option("--dds", cli->vendor, "Middleware: fastdds | cyclonedds")
-            ->capture_default_str();
-        cmd.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
-        cmd.add_option("--seed", o.seed, "Run seed (overrides the scenario's)");
-        cmd.add_option("--duration", o.duration, "Scenario duration override [s]");
-        cmd.add_option("--set", o.overrides, "Scenario override FIELD=VALUE (repeatable)");
-        cmd.add_option("--network-config", o.network_config, "Vendor network XML");
-        cmd.add_option("--security", o.security_dir,
-                       "DDS Security keystore made by `swarm keys` (default: off)");
-        cmd.add_option("--identity", o.identity,
-                       "Security identity in the keystore (default: supervisor)");
+        swarm::app::add_run_member_options(cmd, o, cli->vendor, "supervisor");
         cmd.add_option("--start-delay", o.start_delay, "Epoch = ready time + this [s]")
             ->check(swarm::app::finite_range(0.0, 3600.0))
             ->capture_default_str();
@@ -75,7 +64,7 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
         cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
             ->capture_default_str();
         return [cli] {
-            spdlog::set_level(spdlog::level::from_str(cli->log_level));
+            swarm::app::set_log_level(cli->log_level);
             cli->options.vendor = swarm::mw::parse_vendor(cli->vendor);
             cli->options.lockstep = cli->time == "lockstep";
             cli->options.stop = swarm::app::stop_requested;

@@ -59,19 +59,8 @@ struct Options {
 };
 
 std::shared_ptr<spdlog::logger> logger() {
-    static const auto log = [] {
-        auto l = swarm::named_logger("sweep");
-        l->set_pattern("%n: %v");
-        return l;
-    }();
+    static const auto log = swarm::named_logger("sweep", "%n: %v");
     return log;
-}
-
-std::string read_text(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 
 void write_text(const fs::path& file, const std::string& text) {
@@ -308,7 +297,7 @@ class Sweep {
     bool resume_run(std::size_t i) {
         const fs::path rundir = run_dir(i);
         if (!fs::exists(rundir / "done")) return false;
-        std::istringstream done(read_text(rundir / "done"));
+        std::istringstream done(swarm::read_config_file(rundir / "done", "run's done file"));
         std::string stored_key, line;
         while (std::getline(done, line) && line != "--") stored_key += line + '\n';
         std::getline(done, line);

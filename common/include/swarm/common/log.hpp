@@ -10,12 +10,17 @@
 
 namespace swarm {
 
-/// The logger `name`, writing to stderr; the registered one if it exists already. Call it once
-/// per component (e.g. in a function-local static): creating the same name from two threads at
-/// once is not safe.
-inline std::shared_ptr<spdlog::logger> named_logger(const std::string& name) {
+/// The logger `name`, writing to stderr; the registered one if it exists already. A non-empty
+/// `pattern` (spdlog syntax, e.g. "%n: %v" for a command's own one-line messages) is set when
+/// the logger is created. Call it once per component (e.g. in a function-local static):
+/// creating the same name from two threads at once is not safe.
+inline std::shared_ptr<spdlog::logger> named_logger(const std::string& name,
+                                                    const std::string& pattern = {}) {
     auto l = spdlog::get(name);
-    if (!l) l = spdlog::stderr_color_mt(name);
+    if (!l) {
+        l = spdlog::stderr_color_mt(name);
+        if (!pattern.empty()) l->set_pattern(pattern);
+    }
     return l;
 }
 

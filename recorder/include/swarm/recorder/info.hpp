@@ -56,6 +56,11 @@ struct RecordingSummary {
 /// Reads the whole recording once (without payloads). Throws RecordingFormatError.
 RecordingSummary summarize(const StorageReader& reader, const std::string& path);
 
+/// Throws ConfigError "--topics: 'NAME' is not in PATH" for the first of `wanted` that the
+/// recording at `path` has no topic of (the --topics check of replay and export).
+void require_topics(const StorageReader& reader, const std::vector<std::string>& wanted,
+                    const std::string& path);
+
 /// Gap analysis of one writer's sequence numbers (any order, duplicates allowed).
 WriterSummary analyze_sequences(std::vector<std::uint64_t> seqs);
 
