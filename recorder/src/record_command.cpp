@@ -222,12 +222,7 @@ const swarm::app::CommandRegistrar kRecord{
                        "Scenario override FIELD=VALUE of the run (repeatable, stored with the "
                        "scenario; swarm analyze applies them)");
         cmd.add_option("--seed", o->seed, "Seed of the run (stored in the record)");
-        cmd.add_option("--network-config", o->network_config,
-                       "Vendor network XML (default: loopback only)");
-        cmd.add_option("--security", o->security_dir,
-                       "DDS Security keystore made by `swarm keys` (default: off)");
-        cmd.add_option("--identity", o->identity,
-                       "Security identity in the keystore (default: recorder)");
+        swarm::app::add_security_options(cmd, *o, "recorder");
         cmd.add_option("--format", o->format,
                        "Storage format: sqlite (a .swrec that swarm info/replay/analyze read) | "
                        "mcap (MCAP with JSON channels, as swarm export --mcap; read by Foxglove "
