@@ -1,4 +1,4 @@
-swarm_unit_test(guidance_unit_test
+swarm_unit_test(guidance_unit_test PURE
                 SOURCES potential_test.cpp neighbours_test.cpp analysis_test.cpp commands_test.cpp
                         metrics_test.cpp formation_sim_test.cpp cell_list_test.cpp
                 LIBS swarm::guidance)
@@ -12,3 +12,6 @@ add_test(NAME theory.ring_delay_check
           ${PROJECT_SOURCE_DIR}/scenarios/paper_table2_pointmass.yaml
           --check $<TARGET_FILE:ring_jacobian_probe>)
 set_tests_properties(theory.ring_delay_check PROPERTIES LABELS unit TIMEOUT 300)
+# The targets that build every binary the unit (and pure) tests run (tests/CMakeLists.txt).
+add_dependencies(swarm_unit_tests ring_jacobian_probe)
+add_dependencies(swarm_pure_unit_tests ring_jacobian_probe)
