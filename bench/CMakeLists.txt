@@ -22,3 +22,7 @@ add_executable(mcap_bench mcap_bench.cpp)
 target_include_directories(mcap_bench PRIVATE ${PROJECT_SOURCE_DIR}/recorder/src)
 target_link_libraries(mcap_bench PRIVATE swarm::recorder_mcap swarm::codec swarm::warnings
                       swarm::sanitizers)
+
+# The per-process floor of a DDS participant (scripts/agent-cost.sh --idle, issue 14).
+add_executable(idle_participant idle_participant.cpp)
+target_link_libraries(idle_participant PRIVATE swarm::mw swarm::warnings)

@@ -376,7 +376,10 @@ int realtime_loop(Session& s) {
                 s.link->publish_beacon(x0);
                 last_initial = now_wall;
             }
-            std::this_thread::sleep_for(10ms);
+            // Until the start, wake for the RunControl (or after 50 ms for the rest): polling
+            // every 10 ms cost each waiting agent 100 wake-ups a second, which at 100 agents
+            // took CPU from the discovery the start waits for (docs/benchmarks.md).
+            (void)s.run->wait(50ms);
             return std::nullopt;
         }
         if (!started) {
