@@ -453,7 +453,17 @@ int run_supervisor(const SupervisorOptions& o) {
         Announcements announced(static_cast<std::uint32_t>(scenario.agents.count));
         std::vector<mw::Received<msg::AgentState>> buf;
         const auto t0 = std::chrono::steady_clock::now();
+        auto next_progress = t0 + 5s;
         while (!announced.complete(static_cast<std::size_t>(o.wait_agents)) && !o.stop()) {
+            if (const auto now = std::chrono::steady_clock::now(); now >= next_progress) {
+                // Discovery progress (docs/benchmarks.md measures the start time vs N from it).
+                log->info(
+                    "after {:.0f} s: {} of {} agents announced, {} of them do not see every "
+                    "other one yet",
+                    std::chrono::duration<double>(now - t0).count(), announced.states().size(),
+                    o.wait_agents, announced.partial());
+                next_progress += 5s;
+            }
             if (std::chrono::steady_clock::now() - t0 >
                 std::chrono::duration<double>(o.wait_timeout)) {
                 log->warn(
