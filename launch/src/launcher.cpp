@@ -113,6 +113,8 @@ void stop_all(std::vector<Child>& children, double grace) {
 
 }  // namespace
 
+double start_spacing(int agents) noexcept { return agents > 40 ? 0.1 : 0.0; }
+
 AgentEvent parse_agent_event(const std::string& text, const std::string& option) {
     const auto eq = text.find('=');
     try {
@@ -343,13 +345,29 @@ class Launch {
         start(agents_[id], "agent " + std::to_string(id), a, agent_file(id, ".log"));
     }
 
-    /// Every agent but the --start-late ones, which monitor() starts at their time.
+    /// Every agent but the --start-late ones, which monitor() starts at their time; one every
+    /// start_spacing seconds (discovery one newcomer at a time, see start_spacing()).
     void start_agents() {
         agents_.resize(static_cast<std::size_t>(plan_.n));
         for (const auto& e : o_.start_late) late_[e.id] = e.t;
         for (const auto& e : o_.kill) kills_[e.id] = e.t;
+        const double spacing = o_.start_spacing >= 0.0 ? o_.start_spacing : start_spacing(plan_.n);
+        const auto t0 = std::chrono::steady_clock::now();
+        int started = 0;
         for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(plan_.n); ++id) {
-            if (!late_.count(id)) start_agent(id, false);
+            if (late_.count(id)) continue;
+            if (spacing > 0.0 && started > 0) {
+                std::this_thread::sleep_until(
+                    t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(spacing * started)));
+            }
+            if (o_.stop()) return;
+            start_agent(id, false);
+            ++started;
+        }
+        if (spacing > 0.0) {
+            logger()->info("{} agents started {:.2f} s apart in {:.1f} s", started, spacing,
+                           seconds_since(t0));
         }
     }
 

@@ -31,8 +31,10 @@ struct LaunchOptions {
     std::string log_level = "info";
     /// DDS Security keystore (`swarm keys`), passed to every child; empty = off.
     std::string security;
-    double start_delay = 1.0;             ///< supervisor: epoch after the agents announced [s]
-    double grace = 5.0;                   ///< SIGINT/SIGTERM -> SIGKILL after this [s]
+    double start_delay = 1.0;  ///< supervisor: epoch after the agents announced [s]
+    double grace = 5.0;        ///< SIGINT/SIGTERM -> SIGKILL after this [s]
+    /// Wall time between two agent process starts [s]; negative = by size (start_spacing()).
+    double start_spacing = -1.0;
     std::vector<AgentEvent> start_late;   ///< start these agents at t instead of at once
     std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
     std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
@@ -50,6 +52,13 @@ struct LaunchOptions {
     std::function<bool()> stop = [] { return false; };
     std::string command_line;  ///< recorded in the launch's run info (the CLI passes its own)
 };
+
+/// The spacing of agent starts for N agents when none is given: 0 up to 40 agents; above, 0.1 s.
+/// Started all at once, 100 Cyclone participants on 2 cores never finished discovery: every
+/// pair's reliable endpoint discovery at once overflowed the sockets (about 170 000 UDP receive
+/// buffer drops in one start) and 49 of 100 agents had announced after 100 s
+/// (docs/benchmarks.md); one newcomer at a time is discovered in tens of milliseconds.
+[[nodiscard]] double start_spacing(int agents) noexcept;
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.
 [[nodiscard]] AgentEvent parse_agent_event(const std::string& text, const std::string& option);
