@@ -113,7 +113,7 @@ void stop_all(std::vector<Child>& children, double grace) {
 
 }  // namespace
 
-double start_spacing(int agents) noexcept { return agents > 40 ? 0.1 : 0.0; }
+double start_spacing(int /*agents*/) noexcept { return 0.0; }
 
 AgentEvent parse_agent_event(const std::string& text, const std::string& option) {
     const auto eq = text.find('=');
@@ -346,7 +346,7 @@ class Launch {
     }
 
     /// Every agent but the --start-late ones, which monitor() starts at their time; one every
-    /// start_spacing seconds (discovery one newcomer at a time, see start_spacing()).
+    /// --start-spacing seconds (0: all at once).
     void start_agents() {
         agents_.resize(static_cast<std::size_t>(plan_.n));
         for (const auto& e : o_.start_late) late_[e.id] = e.t;

@@ -33,7 +33,7 @@ struct LaunchOptions {
     std::string security;
     double start_delay = 1.0;  ///< supervisor: epoch after the agents announced [s]
     double grace = 5.0;        ///< SIGINT/SIGTERM -> SIGKILL after this [s]
-    /// Wall time between two agent process starts [s]; negative = by size (start_spacing()).
+    /// Wall time between two agent process starts [s]; negative = start_spacing(N).
     double start_spacing = -1.0;
     std::vector<AgentEvent> start_late;   ///< start these agents at t instead of at once
     std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
@@ -53,11 +53,11 @@ struct LaunchOptions {
     std::string command_line;  ///< recorded in the launch's run info (the CLI passes its own)
 };
 
-/// The spacing of agent starts for N agents when none is given: 0 up to 40 agents; above, 0.1 s.
-/// Started all at once, 100 Cyclone participants on 2 cores never finished discovery: every
-/// pair's reliable endpoint discovery at once overflowed the sockets (about 170 000 UDP receive
-/// buffer drops in one start) and 49 of 100 agents had announced after 100 s
-/// (docs/benchmarks.md); one newcomer at a time is discovered in tens of milliseconds.
+/// Wall time between two agent process starts [s] (`swarm launch --start-spacing`, default 0:
+/// all at once). Measured at 60 and 100 Cyclone agents (docs/benchmarks.md, "100 agents at
+/// 50 Hz"): spaced 0.1 s apart, the 60-agent start had no UDP receive-buffer drops but took
+/// longer in all (12.6 s against 10.2 s), and the 100-agent start stalled as before (48 of 100
+/// announced after 100 s), so the default stays 0; the option is there to measure with.
 [[nodiscard]] double start_spacing(int agents) noexcept;
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.
