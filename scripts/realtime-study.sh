@@ -1,0 +1,17 @@
+#!/bin/sh
+# Realtime part of the study's second edition (issue 19, docs/study.md "Realtime over DDS"):
+#   scripts/realtime-study.sh VENDOR REPEAT [OUT_BASE]       (root: network namespaces)
+# runs sweeps/realtime_study.yaml once with `--engine realtime` for VENDOR (cyclonedds|fastdds)
+# into OUT_BASE/realtime_VENDOR_rREPEAT (default OUT_BASE results/). 8 runs of 100 s, 4 at a
+# time (each in its own lossy namespace, so DDS domains never meet): about 4-5 min of wall
+# time. Timing-sensitive: on a shared machine run it alone (here: /work/tools/exclusive).
+# Repeats (REPEAT = 1, 2, 3, ...) give the run-to-run spread; rerunning one resumes it.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+vendor=$1
+rep=$2
+out=${3:-$root/results}/realtime_${vendor}_r$rep
+swarm=${SWARM:-$root/build/bin/swarm}
+SWARM_NETNS_PREFIX=${SWARM_NETNS_PREFIX:-sf19-rt} "$swarm" sweep "$root/sweeps/realtime_study.yaml" \
+    --engine realtime --vendor "$vendor" --out "$out" --jobs "${JOBS:-4}" \
+    --domain-base "${DOMAIN_BASE:-209}" --timeout 240 --no-progress

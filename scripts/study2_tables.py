@@ -1,0 +1,232 @@
+#!/usr/bin/python3
+"""Tables and figures of the study's second edition (issue 19, docs/study.md) from sweep outputs.
+
+Usage: /usr/bin/python3 scripts/study2_tables.py KIND DIR [DIR...] [--figure PNG] [--phases A,B]
+
+KIND      vehicles | bursty | jitter | realtime | model
+DIR       a `swarm sweep` output directory (its results.csv); several DIRs of the same sweep
+          (realtime repeats) are pooled: their rows of one configuration are the repeats.
+
+A configuration is a run id without its `+seed=N` part; every table row is one configuration
+with, over its rows (seeds and/or repeats): n, per phase the number converged, the median
+[min, max] of the convergence time (converged rows only) and of the energy gap to the reference
+run, and the whole run's minimum separation; realtime rows also get the UDP drop fraction, the
+delivered fraction and the state age p50 / p99 (mean over the agents of their percentiles).
+Markdown on stdout.
+"""
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def num(text):
+    if text in ("", None):
+        return math.nan
+    if text in ("true", "True"):
+        return 1.0
+    if text in ("false", "False"):
+        return 0.0
+    return float(text)
+
+
+def load(dirs):
+    rows = []
+    for rep, d in enumerate(dirs):
+        path = os.path.join(d, "results.csv")
+        if not os.path.exists(path):
+            sys.exit(f"study2_tables.py: {path}: no such file (run the sweep first)")
+        with open(path, newline="") as f:
+            for r in csv.DictReader(f):
+                r["_repeat"] = rep
+                r["_dir"] = d
+                r["_config"] = re.sub(r"\+?seed=\d+$", "", r["run_id"]) or "ideal"
+                rows.append(r)
+    return rows
+
+
+def fmt(v, digits=3):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "-"
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if a >= 100:
+        return f"{v:.0f}"
+    if a < 1e-3:
+        return f"{v:.1e}"
+    return f"{v:.{digits}g}"
+
+
+def mmm(values, digits=3):
+    v = np.array([x for x in values if not math.isnan(x)])
+    if len(v) == 0:
+        return "-"
+    if len(v) == 1:
+        return fmt(float(v[0]), digits)
+    return f"{fmt(float(np.median(v)), digits)} [{fmt(float(v.min()), digits)}, {fmt(float(v.max()), digits)}]"
+
+
+def age_split(run_dir, dt=0.02):
+    """Pooled state-age histogram of a realtime run's agents (counters.json timing.state_age_s):
+    fractions of uses with age < -dt/2 (the peer had already done this step: newer than the
+    in-process engine uses), |age| < dt/2 (the state the in-process engine uses) and >= dt/2
+    (one period or more older)."""
+    import glob
+    import json
+    ahead = same = older = 0
+    late = steps = 0
+    for path in glob.glob(os.path.join(run_dir, "**", "counters.json"), recursive=True):
+        with open(path) as f:
+            j = json.load(f)
+        late += j.get("late_steps", 0)
+        steps += j.get("steps", 0)
+        h = j.get("timing", {}).get("state_age_s")
+        if not h:
+            continue
+        ahead += h.get("under", 0)
+        older += h.get("over", 0)
+        for i, c in h["bins"]:
+            age = h["lo"] + (i + 0.5) * h["width"]
+            if age < -dt / 2:
+                ahead += c
+            elif age < dt / 2:
+                same += c
+            else:
+                older += c
+    n = ahead + same + older
+    frac = (ahead / n, same / n, older / n) if n else (math.nan,) * 3
+    return frac + ((late / steps) if steps else math.nan,)
+
+
+def groups(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["_config"], []).append(r)
+    return out
+
+
+def relabel(kind, rows):
+    """Readable configuration names: bursty -> mean loss m and burst length L [samples];
+    jitter -> distribution, scale j and the fixed part; others unchanged."""
+    for r in rows:
+        if kind == "bursty":
+            if r.get("gilbert_elliott") == "true":
+                pgb, pbg = num(r["ge_p_good_to_bad"]), num(r["ge_p_bad_to_good"])
+                m = pgb / (pgb + pbg)
+                r["_config"] = f"Gilbert-Elliott, mean loss {m:.2g}, mean burst {1 / pbg:.3g} samples"
+            elif num(r.get("loss") or "0") > 0:
+                r["_config"] = f"Bernoulli, loss {num(r['loss']):.2g}"
+            else:
+                r["_config"] = "ideal (reference)"
+        elif kind == "jitter":
+            lat = num(r.get("latency") or "0")
+            j = num(r.get("jitter") or "0")
+            dist = r.get("jitter_distribution") or "uniform"
+            dr = " + dead reckoning" if r.get("dead_reckoning") == "true" else ""
+            if j == 0:
+                r["_config"] = (f"fixed {lat:g} s{dr}" if lat > 0 else "ideal (reference)")
+            else:
+                r["_config"] = f"{lat:g} s + {dist} jitter, scale {j:g} s{dr}"
+
+
+def table(rows, phases, realtime=False, label="configuration"):
+    head = [label, "n ok"]
+    for p in phases:
+        head += [f"{p} conv.", f"{p} conv. time [s]", f"{p} energy gap [m²/s]"]
+    head += ["min separation [m]"]
+    if realtime:
+        head += ["UDP drop", "delivered", "state age p50 [s]", "state age p99 [s]",
+                 "uses: peer ahead / same step / >= 1 period old", "late steps"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for cfg, rs in groups(rows).items():
+        ok = [r for r in rs if r["status"] == "ok"]
+        cells = [cfg, f"{len(ok)}/{len(rs)}"]
+        for p in phases:
+            conv = [num(r.get(f"{p}_converged")) for r in ok]
+            times = [num(r.get(f"{p}_convergence_time")) for r in ok if num(r.get(f"{p}_converged")) == 1]
+            cells += [f"{int(np.nansum(conv))}/{len(ok)}", mmm(times), mmm([num(r.get(f"{p}_energy_gap")) for r in ok])]
+        cells.append(mmm([num(r.get("min_separation")) for r in ok]))
+        if realtime:
+            cells += [mmm([num(r.get(c)) for r in ok], 3) for c in
+                      ("udp_drop_fraction", "delivered_fraction", "state_age_p50", "state_age_p99")]
+            splits = [age_split(os.path.join(r["_dir"], "runs", r["run_id"])) for r in ok]
+            cells.append(" / ".join(mmm([sp[k] for sp in splits], 2) for k in range(3)))
+            cells.append(mmm([sp[3] for sp in splits], 2))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def med(rows, col):
+    v = [num(r[col]) for r in rows if r["status"] == "ok" and not math.isnan(num(r[col]))]
+    return (float(np.median(v)), float(min(v)), float(max(v))) if v else (math.nan,) * 3
+
+
+def fig_vehicles(rows, path):
+    fig, axs = plt.subplots(1, 3, figsize=(14, 4))
+    for vi, veh in enumerate(("pointmass", "linear6dof", "nonlinear6dof")):
+        vr = [r for r in rows if r.get("vehicle", "linear6dof") == veh or
+              (veh == "nonlinear6dof" and r["_config"].startswith("nl:"))]
+        if veh != "nonlinear6dof":
+            vr = [r for r in vr if not r["_config"].startswith("nl:")]
+        for lat, ls in ((0.0, "-"), (0.1, "--"), (0.2, ":")):
+            sel = [r for r in vr if num(r.get("latency", "0") or "0") == lat and
+                   num(r.get("dead_reckoning", "0") or "0") == 0]
+            losses = sorted({num(r.get("loss", "0") or "0") for r in sel})
+            if not losses:
+                continue
+            for ai, (colname, ylab) in enumerate((("B_energy_gap", "phase B energy gap [m²/s]"),
+                                                 ("min_separation", "min separation [m]"),
+                                                 ("B_converged", "phase B: fraction of seeds converged"))):
+                m = [med([r for r in sel if num(r.get("loss", "0") or "0") == x], colname) for x in losses]
+                if colname == "B_converged":  # a fraction, not a median
+                    m = [(float(np.mean([num(r[colname]) for r in sel if r["status"] == "ok" and
+                                         num(r.get("loss", "0") or "0") == x])),) * 3 for x in losses]
+                axs[ai].errorbar(np.array(losses) + 0.008 * (vi - 1), [a for a, _, _ in m],
+                                 yerr=[[a - lo for a, lo, _ in m], [hi - a for a, _, hi in m]],
+                                 fmt="o" + ls, color=f"C{vi}", ms=3, capsize=2,
+                                 label=f"{veh}, latency {lat:g} s")
+                axs[ai].set_ylabel(ylab)
+    for ax in axs:
+        ax.set_xlabel("loss (Bernoulli, per sample)")
+        ax.grid(alpha=0.3)
+    axs[0].set_yscale("symlog", linthresh=1e-3)
+    axs[1].axhline(2.0, color="k", lw=0.8)
+    axs[0].legend(fontsize=6)
+    fig.suptitle("Table 2 schedule: point mass vs linear / nonlinear 6-DOF (median, min-max over seeds)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("kind", choices=["vehicles", "bursty", "jitter", "realtime", "model"])
+    ap.add_argument("dirs", nargs="+")
+    ap.add_argument("--figure")
+    ap.add_argument("--phases", default="A,B,C")
+    ap.add_argument("--extra", action="append", default=[],
+                    help="PREFIX=DIR: rows of another sweep, their configurations prefixed")
+    a = ap.parse_args()
+    phases = a.phases.split(",")
+    rows = load(a.dirs)
+    for e in a.extra:
+        prefix, d = e.split("=", 1)
+        for r in load([d]):
+            r["_config"] = prefix + ":" + r["_config"]
+            rows.append(r)
+    relabel(a.kind, rows)
+    print(table(rows, phases, realtime=a.kind == "realtime"))
+    if a.figure and a.kind == "vehicles":
+        fig_vehicles(rows, a.figure)
+
+
+if __name__ == "__main__":
+    main()
