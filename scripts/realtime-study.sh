@@ -1,6 +1,7 @@
 #!/bin/sh
 # Realtime part of the study's second edition (issue 19, docs/study.md "Realtime over DDS"):
 #   scripts/realtime-study.sh VENDOR REPEAT [OUT_BASE]       (root: network namespaces)
+# (then runs/<id>/full/: `swarm analyze --full-frames` of each record, see the end)
 # runs sweeps/realtime_study.yaml once with `--engine realtime` for VENDOR (cyclonedds|fastdds)
 # into OUT_BASE/realtime_VENDOR_rREPEAT (default OUT_BASE results/). 8 runs of 100 s, 4 at a
 # time (each in its own lossy namespace, so DDS domains never meet): about 4-5 min of wall
@@ -15,3 +16,11 @@ swarm=${SWARM:-$root/build/bin/swarm}
 SWARM_NETNS_PREFIX=${SWARM_NETNS_PREFIX:-sf19-rt} "$swarm" sweep "$root/sweeps/realtime_study.yaml" \
     --engine realtime --vendor "$vendor" --out "$out" --jobs "${JOBS:-4}" \
     --domain-base "${DOMAIN_BASE:-209}" --timeout 240 --no-progress
+# The launcher's summary uses partial frames; under real loss the recorder (in the same lossy
+# namespace) loses states too, so a phase-end frame can miss agents. Re-analyse every record
+# with every agent in every frame (interpolated across lost states): runs/<id>/full/.
+for rec in "$out"/runs/*/record.swrec; do
+    d=$(dirname "$rec")
+    [ -f "$d/full/summary.json" ] || "$swarm" analyze "$rec" --full-frames --out "$d/full" \
+        > "$d/full.log" 2>&1 || echo "analyze failed: $d (see $d/full.log)" >&2
+done

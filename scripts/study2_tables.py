@@ -38,6 +38,40 @@ def num(text):
     return float(text)
 
 
+def full_frames(rows):
+    """Realtime rows: replace the phase metrics by those of runs/<id>/full/summary.json
+    (`swarm analyze record.swrec --full-frames`, written by scripts/realtime-study.sh) where it
+    exists, and recompute the energy gap against the reference run of the same directory. The
+    launcher's own summary uses partial frames, and under real transport loss the recorder loses
+    states too: a phase-end frame can then hold only the agents whose last state arrived (seen:
+    5 of 9 at t = 100 s), which corrupts every phase-end metric (energy, pattern)."""
+    import json
+    by_dir = {}
+    for r in rows:
+        path = os.path.join(r["_dir"], "runs", r["run_id"], "full", "summary.json")
+        if r["status"] != "ok" or not os.path.exists(path):
+            continue
+        with open(path) as f:
+            s = json.load(f)
+        r["_full"] = True
+        for ph in s["phases"]:
+            p = ph["name"]
+            r[f"{p}_converged"] = "1" if ph["converged"] else "0"
+            r[f"{p}_convergence_time"] = (str(ph["t_converge"] - ph["t_start"])
+                                          if ph["converged"] else "")
+            r[f"{p}_energy_end"] = str(ph["energy_end"])
+            r[f"{p}_pattern_error"] = str(ph["max_radius_error"])
+        r["min_separation"] = str(min(ph["min_separation"] for ph in s["phases"]))
+        by_dir.setdefault(r["_dir"], {})[r["run_id"]] = r
+    for d, runs in by_dir.items():
+        for r in runs.values():
+            ref = runs.get(r["reference_id"] or r["run_id"])
+            for key in list(r):
+                if key.endswith("_energy_end"):
+                    p = key[: -len("_energy_end")]
+                    r[f"{p}_energy_gap"] = (str(num(r[key]) - num(ref[key])) if ref else "")
+
+
 def load(dirs):
     rows = []
     for rep, d in enumerate(dirs):
@@ -84,7 +118,7 @@ def age_split(run_dir, dt=0.02):
     import json
     ahead = same = older = 0
     late = steps = 0
-    for path in glob.glob(os.path.join(run_dir, "**", "counters.json"), recursive=True):
+    for path in glob.glob(os.path.join(run_dir, "agent_*.counters.json")):
         with open(path) as f:
             j = json.load(f)
         late += j.get("late_steps", 0)
@@ -214,6 +248,7 @@ def main():
     ap.add_argument("--phases", default="A,B,C")
     ap.add_argument("--extra", action="append", default=[],
                     help="PREFIX=DIR: rows of another sweep, their configurations prefixed")
+    ap.add_argument("--seed", help="only the rows of this seed (e.g. the seed flown in realtime)")
     a = ap.parse_args()
     phases = a.phases.split(",")
     rows = load(a.dirs)
@@ -222,6 +257,10 @@ def main():
         for r in load([d]):
             r["_config"] = prefix + ":" + r["_config"]
             rows.append(r)
+    if a.kind == "realtime":
+        full_frames(rows)
+    if a.seed:
+        rows = [r for r in rows if r["seed"] == a.seed]
     relabel(a.kind, rows)
     print(table(rows, phases, realtime=a.kind == "realtime"))
     if a.figure and a.kind == "vehicles":

@@ -1,4 +1,5 @@
-// `swarm analyze FILE --out DIR [--scenario FILE] [--dt S] [--max-gap S] [--states-csv]`: the
+// `swarm analyze FILE --out DIR [--scenario FILE] [--dt S] [--max-gap S] [--full-frames]
+// [--states-csv]`: the
 // metrics and summary.json of `swarm sim`, computed from the recorded agent states, plus
 // trajectory.csv (the format scripts/plot.py reads) and link_stats.csv. The scenario comes from
 // the recording's metadata unless given. The work is recorder::analyze_recording(), the same
@@ -26,6 +27,7 @@ struct AnalyzeOptions {
     double dt = 0.0;
     double max_gap = 0.5;
     bool states_csv = false;
+    bool full_frames = false;
 };
 
 std::shared_ptr<spdlog::logger> logger() {
@@ -44,6 +46,7 @@ int run_analyze(const AnalyzeOptions& o) {
     if (!o.scenario.empty()) ao.scenario = sim::load_scenario(o.scenario);
     ao.frame_dt = o.dt;
     ao.max_gap_s = o.max_gap;
+    ao.partial = !o.full_frames;
     ao.write_states_csv = o.states_csv;
     ao.info.engine = "recording";
     ao.info.command_line = app::command_line();
@@ -72,6 +75,10 @@ const app::CommandRegistrar kAnalyze{
                        "Leave an agent out of a frame when its states around it are further "
                        "apart [s]")
             ->capture_default_str();
+        cmd.add_flag("--full-frames", o->full_frames,
+                     "Every frame holds every agent (the agents' common time span, interpolated "
+                     "across lost states): for a run in which no agent joined late or stopped "
+                     "early whose recorder lost states, e.g. under real transport loss");
         cmd.add_flag("--states-csv", o->states_csv,
                      "Also write states.csv (every used state sample)");
         return [o] { return run_analyze(*o); };

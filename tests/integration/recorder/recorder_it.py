@@ -295,6 +295,33 @@ def case_analyze(a):
         check(k in s_an, f"analyze's summary.json lacks '{k}'")
         close(s_sim[k], s_an[k], k)
     log(f"analyze: trajectory.csv identical, summary sections {compared} equal")
+    # A recorder that lost the last states of two agents (as under real transport loss, issue
+    # 19): by default the last frame holds only the agents whose last state arrived;
+    # --full-frames keeps every agent in every frame and ends at the agents' common span.
+    lines = t_sim.splitlines()
+    t_last = lines[-1].split(",")[0]
+    cut = [ln for ln in lines if not (ln.split(",")[0] == t_last and ln.split(",")[1] in ("0", "1"))]
+    lossy_csv, lossy_rec = os.path.join(a.work, "lossy.csv"), os.path.join(a.work, "lossy.swrec")
+    with open(lossy_csv, "w") as f:
+        f.write("\n".join(cut) + "\n")
+    r = run([a.traj2rec, lossy_csv, scenario, lossy_rec, "3"])
+    check(r.returncode == 0, f"trajectory_to_recording (lossy) failed: {r.stderr}")
+    counts = {}
+    for mode, extra in (("partial", []), ("full", ["--full-frames"])):
+        out = os.path.join(a.work, "lossy_" + mode)
+        r = run([a.swarm, "analyze", lossy_rec, "--out", out] + extra, timeout=120)
+        check(r.returncode == 0, f"swarm analyze {extra} failed: {r.stderr}")
+        per_t = {}
+        for ln in open(os.path.join(out, "trajectory.csv")).read().splitlines()[1:]:
+            per_t.setdefault(ln.split(",")[0], set()).add(ln.split(",")[1])
+        counts[mode] = per_t
+    n = len(counts["full"][next(iter(counts["full"]))])
+    check(n >= 3, f"expected >= 3 agents, got {n}")
+    check(len(counts["partial"][t_last]) == n - 2,
+          f"partial frames: last frame should miss 2 agents: {sorted(counts['partial'][t_last])}")
+    check(t_last not in counts["full"] and all(len(v) == n for v in counts["full"].values()),
+          "--full-frames: every frame must hold every agent and the last (partial) one be gone")
+    log(f"analyze --full-frames: last frame {t_last} dropped, {len(counts['full'])} full frames")
     # Without a scenario in the metadata: a clear usage error.
     bare = os.path.join(a.work, "bare.swrec")
     r = run([a.swarm, "record", "--out", bare, "--dds", "cyclonedds", "--domain", str(a.domain),
