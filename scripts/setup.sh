@@ -21,6 +21,8 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   # plots (Debian's python3, /usr/bin/python3)
   python3 python3-numpy python3-matplotlib
+  # sweep files in scripts/ring_delay_theory.py, scripts/study2_tables.py --self-test
+  python3-yaml
   # bench/numpy_step.py: the numpy + cKDTree reference of the engine benchmark
   python3-scipy
   # deployment checks: compose validation and network namespaces

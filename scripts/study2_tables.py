@@ -12,7 +12,8 @@ with, over its rows (seeds and/or repeats): n, per phase the number converged, t
 [min, max] of the convergence time (converged rows only) and of the energy gap to the reference
 run, and the whole run's minimum separation; realtime rows also get the UDP drop fraction, the
 delivered fraction and the state age p50 / p99 (mean over the agents of their percentiles).
-Markdown on stdout.
+Markdown on stdout.  `--self-test` (test study.tables_check) checks the arithmetic and the
+committed sweep files.
 """
 import argparse
 import csv
@@ -240,7 +241,80 @@ def fig_vehicles(rows, path):
     fig.savefig(path, dpi=110)
 
 
+def self_test(root):
+    """Checks of this script's arithmetic and of the committed sweep files it reads (test
+    study.tables_check): the bursty-loss sweep's Gilbert-Elliott rows have the stationary mean
+    loss and burst length they claim; the jitter sweep's rows have the mean latency they claim;
+    the age classification and the full-frame energy gap on synthetic data."""
+    import json
+    import tempfile
+
+    import yaml  # python3-yaml (scripts/setup.sh)
+
+    failures = []
+
+    def expect(cond, what):
+        if not cond:
+            failures.append(what)
+
+    with open(os.path.join(root, "sweeps", "bursty_loss.yaml")) as f:
+        sw = yaml.safe_load(f)
+    seen = set()
+    for g in sw["grids"]:
+        vals = {a["field"].split(".")[-1]: a["values"][0] for a in g["axes"]}
+        if not vals.get("gilbert_elliott"):
+            continue
+        pgb, pbg = vals["ge_p_good_to_bad"], vals["ge_p_bad_to_good"]
+        m, length = pgb / (pgb + pbg), 1 / pbg
+        expect(vals.get("ge_loss_bad") == 1, f"{g['name']}: ge_loss_bad must be 1")
+        expect(min(abs(m - x) for x in (0.3, 0.5)) < 1e-9, f"{g['name']}: mean loss {m}")
+        expect(min(abs(length - x) for x in (2, 5, 25)) < 1e-9, f"{g['name']}: burst {length}")
+        seen.add((round(m, 6), round(length, 6)))
+    expect(len(seen) == 6, f"bursty_loss.yaml: expected 6 (mean, burst) pairs, got {sorted(seen)}")
+
+    with open(os.path.join(root, "sweeps", "latency_jitter.yaml")) as f:
+        sw = yaml.safe_load(f)
+    for g in sw["grids"]:
+        vals = {a["field"].split(".")[-1]: a["values"][0] for a in g["axes"]}
+        lat, j = vals.get("latency", 0), vals.get("jitter", 0)
+        dist = vals.get("jitter_distribution", "uniform")
+        mean = lat + (j / 2 if dist == "uniform" else j if dist == "exponential" else 0) * (j > 0)
+        want = 0.3 if vals.get("dead_reckoning") else 0.06
+        expect(abs(mean - want) < 1e-9, f"latency_jitter.yaml {g['name']}: mean {mean} != {want}")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        run = os.path.join(tmp, "runs", "r")
+        os.makedirs(run)
+        h = {"lo": -0.1, "width": 1e-4, "under": 0, "over": 1,
+             "bins": [[799, 2], [1000, 5], [1200, 2]]}  # ages -0.02, 0, 0.02 s; 1 beyond range
+        with open(os.path.join(run, "agent_0.counters.json"), "w") as f:
+            json.dump({"steps": 100, "late_steps": 3, "timing": {"state_age_s": h}}, f)
+        ahead, same, older, late = age_split(run)
+        expect(abs(ahead - 0.2) < 1e-12 and abs(same - 0.5) < 1e-12 and abs(older - 0.3) < 1e-12
+               and abs(late - 0.03) < 1e-12, f"age_split: {ahead, same, older, late}")
+        rows = []
+        for rid, e_b in (("ref", 22.5), ("x", 23.0)):
+            d = os.path.join(tmp, "runs", rid, "full")
+            os.makedirs(d)
+            with open(os.path.join(d, "summary.json"), "w") as f:
+                json.dump({"phases": [{"name": "B", "converged": True, "t_converge": 60.0,
+                                       "t_start": 40.0, "energy_end": e_b, "max_radius_error": 0.1,
+                                       "min_separation": 3.0}]}, f)
+            rows.append({"_dir": tmp, "run_id": rid, "status": "ok", "reference_id": "ref",
+                         "B_energy_end": "-1", "B_energy_gap": "-99"})
+        full_frames(rows)
+        expect(abs(num(rows[1]["B_energy_gap"]) - 0.5) < 1e-12 and num(rows[0]["B_energy_gap"]) == 0
+               and abs(num(rows[1]["B_convergence_time"]) - 20) < 1e-12,
+               f"full_frames: {rows[1]}")
+    for f in failures:
+        print("FAIL:", f)
+    print("study2_tables self test:", "FAILED" if failures else "ok")
+    return 1 if failures else 0
+
+
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] == "--self-test":
+        sys.exit(self_test(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")))
     ap = argparse.ArgumentParser()
     ap.add_argument("kind", choices=["vehicles", "bursty", "jitter", "realtime", "model"])
     ap.add_argument("dirs", nargs="+")
