@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -520,7 +521,7 @@ class LockstepLoop {
             if (rc) return rc;
             // The gate is free while we wait: states arriving meanwhile are stepped on the
             // state reader's thread.
-            (void)s_.grants->wait(s_.k == 0 ? 5ms : 2ms);
+            (void)s_.grants->wait(s_.k == 0 ? 5ms : poll_);
             return std::nullopt;
         });
     }
@@ -758,6 +759,15 @@ class LockstepLoop {
     std::uint64_t refused_ = 0;
     std::uint64_t callback_errors_ = 0;
     const std::shared_ptr<StepGate> gate_ = std::make_shared<StepGate>();
+    /// The main loop's wait for a grant once stepping. States are stepped on the reader's
+    /// thread and a grant ends the wait, so the timeout only bounds how late a command that
+    /// arrives after its grant is seen. 2 ms woke 9 agents 4500 times a second, contending
+    /// with the reader threads: 20 ms is 8 % faster over Cyclone (issue 15, docs/benchmarks.md).
+    /// SWARM_LOCKSTEP_POLL_MS overrides it (comparison runs).
+    const std::chrono::milliseconds poll_{[] {
+        const char* v = std::getenv("SWARM_LOCKSTEP_POLL_MS");
+        return v != nullptr && *v != '\0' ? std::max(1, std::atoi(v)) : 20;
+    }()};
 };
 
 int lockstep_loop(Session& s) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -403,25 +404,31 @@ class FastReader final : public mw::detail::UntypedReader {
             return false;
         }
     }
-    // Fast DDS calls the listener on its UDP receive thread, holding the reader's lock; work
-    // done there (a take, a write that sends to 30 readers) stalls reception and, at 30
-    // lockstep agents, stalled whole swarms. So the listener only raises a flag, and a thread
-    // of this reader calls `fn`.
+    // Fast DDS calls the listener on its UDP receive thread, holding the reader's lock. `fn`
+    // runs there directly (issue 15: the hand-off to a thread of this reader cost a futex
+    // wake-up per notification; removing it made 9-agent lockstep 10-27 % faster, and 30-agent
+    // lockstep, whose stalls were why the hand-off existed, ran 500 steps to the same hash).
+    // SWARM_FASTDDS_DISPATCH_THREAD=1 restores the hand-off (for comparison runs).
     void on_data(std::function<void()> fn) override {
         if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
         on_data_ = std::move(fn);
         listener_.owner = this;
-        dispatcher_ = std::thread([this] {
-            std::unique_lock<std::mutex> lock(dispatch_mu_);
-            while (true) {
-                dispatch_cv_.wait(lock, [this] { return pending_ || stopping_; });
-                if (stopping_) return;
-                pending_ = false;
-                lock.unlock();
-                on_data_();
-                lock.lock();
-            }
-        });
+        if (const char* d = std::getenv("SWARM_FASTDDS_DISPATCH_THREAD");
+            d == nullptr || *d != '1') {
+            direct_ = true;
+        } else {
+            dispatcher_ = std::thread([this] {
+                std::unique_lock<std::mutex> lock(dispatch_mu_);
+                while (true) {
+                    dispatch_cv_.wait(lock, [this] { return pending_ || stopping_; });
+                    if (stopping_) return;
+                    pending_ = false;
+                    lock.unlock();
+                    on_data_();
+                    lock.lock();
+                }
+            });
+        }
         if (reader_->set_listener(&listener_, dds::StatusMask::data_available()) !=
             ReturnCode::RETCODE_OK) {
             throw RuntimeError("Fast DDS could not set a data listener on a reader of " + profile_);
@@ -440,6 +447,10 @@ class FastReader final : public mw::detail::UntypedReader {
     std::shared_ptr<Core> core_;
     std::string profile_;
     void raise() {
+        if (direct_) {
+            on_data_();
+            return;
+        }
         {
             std::lock_guard<std::mutex> lock(dispatch_mu_);
             pending_ = true;
@@ -464,6 +475,7 @@ class FastReader final : public mw::detail::UntypedReader {
     std::condition_variable dispatch_cv_;
     bool pending_ = false;
     bool stopping_ = false;
+    bool direct_ = false;
     std::thread dispatcher_;
 };
 

@@ -1,6 +1,8 @@
 #include "qos_map.hpp"
 
+#include <cstdlib>
 #include <limits>
+#include <string>
 
 namespace swarm::mw::fastdds {
 namespace {
@@ -87,18 +89,49 @@ qos::Profile read_common(const Q& q, const std::string& name) {
     return p;
 }
 
+// Benchmark knobs (issue 15, scripts/bench-lockstep.sh experiments): SWARM_FASTDDS_<NAME> in
+// milliseconds; unset: the library's default. Not a configuration surface: the run's QoS is
+// still the profile's.
+bool knob_ms(const char* name, Duration_t& out) {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') return false;
+    const double ms = std::strtod(v, nullptr);
+    out = to_duration(static_cast<std::int64_t>(ms * 1e6));
+    return true;
+}
+
+bool knob_on(const char* name) {
+    const char* v = std::getenv(name);
+    return v != nullptr && std::string(v) == "1";
+}
+
 }  // namespace
 
 dds::DataWriterQos writer_qos(const qos::Profile& p) {
     dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
     apply_common(p, q);
     q.reliable_writer_qos().times.heartbeatPeriod = to_duration(p.heartbeat_period_ns);
+    if (p.reliability == qos::Reliability::kReliable) {
+        (void)knob_ms("SWARM_FASTDDS_HB_MS", q.reliable_writer_qos().times.heartbeatPeriod);
+        (void)knob_ms("SWARM_FASTDDS_NACK_RESP_MS",
+                      q.reliable_writer_qos().times.nackResponseDelay);
+        if (knob_on("SWARM_FASTDDS_NO_PIGGYBACK")) {
+            q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+        }
+        if (knob_on("SWARM_FASTDDS_ASYNC")) {
+            q.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+        }
+    }
     return q;
 }
 
 dds::DataReaderQos reader_qos(const qos::Profile& p) {
     dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
     apply_common(p, q);
+    if (p.reliability == qos::Reliability::kReliable) {
+        (void)knob_ms("SWARM_FASTDDS_HB_RESP_MS",
+                      q.reliable_reader_qos().times.heartbeatResponseDelay);
+    }
     return q;
 }
 
