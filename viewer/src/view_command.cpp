@@ -166,12 +166,7 @@ int run_live(const ViewOptions& o) {
     auto log = logger();
     if (!o.input.empty()) throw ConfigError("--live takes no input file (it reads DDS)");
     if (o.duration < 0.0) throw ConfigError("--duration must be >= 0 s (0 = until stopped)");
-    mw::ParticipantConfig pc;
-    pc.vendor = mw::parse_vendor(o.dds);
-    pc.domain = o.domain;
-    pc.name = "swarm_view_live";
-    pc.network_config = o.network_config;
-    pc.security = mw::maybe_security(o.security_dir, mw::kRecorderIdentity);
+    const auto pc = mw::participant_config(o, "swarm_view_live", mw::kRecorderIdentity);
 
     recorder::LiveViewOptions lo;
     lo.server.host = o.host;

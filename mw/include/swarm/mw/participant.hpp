@@ -13,6 +13,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "swarm/mw/codec.hpp"
@@ -41,6 +42,22 @@ struct ParticipantConfig {
     /// never matches a secured one.
     std::optional<SecurityFiles> security;
 };
+
+/// The participant of a command-line tool from its options (`Options` has dds, domain,
+/// network_config and security_dir, as add_security_options fills them): vendor by
+/// parse_vendor (ConfigError for an unknown name), security with `identity` if a keystore is
+/// given. One place for `swarm record`, `swarm replay` and `swarm view --live`.
+template <class Options>
+ParticipantConfig participant_config(const Options& o, std::string name,
+                                     const std::string& identity) {
+    ParticipantConfig pc;
+    pc.vendor = parse_vendor(o.dds);
+    pc.domain = o.domain;
+    pc.name = std::move(name);
+    pc.network_config = o.network_config;
+    pc.security = maybe_security(o.security_dir, identity);
+    return pc;
+}
 
 /// Metadata of a received sample.
 struct SampleInfo {
