@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <thread>
 
 namespace swarm::recorder {
@@ -37,6 +38,10 @@ void validate(const PlayOptions& o) {
     if (o.end_s && (*o.end_s < 0.0 || !std::isfinite(*o.end_s))) {
         throw ConfigError("--end must be >= 0 s (got " + std::to_string(*o.end_s) + ")");
     }
+    if (!(o.max_rate == 0.0 || (o.max_rate >= 1.0 && o.max_rate <= 1e9))) {
+        throw ConfigError("--max-rate " + std::to_string(o.max_rate) +
+                          ": must be 0 (no limit) or in [1, 1e9] messages/s");
+    }
     if (o.begin_s && o.end_s && *o.end_s < *o.begin_s) {
         throw ConfigError("--end (" + std::to_string(*o.end_s) + " s) is before --begin (" +
                           std::to_string(*o.begin_s) + " s)");
@@ -62,6 +67,10 @@ PlayStats play(const StorageReader& reader, const PlayOptions& options, Clock& c
     if (options.begin_s) filter.begin_ns = start + std::llround(*options.begin_s * 1e9);
     if (options.end_s) filter.end_ns = start + std::llround(*options.end_s * 1e9);
 
+    const std::int64_t min_gap_ns =
+        options.max_rate > 0.0 ? std::llround(1e9 / options.max_rate) : 0;
+    std::optional<std::int64_t> last_publish;  // clock time of the previous publication
+
     SerializedMessage m;
     for (;;) {
         auto cursor = reader.read(filter);
@@ -76,7 +85,11 @@ PlayStats play(const StorageReader& reader, const PlayOptions& options, Clock& c
             }
             const double offset =
                 static_cast<double>(m.reception_timestamp_ns - first) / options.rate;
-            const std::int64_t due = wall_start + std::llround(offset);
+            std::int64_t due = wall_start + std::llround(offset);
+            if (min_gap_ns > 0 && last_publish && *last_publish + min_gap_ns > due) {
+                due = *last_publish + min_gap_ns;
+                ++stats.paced;
+            }
             while (clock.now_ns() < due) {
                 if (stop()) {
                     stats.stopped = true;
@@ -88,6 +101,7 @@ PlayStats play(const StorageReader& reader, const PlayOptions& options, Clock& c
                 stats.stopped = true;
                 return stats;
             }
+            last_publish = clock.now_ns();
             if (publish(m)) {
                 ++stats.published;
             } else {

@@ -30,6 +30,13 @@ namespace {
 using namespace swarm;
 using recorder::detail::Kind;
 
+/// The default --max-rate [messages/s]. A lockstep recording holds bursts (a run at 30x real
+/// time: 400 states in 28 ms, 57 000/s at --rate 4) that a best-effort reader cannot absorb
+/// at once: with DDS Security a recorder lost 85 of 643 states, a contiguous block inside the
+/// densest burst (docs/robustness.md). 20 000/s (50 us apart) is 4x a 100-agent realtime
+/// swarm at 50 Hz.
+constexpr double kDefaultMaxRate = 20000.0;
+
 struct ReplayOptions {
     std::string file;
     double rate = 1.0;
@@ -44,6 +51,7 @@ struct ReplayOptions {
     std::string identity;
     double match_timeout = 3.0;
     double linger = 1.0;
+    double max_rate = kDefaultMaxRate;
 };
 
 std::shared_ptr<spdlog::logger> logger() {
@@ -87,17 +95,13 @@ int run_replay(const ReplayOptions& o) {
     po.end_s = o.end;
     po.topics = o.topics;
     po.loop = o.loop;
+    po.max_rate = o.max_rate;
     po.stop = [] { return app::stop_requested(); };
     recorder::validate(po);
     if (o.match_timeout < 0.0) throw ConfigError("--match-timeout must be >= 0 s");
 
-    mw::ParticipantConfig pc;
-    pc.vendor = mw::parse_vendor(o.dds);
-    pc.domain = o.domain;
-    pc.name = "swarm_replay";
-    pc.network_config = o.network_config;
-    pc.security =
-        mw::maybe_security(o.security_dir, o.identity.empty() ? mw::kReplayIdentity : o.identity);
+    const auto pc = mw::participant_config(o, "swarm_replay",
+                                           o.identity.empty() ? mw::kReplayIdentity : o.identity);
 
     auto reader = recorder::open_reader(o.file);
     recorder::require_topics(*reader, o.topics, o.file);
@@ -156,8 +160,9 @@ int run_replay(const ReplayOptions& o) {
     while (!app::stop_requested() && std::chrono::steady_clock::now() < linger_end) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    log->info("replayed {} samples ({} refused, {} passes){}", stats.published, stats.failed,
-              stats.loops, stats.stopped ? ", stopped" : "");
+    log->info("replayed {} samples ({} refused, {} passes, {} held back by --max-rate {}/s){}",
+              stats.published, stats.failed, stats.loops, stats.paced, o.max_rate,
+              stats.stopped ? ", stopped" : "");
     return stats.failed == 0 ? kExitOk : kExitFailure;
 }
 
@@ -177,6 +182,10 @@ const app::CommandRegistrar kReplay{
         swarm::app::add_security_options(cmd, *o, "replay");
         cmd.add_option("--match-timeout", o->match_timeout,
                        "Wait at most this long for readers before playing [s]")
+            ->capture_default_str();
+        cmd.add_option("--max-rate", o->max_rate,
+                       "Publish at most this many messages per second: a burst of the recording "
+                       "is spread out so that a best-effort reader can take it (0: no limit)")
             ->capture_default_str();
         cmd.add_option("--linger", o->linger,
                        "Keep the writers this long after the last sample [s]")

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "test_util.hpp"
@@ -139,6 +140,46 @@ TEST(Player, StopsWhileWaitingForALateMessage) {
     EXPECT_LT(clock.now_ns(), 2'000'000'000) << "the stop was not polled while waiting";
 }
 
+// A burst (many messages at one reception time, as a lockstep recording holds) is spread out
+// to max_rate; the messages after it keep their recorded times once the replay caught up.
+TEST(Player, MaxRateSpreadsABurstAndCatchesUp) {
+    test::ScratchDir dir("player_burst");
+    const std::string path = dir.file("burst.swrec");
+    std::vector<SerializedMessage> msgs;
+    const std::int64_t t0 = 1'700'000'000'000'000'000;
+    for (std::uint64_t k = 1; k <= 100; ++k) {
+        msgs.push_back(make_message("swarm_state", static_cast<std::uint8_t>(k % 3), k, t0));
+    }
+    msgs.push_back(make_message("swarm_state", 0, 101, t0 + 1'000'000'000));  // 1 s later
+    {
+        auto w = open_writer(path);
+        w->write(msgs);
+        w->close();
+    }
+    auto reader = open_reader(path);
+    ManualClock clock(0);
+    PlayOptions o;
+    o.max_rate = 1000.0;  // 1 ms apart
+    std::vector<std::int64_t> at;
+    const auto stats = play(*reader, o, clock, [&](const SerializedMessage&) {
+        at.push_back(clock.now_ns());
+        return true;
+    });
+    ASSERT_EQ(at.size(), 101U);
+    EXPECT_EQ(stats.paced, 99U);
+    for (std::size_t i = 1; i < 100; ++i) EXPECT_EQ(at[i] - at[i - 1], 1'000'000) << i;
+    EXPECT_EQ(at[100], 1'000'000'000) << "the message after the burst keeps its time";
+    // Without a limit the burst goes out at once.
+    ManualClock c2(0);
+    PlayOptions unlimited;
+    std::vector<std::int64_t> at2;
+    (void)play(*reader, unlimited, c2, [&](const SerializedMessage&) {
+        at2.push_back(c2.now_ns());
+        return true;
+    });
+    EXPECT_EQ(at2[99], 0);
+}
+
 TEST(Player, RejectsBadOptions) {
     PlayOptions o;
     o.rate = 0.0;
@@ -152,6 +193,11 @@ TEST(Player, RejectsBadOptions) {
     o.begin_s = -1.0;
     o.end_s.reset();
     EXPECT_THROW(validate(o), ConfigError);
+    o.begin_s.reset();
+    for (const double bad : {-1.0, 0.5, 2e9, std::nan("")}) {
+        o.max_rate = bad;
+        EXPECT_THROW(validate(o), ConfigError) << bad;
+    }
 }
 
 }  // namespace

@@ -49,6 +49,10 @@ struct PlayOptions {
     std::optional<double> end_s;      ///< end offset from the recording's first message [s]
     std::vector<std::string> topics;  ///< empty = all topics
     bool loop = false;                ///< start over at the end until stopped
+    /// At most this many messages per second (0: no limit): a message is published no sooner
+    /// than 1 / max_rate after the previous one, later ones keep their recorded times (the
+    /// replay catches up after a burst).
+    double max_rate = 0.0;
     /// Polled between messages and while waiting; true stops the playback.
     std::function<bool()> stop;
 };
@@ -58,6 +62,7 @@ struct PlayStats {
     std::uint64_t failed = 0;     ///< publish function returned false
     std::uint64_t loops = 0;      ///< complete passes over the selection
     bool stopped = false;         ///< ended by the stop function
+    std::uint64_t paced = 0;      ///< published later than recorded because of max_rate
 };
 
 /// Returns false if the message could not be published (counted, playback continues).
@@ -66,13 +71,14 @@ using PublishFn = std::function<bool(const SerializedMessage&)>;
 inline constexpr double kMinRate = 1e-3;  ///< slowest playback (1000 x slower)
 inline constexpr double kMaxRate = 1e6;   ///< fastest playback
 
-/// Validate options (rate in [kMinRate, kMaxRate], begin <= end, begin/end >= 0); throws
-/// ConfigError.
+/// Validate options (rate in [kMinRate, kMaxRate], begin <= end, begin/end >= 0, max_rate 0
+/// or in [1, 1e9]); throws ConfigError.
 void validate(const PlayOptions& options);
 
 /// Play the recording. Message i is published at
 ///   wall(i) = wall_start + (reception(i) - reception(first selected)) / rate
-/// where wall_start is the clock's time when the pass starts. Throws RecordingFormatError if the
+/// where wall_start is the clock's time when the pass starts, or 1 / max_rate after the message
+/// before it if that is later. Throws RecordingFormatError if the
 /// file turns out corrupt during playback.
 PlayStats play(const StorageReader& reader, const PlayOptions& options, Clock& clock,
                const PublishFn& publish);
