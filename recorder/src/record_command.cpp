@@ -51,6 +51,7 @@ struct RecordOptions {
     std::uint64_t mcap_chunk_size = 1u << 20;
     std::string mcap_compression = "none";
     bool overwrite = false;
+    bool append = false;
     bool ignore_run_stop = false;
     double run_stop_grace = 0.5;
 };
@@ -69,13 +70,8 @@ int run_record(const RecordOptions& o) {
     auto log = logger();
     if (o.duration < 0.0) throw ConfigError("--duration must be >= 0 s (0 = until stopped)");
     if (o.run_stop_grace < 0.0) throw ConfigError("--run-stop-grace must be >= 0 s");
-    mw::ParticipantConfig pc;
-    pc.vendor = mw::parse_vendor(o.dds);
-    pc.domain = o.domain;
-    pc.name = "swarm_record";
-    pc.network_config = o.network_config;
-    pc.security =
-        mw::maybe_security(o.security_dir, o.identity.empty() ? mw::kRecorderIdentity : o.identity);
+    const auto pc = mw::participant_config(o, "swarm_record",
+                                           o.identity.empty() ? mw::kRecorderIdentity : o.identity);
     (void)recorder::select_topics(o.topics);  // bad names are a usage error before any I/O
     const std::string scenario = o.scenario.empty() ? std::string() : read_file(o.scenario);
     if (!o.overrides.empty() && o.scenario.empty()) throw ConfigError("--set needs --scenario");
@@ -88,6 +84,11 @@ int run_record(const RecordOptions& o) {
     auto participant = mw::make_participant(pc);
     recorder::StorageWriterOptions so;
     so.overwrite = o.overwrite;
+    so.append = o.append;
+    if (o.append && o.format != "sqlite") {
+        throw ConfigError("--append is for --format sqlite (an MCAP file ends with its index)");
+    }
+    if (o.append && o.overwrite) throw ConfigError("--append and --overwrite exclude each other");
     // MCAP straight from DDS: the same channels and JSON as `swarm export --mcap` (no scene).
     std::unique_ptr<recorder::StorageWriter> storage;
     recorder::McapStorageWriter* mcap = nullptr;
@@ -248,6 +249,9 @@ const swarm::app::CommandRegistrar kRecord{
             ->check(CLI::IsMember({"none", "zstd", "lz4"}))
             ->capture_default_str();
         cmd.add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
+        cmd.add_flag("--append", o->append,
+                     "Continue an existing --out recording (a restarted recorder: its messages "
+                     "follow the old ones; created if missing; sqlite only)");
         cmd.add_flag("--ignore-run-stop", o->ignore_run_stop,
                      "Keep recording after the run's RunControl stop");
         cmd.add_option("--run-stop-grace", o->run_stop_grace,

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -134,6 +135,19 @@ class SqliteWriter final : public StorageWriter {
     SqliteWriter(const std::string& path, const StorageWriterOptions& options) : options_(options) {
         db_.path = path;
         std::error_code ec;
+        if (options.append && options.overwrite) {
+            throw StorageWriteError("recording '" + path +
+                                    "': append and overwrite exclude each other");
+        }
+        if (options.append && fs::exists(path, ec)) {
+            try {
+                reopen();
+            } catch (...) {
+                release();  // the file is not ours to remove: it keeps what it held
+                throw;
+            }
+            return;
+        }
         if (fs::exists(path, ec)) {
             if (!options.overwrite) {
                 throw StorageWriteError("recording '" + path +
@@ -148,18 +162,23 @@ class SqliteWriter final : public StorageWriter {
         } catch (...) {
             // A file we created but could not initialise (disk full, read-only directory)
             // would block the retry ("already exists"): remove it, it holds nothing.
-            ins_msg_ = {};
-            ins_topic_ = {};
-            ins_type_ = {};
-            ins_writer_ = {};
-            ins_meta_ = {};
-            if (db_.handle) sqlite3_close_v2(db_.handle);
-            db_.handle = nullptr;
+            release();
             for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
                 fs::remove(path + suffix, ec);
             }
             throw;
         }
+    }
+
+    /// Drops the statements and the connection without writing anything.
+    void release() noexcept {
+        ins_msg_ = {};
+        ins_topic_ = {};
+        ins_type_ = {};
+        ins_writer_ = {};
+        ins_meta_ = {};
+        if (db_.handle) sqlite3_close_v2(db_.handle);
+        db_.handle = nullptr;
     }
 
     void create() {
@@ -179,6 +198,71 @@ class SqliteWriter final : public StorageWriter {
         set_metadata(meta::kFormat, std::string(kRecordingFormatName));
         set_metadata(meta::kSchemaVersion, std::to_string(kSqliteSchemaVersion));
         set_metadata(meta::kCreatedNs, std::to_string(realtime_ns()));
+        set_metadata(meta::kClosed, "0");
+        commit();
+    }
+
+    /// Opens an existing recording for appending (SQLite replays the WAL of a process that was
+    /// killed). The file's application id and schema version must be ours.
+    void reopen() {
+        const std::string& path = db_.path;
+        const int rc = sqlite3_open_v2(path.c_str(), &db_.handle,
+                                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr);
+        if (rc != SQLITE_OK) fail("cannot open it to append", rc);
+        const auto pragma = [this](const char* sql) {
+            Stmt st(db_.handle, sql);
+            if (!st) fail(sql, st.prepare_rc());
+            if (sqlite3_step(st.get()) != SQLITE_ROW) fail(sql, sqlite3_errcode(db_.handle));
+            return sqlite3_column_int64(st.get(), 0);
+        };
+        if (pragma("PRAGMA application_id") != kSqliteApplicationId) {
+            throw StorageWriteError("recording '" + path +
+                                    "': not a swarm recording, cannot append to it");
+        }
+        if (const auto v = pragma("PRAGMA user_version"); v != kSqliteSchemaVersion) {
+            throw StorageWriteError("recording '" + path + "': schema version " +
+                                    std::to_string(v) + ", this build appends to version " +
+                                    std::to_string(kSqliteSchemaVersion) + " only");
+        }
+        exec_expect("PRAGMA journal_mode = WAL", "wal");
+        exec("PRAGMA synchronous = NORMAL");
+        prepare();
+        // What the earlier writer registered: new messages reuse its topic, type and writer ids.
+        {
+            Stmt st(db_.handle, "SELECT id, name FROM types");
+            while (st && sqlite3_step(st.get()) == SQLITE_ROW) {
+                type_ids_.emplace(column_text(st.get(), 1), sqlite3_column_int64(st.get(), 0));
+            }
+        }
+        {
+            Stmt st(db_.handle,
+                    "SELECT topics.id, topics.name, types.name FROM topics JOIN types ON "
+                    "topics.type_id = types.id");
+            while (st && sqlite3_step(st.get()) == SQLITE_ROW) {
+                topics_.emplace(
+                    column_text(st.get(), 1),
+                    std::make_pair(sqlite3_column_int64(st.get(), 0), column_text(st.get(), 2)));
+            }
+        }
+        {
+            Stmt st(db_.handle, "SELECT id, guid FROM writers");
+            while (st && sqlite3_step(st.get()) == SQLITE_ROW) {
+                WriterGuid g{};
+                if (sqlite3_column_bytes(st.get(), 1) != static_cast<int>(g.size())) continue;
+                std::memcpy(g.data(), sqlite3_column_blob(st.get(), 1), g.size());
+                writer_ids_.emplace(g, sqlite3_column_int64(st.get(), 0));
+            }
+        }
+        begin_if_needed();
+        const auto appends = [this] {
+            Stmt st(db_.handle, "SELECT value FROM metadata WHERE key = 'swarm.appends'");
+            if (st && sqlite3_step(st.get()) == SQLITE_ROW) {
+                return std::strtoll(column_text(st.get(), 0).c_str(), nullptr, 10);
+            }
+            return 0LL;
+        }();
+        set_metadata(meta::kAppends, std::to_string(appends + 1));
+        set_metadata(meta::kAppendedNs, std::to_string(realtime_ns()));
         set_metadata(meta::kClosed, "0");
         commit();
     }

@@ -402,5 +402,88 @@ TEST(SqliteStorage, SigkillLosesAtMostTheLastSecond) {
         << "more than the last second was lost";
 }
 
+// A restarted recorder (`swarm record --append`): the file of a writer killed with SIGKILL is
+// opened again, its topics, types and writers are reused, the new messages follow the old ones.
+TEST(SqliteStorage, AppendAfterSigkillKeepsEverythingAndContinues) {
+    ScratchDir dir("append");
+    const std::string path = dir.file("appended.swrec");
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        StorageWriterOptions o;
+        auto w = open_writer(path, o);
+        for (std::uint64_t seq = 1; seq <= 50; ++seq) {
+            auto m = make_message("swarm_state", 1, seq, 1000 + static_cast<std::int64_t>(seq));
+            w->write(std::span(&m, 1));
+        }
+        w->flush();
+        ::kill(::getpid(), SIGKILL);
+        _exit(3);
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    {
+        StorageWriterOptions o;
+        o.append = true;
+        auto w = open_writer(path, o);
+        for (std::uint64_t seq = 51; seq <= 80; ++seq) {
+            auto m = make_message("swarm_state", 1, seq, 1000 + static_cast<std::int64_t>(seq));
+            w->write(std::span(&m, 1));
+        }
+        auto c = make_message("swarm_command", 2, 1, 2000);
+        w->write(std::span(&c, 1));
+        w->close();
+    }
+    auto r = open_reader(path);
+    EXPECT_EQ(r->metadata().at(meta::kClosed), "1");
+    EXPECT_EQ(r->metadata().at(meta::kAppends), "1");
+    const auto topics = r->topics();
+    ASSERT_EQ(topics.size(), 2U) << "the appended writer registered swarm_state again";
+    const auto got = read_all(*r, MessageFilter{{"swarm_state"}, {}, {}, true});
+    ASSERT_EQ(got.size(), 80U);
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].writer_seq, i + 1);
+        EXPECT_EQ(got[i].writer_guid, test::make_guid(1)) << "one writer row, reused";
+    }
+    // A second restart counts again; append and overwrite exclude each other.
+    {
+        StorageWriterOptions o;
+        o.append = true;
+        open_writer(path, o)->close();
+    }
+    EXPECT_EQ(open_reader(path)->metadata().at(meta::kAppends), "2");
+    StorageWriterOptions both;
+    both.append = true;
+    both.overwrite = true;
+    EXPECT_THROW((void)open_writer(path, both), StorageWriteError);
+}
+
+TEST(SqliteStorage, AppendRefusesAForeignFileAndCreatesAMissingOne) {
+    ScratchDir dir("append_foreign");
+    const std::string foreign = dir.file("foreign.db");
+    {
+        sqlite3* db = nullptr;
+        ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
+        ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE t (x)", nullptr, nullptr, nullptr), SQLITE_OK);
+        sqlite3_close(db);
+    }
+    StorageWriterOptions o;
+    o.append = true;
+    try {
+        (void)open_writer(foreign, o);
+        FAIL() << "appended to a foreign SQLite file";
+    } catch (const StorageWriteError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a swarm recording"), std::string::npos)
+            << e.what();
+    }
+    const std::string fresh = dir.file("fresh.swrec");
+    auto w = open_writer(fresh, o);
+    auto m = make_message("swarm_state", 1, 1, 5);
+    w->write(std::span(&m, 1));
+    w->close();
+    EXPECT_EQ(open_reader(fresh)->message_count(), 1U);
+}
+
 }  // namespace
 }  // namespace swarm::recorder

@@ -56,6 +56,10 @@ struct StorageWriterOptions {
     std::int64_t commit_interval_ms = 250;
     /// Replace an existing file (otherwise an existing file is an error).
     bool overwrite = false;
+    /// Continue an existing recording (a restarted recorder): open it, check that it is a
+    /// swarm recording of this schema version, keep its topics, types and writers and add the
+    /// new messages after the old ones (ids continue). A missing file is created. SQLite only.
+    bool append = false;
     /// Serialization format of every payload, stored with each type.
     std::string payload_encoding = "xcdr1";
 };
@@ -139,7 +143,10 @@ inline constexpr const char* kFormat = "swarm.format";
 inline constexpr const char* kClosed = "swarm.closed";         ///< "1" after a clean close
 inline constexpr const char* kCreatedNs = "swarm.created_ns";  ///< CLOCK_REALTIME [ns]
 inline constexpr const char* kClosedNs = "swarm.closed_ns";    ///< CLOCK_REALTIME [ns]
-inline constexpr const char* kScenario = "run.scenario";       ///< scenario file contents
+/// Times a restarted recorder appended to the file, and when it last did (CLOCK_REALTIME [ns]).
+inline constexpr const char* kAppends = "swarm.appends";
+inline constexpr const char* kAppendedNs = "swarm.appended_ns";
+inline constexpr const char* kScenario = "run.scenario";  ///< scenario file contents
 inline constexpr const char* kScenarioPath = "run.scenario_path";
 /// FIELD=VALUE overrides applied to the scenario by the run, one per line (`swarm record --set`).
 inline constexpr const char* kScenarioOverrides = "run.scenario_overrides";
