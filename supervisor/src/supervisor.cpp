@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <string>
 #include <thread>
+#include <type_traits>
 
 #include "swarm/agent/core.hpp"
 #include "swarm/common/clock.hpp"
@@ -413,6 +415,73 @@ msg::FormationCommand phase_command(const sim::Scenario& scenario, std::size_t i
     return agent::to_message(agent::phase_command(scenario, i, seq));
 }
 
+std::string to_json(const ResumeState& s) {
+    const nlohmann::json j = {{"format", "swarm-supervisor-state"},
+                              {"version", 1},
+                              {"run_id", s.run_id},
+                              {"epoch_ns", s.epoch_ns},
+                              {"duration", s.duration},
+                              {"seed", s.seed},
+                              {"phases", s.phases},
+                              {"commands_sent", s.commands_sent},
+                              {"seq", s.seq},
+                              {"restarts", s.restarts}};
+    return j.dump(1) + '\n';
+}
+
+ResumeState parse_resume_state(const std::string& text, const std::string& file) {
+    const auto bad = [&](const std::string& what) {
+        return ConfigError("--resume " + file + ": " + what);
+    };
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw bad("not a JSON object");
+    if (j.value("format", std::string()) != "swarm-supervisor-state" ||
+        j.value("version", 0) != 1) {
+        throw bad("not a supervisor state file (format swarm-supervisor-state, version 1)");
+    }
+    ResumeState s;
+    const auto field = [&](const char* name, auto& out,
+                           bool (nlohmann::json::*is)() const noexcept) {
+        if (!j.contains(name) || !(j[name].*is)()) {
+            throw bad(std::string("field '") + name + "' missing or of the wrong type");
+        }
+        out = j[name].get<std::remove_reference_t<decltype(out)>>();
+    };
+    field("run_id", s.run_id, &nlohmann::json::is_number_unsigned);
+    field("epoch_ns", s.epoch_ns, &nlohmann::json::is_number_integer);
+    field("duration", s.duration, &nlohmann::json::is_number);
+    field("seed", s.seed, &nlohmann::json::is_number_unsigned);
+    field("phases", s.phases, &nlohmann::json::is_number_unsigned);
+    field("commands_sent", s.commands_sent, &nlohmann::json::is_number_unsigned);
+    field("seq", s.seq, &nlohmann::json::is_number_unsigned);
+    field("restarts", s.restarts, &nlohmann::json::is_number_integer);
+    if (s.epoch_ns <= 0 || !std::isfinite(s.duration) || s.commands_sent > s.phases ||
+        s.restarts < 0) {
+        throw bad("values out of range (epoch_ns > 0, commands_sent <= phases, restarts >= 0)");
+    }
+    return s;
+}
+
+ResumeState load_resume_state(const std::string& file, const sim::Scenario& scenario) {
+    const ResumeState s = parse_resume_state(read_config_file(file, "--resume file"), file);
+    const auto differs = [&](const std::string& what, const std::string& saved,
+                             const std::string& now) {
+        return ConfigError("--resume " + file + ": " + what + " " + saved +
+                           " differs from the scenario's " + now + " (another run)");
+    };
+    if (std::abs(s.duration - scenario.time.duration) > 1e-9) {
+        throw differs("duration", std::to_string(s.duration),
+                      std::to_string(scenario.time.duration));
+    }
+    if (s.seed != scenario.seed) {
+        throw differs("seed", std::to_string(s.seed), std::to_string(scenario.seed));
+    }
+    if (s.phases != scenario.phases.size()) {
+        throw differs("phases", std::to_string(s.phases), std::to_string(scenario.phases.size()));
+    }
+    return s;
+}
+
 int run_supervisor(const SupervisorOptions& o) {
     using namespace std::chrono_literals;
     std::vector<std::string> overrides = o.overrides;
@@ -423,6 +492,15 @@ int run_supervisor(const SupervisorOptions& o) {
         throw ConfigError("--start-delay and --lead must be >= 0 s");
     }
     auto log = logger();
+    if (o.lockstep && !o.resume_file.empty()) {
+        // The time master's state is the membership and the states of the step in progress,
+        // held in memory and on VOLATILE topics: a new master cannot continue it
+        // (docs/robustness.md).
+        throw ConfigError("--resume is for --time realtime: a lockstep time master cannot resume");
+    }
+    std::optional<ResumeState> resumed;
+    if (!o.resume_file.empty()) resumed = load_resume_state(o.resume_file, scenario);
+    const std::string state_file = o.state_file.empty() ? o.resume_file : o.state_file;
 
     mw::ParticipantConfig pc;
     pc.vendor = o.vendor;
@@ -441,9 +519,10 @@ int run_supervisor(const SupervisorOptions& o) {
         TimeMaster master(o, scenario, *participant, {*run_out, *cmd_out});
         return master.run();
     }
-    auto states = o.wait_agents > 0 ? participant->reader<msg::AgentState>(
-                                          std::string(mw::kStateTopic), "state", mw::kAllPartitions)
-                                    : nullptr;
+    auto states = o.wait_agents > 0 && !resumed
+                      ? participant->reader<msg::AgentState>(std::string(mw::kStateTopic), "state",
+                                                             mw::kAllPartitions)
+                      : nullptr;
 
     if (states) {
         // The agents announce their initial state until the start, with `neighbours` = the
@@ -472,10 +551,15 @@ int run_supervisor(const SupervisorOptions& o) {
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
 
-    const std::int64_t epoch = realtime_ns() + static_cast<std::int64_t>(o.start_delay * 1e9);
+    // Resumed: the saved epoch and run id, so the agents (which keep their first epoch and
+    // stop only for their run's id) take the republished commands and the stop.
+    const std::int64_t epoch = resumed
+                                   ? resumed->epoch_ns
+                                   : realtime_ns() + static_cast<std::int64_t>(o.start_delay * 1e9);
     const auto sim_now = [&] { return static_cast<double>(realtime_ns() - epoch) * 1e-9; };
     msg::RunControl rc;
-    rc.run_id = static_cast<std::uint64_t>(epoch) ^ (scenario.seed << 1);
+    rc.run_id =
+        resumed ? resumed->run_id : static_cast<std::uint64_t>(epoch) ^ (scenario.seed << 1);
     rc.epoch_ns = epoch;
     rc.duration = scenario.time.duration;
     rc.state = 0;
@@ -483,7 +567,26 @@ int run_supervisor(const SupervisorOptions& o) {
     std::uint64_t seq = 0;
     std::size_t next_command = 0;  // phases whose command is published
     std::size_t next_switch = 0;   // phases whose switch was logged
+    ResumeState saved = resumed.value_or(ResumeState{});
+    saved.run_id = rc.run_id;
+    saved.epoch_ns = epoch;
+    saved.duration = scenario.time.duration;
+    saved.seed = scenario.seed;
+    saved.phases = scenario.phases.size();
+    if (resumed) ++saved.restarts;
+    const auto save = [&] {
+        if (state_file.empty()) return;
+        saved.commands_sent = next_command;
+        saved.seq = seq;
+        std::string err;
+        if (!write_file_atomic(state_file, to_json(saved), &err)) {
+            throw RuntimeError("--state " + state_file + ": cannot be written: " + err);
+        }
+    };
+    // Phase i's command always has seq i + 1, so a resumed supervisor republishes the same
+    // commands (the agents ignore a sequence number they hold) and continues the schedule.
     const auto publish_due_commands = [&](double t) {
+        const std::size_t before = next_command;
         while (next_command < scenario.phases.size() &&
                (next_command == 0 || scenario.phases[next_command].t_start - o.lead <= t) &&
                scenario.phases[next_command].t_start < scenario.time.duration) {
@@ -492,12 +595,27 @@ int run_supervisor(const SupervisorOptions& o) {
             }
             ++next_command;
         }
+        if (next_command != before) save();
     };
+    save();
     publish_due_commands(sim_now());
     if (!run_out->write(rc)) throw RuntimeError("RunControl refused by the middleware");
-    log->info("run {}: {} agents, {} phases, {} s; epoch in {:.2f} s ({})", rc.run_id,
-              scenario.agents.count, scenario.phases.size(), scenario.time.duration, o.start_delay,
-              mw::vendor_name(o.vendor));
+    if (resumed) {
+        // The phases that began before the restart were logged by the supervisor that died.
+        const double t = sim_now();
+        while (next_switch < next_command && scenario.phases[next_switch].t_start <= t) {
+            ++next_switch;
+        }
+        log->info(
+            "run {}: resumed (restart {}) at t = {:.2f} s from {}: {} of {} phase commands "
+            "republished ({})",
+            rc.run_id, saved.restarts, t, o.resume_file, next_command, scenario.phases.size(),
+            mw::vendor_name(o.vendor));
+    } else {
+        log->info("run {}: {} agents, {} phases, {} s; epoch in {:.2f} s ({})", rc.run_id,
+                  scenario.agents.count, scenario.phases.size(), scenario.time.duration,
+                  o.start_delay, mw::vendor_name(o.vendor));
+    }
 
     int exit_code = kExitOk;
     while (true) {

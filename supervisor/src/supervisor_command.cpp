@@ -61,6 +61,12 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
             ->capture_default_str();
         cmd.add_option("--result", o.result_file,
                        "Lockstep: write the result (steps, members, removals, state hash) as JSON");
+        cmd.add_option("--state", o.state_file,
+                       "Realtime: save the run's epoch, run id and published commands here "
+                       "(atomically, after each change) for --resume");
+        cmd.add_option("--resume", o.resume_file,
+                       "Realtime: continue the run saved by --state (same epoch and run id, the "
+                       "commands due now republished, no wait for agents)");
         cmd.add_option("--log-level", cli->log_level, "trace|debug|info|warn|error|off")
             ->capture_default_str();
         return [cli] {

@@ -40,6 +40,13 @@ struct SupervisorOptions {
     int wait_agents = 0;         ///< wait for this many announced agents before the epoch
     double wait_timeout = 30.0;  ///< give up waiting for agents after this, and start [s]
     double linger = 1.0;         ///< stay this long after "stop" [s]
+    /// Realtime: keep the run's epoch, run id and published commands in this file (JSON,
+    /// written atomically: write, fsync, rename) after each change, for --resume.
+    std::string state_file;
+    /// Realtime: continue the run saved in this file (state_file of a supervisor that died):
+    /// the same epoch and run id, the commands due now republished with their sequence numbers,
+    /// no wait for agents. Keeps updating it (unless state_file names another file).
+    std::string resume_file;
     // Lockstep time master -------------------------------------------------------------------
     bool lockstep = false;  ///< be the time master (ClockGrant) instead of an epoch clock
     double rtf = 0.0;       ///< pace grants to this real-time factor (0: as fast as possible)
@@ -56,6 +63,26 @@ struct SupervisorOptions {
 /// The FormationCommand of phase i of the scenario.
 [[nodiscard]] msg::FormationCommand phase_command(const sim::Scenario& scenario, std::size_t i,
                                                   std::uint64_t seq);
+
+/// What a realtime supervisor saves for a restart (--state, --resume).
+struct ResumeState {
+    std::uint64_t run_id = 0;
+    std::int64_t epoch_ns = 0;
+    double duration = 0.0;          ///< the scenario's time.duration [s]
+    std::uint64_t seed = 0;         ///< the scenario's seed
+    std::size_t phases = 0;         ///< the scenario's number of phases
+    std::size_t commands_sent = 0;  ///< phases 0..commands_sent-1 were published
+    std::uint64_t seq = 0;          ///< the last command's sequence number
+    int restarts = 0;               ///< times the run was resumed
+};
+
+/// The JSON text of a state file.
+[[nodiscard]] std::string to_json(const ResumeState& s);
+/// Parses a state file's text; `file` names it in the ConfigError of a malformed one.
+[[nodiscard]] ResumeState parse_resume_state(const std::string& text, const std::string& file);
+/// Reads a state file and checks it belongs to this scenario (duration, seed, phases); throws
+/// ConfigError naming the file and the field that differs.
+[[nodiscard]] ResumeState load_resume_state(const std::string& file, const sim::Scenario& scenario);
 
 /// Runs the supervisor. Returns 0 after a complete run, 130 if interrupted (it still publishes
 /// "stop"). Throws ConfigError / RuntimeError.
