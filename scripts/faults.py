@@ -7,15 +7,19 @@ SIGSTOP then SIGCONT after a pause, of an agent, the supervisor or the recorder.
               [--modes realtime,lockstep] [--dds V] [--agents N] [--duration S] [--faults K]
 
 Every run gets the seed SEED + its index (printed, and in DIR/faults.json), which fixes its
-schedule: fault times (wall seconds after every child was seen), targets, kinds, pauses. No
-process is restarted (the launcher has no restart policy: a killed child ends as its exit
-code, and the launcher's own rules decide the run). Checked per run, exit 1 if any fails:
+schedule: fault times (wall seconds after every child was seen), targets, kinds, pauses. The
+launch runs with `--restart` (unless --no-restart): a killed recorder is restarted and appends
+to record.swrec, a killed supervisor (realtime) is restarted and resumes the run's schedule; a
+killed agent, or the lockstep time master, ends as its exit code under the launcher's rules.
+Checked per run, exit 1 if any fails:
   - the run completes (exit 0) or ends with a named error: exit 1 and an `[error]` line of the
     launcher that names the process or the reason; never a crash, a hang (wall limit) or an
     exit code other than 0 / 1;
   - every recording of the run opens (`swarm info` exits 0);
   - summary.json counts the faults: every stop the launcher's waitpid saw, every kill as the
     child's signal (dds.faults, dds.faults_seen);
+  - with --restart: every applied kill of the recorder, and of the supervisor in realtime, is
+    counted as a restart (dds.restarts);
   - no orphans: every descendant of the launch seen during the run is gone once it exited.
 """
 import argparse
@@ -112,6 +116,8 @@ def run_one(a, mode, seed, index):
            "--duration", str(dur), "--no-progress", "--time", mode]
     if mode == "lockstep":
         cmd += ["--rtf", "1"]  # paced at real time, so that the faults land during the run
+    if a.restart:
+        cmd += ["--restart"]
     print(f"run {index} ({mode}, seed {seed}): $ {' '.join(cmd)}", flush=True)
     for f in faults:
         print(f"  fault at +{f['t']:.2f} s: {f['kind']} {f['target']}"
@@ -128,7 +134,8 @@ def run_one(a, mode, seed, index):
         for pid, (start, c) in descendants(proc.pid).items():
             seen.setdefault(pid, (start, c))
             r = role(c)
-            if r and r not in by_role:
+            # A restarted child (--restart) replaces the dead one as the target of its role.
+            if r and (r not in by_role or not alive(*by_role[r])):
                 by_role[r] = (pid, start)
 
     # Time zero of the schedule: every child seen (the supervisor comes last).
@@ -201,6 +208,11 @@ def run_one(a, mode, seed, index):
         with open(summary_path) as f:
             summary = json.load(f)
     counted = (summary or {}).get("dds", {}).get("faults", {})
+    restarts = (summary or {}).get("dds", {}).get("restarts", {})
+
+    def counted_for(target):
+        """The launcher's entries of a role: "supervisor", "supervisor (restart 1)", ..."""
+        return [v for k, v in counted.items() if k == target or k.startswith(target + " (restart")]
 
     problems = []
     if hung:
@@ -218,11 +230,20 @@ def run_one(a, mode, seed, index):
         for f in applied:
             if not f["applied"]:
                 continue
-            c = counted.get(f["target"])
-            if f["kind"] == "kill" and not (c and c.get("signal") == 9):
+            c = counted_for(f["target"])
+            if f["kind"] == "kill" and not any(x.get("signal") == 9 for x in c):
                 problems.append(f"summary does not count the SIGKILL of {f['target']} ({c})")
-            if f["kind"] == "stop" and not (c and c.get("stopped", 0) >= 1):
+            if f["kind"] == "stop" and not any(x.get("stopped", 0) >= 1 for x in c):
                 problems.append(f"summary does not count the SIGSTOP of {f['target']} ({c})")
+        if a.restart:
+            for target in ("recorder", "supervisor"):
+                if target == "supervisor" and mode == "lockstep":
+                    continue  # a time master is not restarted (docs/robustness.md)
+                kills = sum(1 for f in applied if f["applied"] and f["kind"] == "kill"
+                            and f["target"] == target)
+                if restarts.get(target, 0) != kills:
+                    problems.append(f"{kills} kill(s) of the {target}, "
+                                    f"{restarts.get(target, 0)} restart(s) counted")
     if orphans:
         problems.append(f"orphans left: {orphans}")
     outcome = "completed" if rc == 0 else (
@@ -231,6 +252,7 @@ def run_one(a, mode, seed, index):
               "outcome": outcome, "errors": errors[:5], "wall_s": round(wall, 1),
               "recordings": opened, "faults_counted": counted,
               "faults_seen": (summary or {}).get("dds", {}).get("faults_seen"),
+              "restarts": restarts,
               "descendants_seen": len(seen), "orphans": len(orphans), "problems": problems}
     for p in problems:
         print(f"FAIL run {index} ({mode}, seed {seed}): {p}", flush=True)
@@ -252,6 +274,8 @@ def main():
     p.add_argument("--agents", type=int, default=4)
     p.add_argument("--duration", type=float, default=12.0, help="simulated seconds per run")
     p.add_argument("--faults", type=int, default=3, help="faults per run")
+    p.add_argument("--no-restart", dest="restart", action="store_false",
+                   help="launch without --restart (a killed supervisor or recorder ends the run)")
     a = p.parse_args()
     modes = [m for m in a.modes.split(",") if m]
     for m in modes:
@@ -271,14 +295,16 @@ def main():
     with open(os.path.join(a.out, "faults.json"), "w") as f:
         json.dump({"seed": a.seed, "args": vars(a), "runs": results}, f, indent=1)
     print("\n| run | mode | seed | faults (applied) | exit | outcome | recordings open | "
-          "faults counted | orphans |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "faults counted | restarts (sup, rec) | orphans |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         fs = "; ".join(f"+{f['t']} {f['kind']} {f['target']}" + ("" if f["applied"] else " (not running)")
                        for f in r["faults"])
         rec = "yes" if r["recordings"] and all(c == 0 for c in r["recordings"].values()) else "NO"
         print(f"| {r['index']} | {r['mode']} | {r['seed']} | {fs} | {r['exit']} | "
-              f"{r['outcome'][:90]} | {rec} | {r['faults_seen']} | {r['orphans']} |")
+              f"{r['outcome'][:90]} | {rec} | {r['faults_seen']} | "
+              f"{r['restarts'].get('supervisor', 0)}, {r['restarts'].get('recorder', 0)} | "
+              f"{r['orphans']} |")
     bad = [r for r in results if r["problems"]]
     print(f"\n{len(results)} run(s), {sum(len(r['faults']) for r in results)} faults scheduled, "
           f"{sum(1 for r in results for f in r['faults'] if f['applied'])} applied; "

@@ -79,6 +79,10 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
                        "duration + 120 s; lockstep 4 x duration + 300 s, or duration / rtf + "
                        "120 s)")
             ->check(swarm::app::finite_range(0.0, 1e7, true));
+        cmd.add_flag("--restart", o.restart,
+                     "Restart a supervisor or recorder that a signal ended during the run: the "
+                     "supervisor resumes its schedule (realtime), the recorder appends to its "
+                     "file");
         cmd.add_flag("!--no-progress", o.progress, "No progress lines");
         cmd.add_flag("!--no-record", o.record,
                      "Do not record the run's topics (default: swarm record -> OUT/record.swrec)");

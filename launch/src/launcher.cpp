@@ -305,12 +305,20 @@ class Launch {
     /// stop_children), not by the run's stop command. It stores the scenario with every
     /// override, and the agents' step (the control period) as time.dt, so `swarm analyze` of
     /// the record reproduces this summary.
-    void start_recorder() {
+    void start_recorder(bool append = false) {
         if (!o_.record) return;
-        std::vector<std::string> a{
-            exe_,        "record",           "--out",    record_file_.string(),     "--overwrite",
-            "--dds",     logger_vendor_,     "--domain", std::to_string(o_.domain), "--scenario",
-            o_.scenario, "--ignore-run-stop"};
+        std::vector<std::string> a{exe_,
+                                   "record",
+                                   "--out",
+                                   record_file_.string(),
+                                   append ? "--append" : "--overwrite",
+                                   "--dds",
+                                   logger_vendor_,
+                                   "--domain",
+                                   std::to_string(o_.domain),
+                                   "--scenario",
+                                   o_.scenario,
+                                   "--ignore-run-stop"};
         if (o_.seed) a.insert(a.end(), {"--seed", std::to_string(*o_.seed)});
         for (const auto& s : plan_.common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", plan_.dt)});
@@ -323,7 +331,11 @@ class Launch {
                                std::to_string(plan_.n)});
         }
         recorder_.resize(1);
-        start(recorder_[0], "recorder", a, dir_ / "recorder.log");
+        recorder_[0] = Child{};
+        start(recorder_[0],
+              append ? fmt::format("recorder (restart {})", restarts_["recorder"])
+                     : std::string("recorder"),
+              a, dir_ / "recorder.log");
     }
 
     void start_agent(std::uint32_t id, bool join) {
@@ -374,8 +386,13 @@ class Launch {
         }
     }
 
-    void start_supervisor() {
+    void start_supervisor(bool resume = false) {
         auto a = base_args("supervisor", supervisor_vendor_);
+        if (!plan_.lockstep) {
+            // Realtime: the epoch, run id and published commands, for a restart (--restart).
+            const auto state = (dir_ / "supervisor.state.json").string();
+            a.insert(a.end(), {resume ? "--resume" : "--state", state});
+        }
         a.insert(a.end(),
                  {"--wait-agents", std::to_string(plan_.n - static_cast<int>(late_.size())),
                   "--wait-timeout", std::to_string(discovery_wait_s_), "--start-delay",
@@ -387,7 +404,37 @@ class Launch {
                       "--result", (dir_ / "lockstep.json").string()});
         }
         supervisor_.resize(1);
-        start(supervisor_[0], "supervisor", a, dir_ / "supervisor.log");
+        supervisor_[0] = Child{};
+        start(supervisor_[0],
+              resume ? fmt::format("supervisor (restart {})", restarts_["supervisor"])
+                     : std::string("supervisor"),
+              a, dir_ / "supervisor.log");
+    }
+
+    /// --restart: a supervisor or recorder that a signal (not ours) ended during the run is
+    /// started again; the dead one is kept for the fault count. Only before the run's end.
+    void restart_killed() {
+        const auto killed = [](const Child& c) { return !c.running && c.signal != 0 && !c.forced; };
+        const bool before_end = sim_time() < plan_.scenario.time.duration;
+        if (!recorder_.empty() && killed(recorder_[0]) && restarts_["recorder"] < kMaxRestarts) {
+            retired_.push_back(recorder_[0]);
+            ++restarts_["recorder"];
+            logger()->warn("the recorder was killed (signal {}): restarting it, appending to {}",
+                           recorder_[0].signal, record_file_.string());
+            start_recorder(true);
+        }
+        std::error_code ec;
+        if (!plan_.lockstep && before_end && killed(supervisor_[0]) &&
+            restarts_["supervisor"] < kMaxRestarts &&
+            std::filesystem::exists(dir_ / "supervisor.state.json", ec)) {
+            retired_.push_back(supervisor_[0]);
+            ++restarts_["supervisor"];
+            logger()->warn(
+                "the supervisor was killed (signal {}) at t = {:.2f} s: restarting it, resuming "
+                "the run from supervisor.state.json",
+                supervisor_[0].signal, sim_time());
+            start_supervisor(true);
+        }
     }
 
     /// Takes what arrived on the launcher's readers: state count, epoch, latest grant.
@@ -478,6 +525,7 @@ class Launch {
         reap(agents_);
         reap(supervisor_);
         reap(recorder_);
+        if (o_.restart) restart_killed();
         // The run is recorded or it is nothing: summary.json comes from the record. A recorder
         // that exits during the run (disk full, killed) ends it now, with its name, instead of
         // a run that goes on unrecorded to the end.
@@ -545,7 +593,7 @@ class Launch {
     void count_faults() {
         faults_ = nlohmann::json::object();
         faults_seen_ = 0;
-        for (const auto* children : {&agents_, &supervisor_, &recorder_}) {
+        for (const auto* children : {&agents_, &supervisor_, &recorder_, &retired_}) {
             for (const auto& c : *children) {
                 // Not exit 130 (the children's own "interrupted"), not our own SIGKILL.
                 const int sig = c.forced ? 0 : c.signal;
@@ -610,6 +658,7 @@ class Launch {
                              {"killed", killed_},
                              {"faults", faults_},
                              {"faults_seen", faults_seen_},
+                             {"restarts", restarts_},
                              {"states_logged", 0},
                              {"record", o_.record ? record_file_.string() : ""},
                              {"states_skipped", 0}};
@@ -713,6 +762,8 @@ class Launch {
     std::vector<mw::Received<msg::ClockGrant>> gbuf_;
 
     std::vector<Child> recorder_;  ///< empty with --no-record
+    std::vector<Child> retired_;   ///< children that --restart replaced (for the fault count)
+    std::map<std::string, int> restarts_{{"supervisor", 0}, {"recorder", 0}};
     std::vector<Child> agents_;
     std::vector<Child> supervisor_;
     std::map<std::uint32_t, double> late_;   ///< agents still to start late, at t [s]

@@ -16,3 +16,12 @@ add_test(NAME faults.campaign_long
                  --domain 44 --seed 1 --runs 5 --faults 4 --agents 6 --duration 20)
 set_tests_properties(faults.campaign_long PROPERTIES LABELS "integration;slow" TIMEOUT 1800
                      PROCESSORS 2)
+# A SIGKILLed supervisor resumes the schedule and a SIGKILLed recorder appends
+# (`swarm launch --restart`, tests/integration/faults/restart.py): realtime, 4 agents, 14 s,
+# about 30 s. Domain 46.
+add_test(NAME faults.restart_cyclonedds
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/faults/restart.py
+                 --swarm ${SWARM_BIN} --scenario ${_faults_scenario} --dds cyclonedds
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/faults/restart_cyclonedds --domain 46)
+set_tests_properties(faults.restart_cyclonedds PROPERTIES LABELS integration TIMEOUT 240
+                     PROCESSORS 2)

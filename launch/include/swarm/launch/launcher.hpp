@@ -19,6 +19,9 @@ struct AgentEvent {
     double t = 0.0;  ///< simulation time [s]
 };
 
+/// Restarts of one child role (supervisor, recorder) with LaunchOptions::restart.
+inline constexpr int kMaxRestarts = 5;
+
 struct LaunchOptions {
     std::string scenario;
     std::optional<int> agents;       ///< agents.count override
@@ -45,6 +48,10 @@ struct LaunchOptions {
     double member_timeout = 10.0;   ///< lockstep: drop a silent member after this [s]
     int window = 0;  ///< lockstep: steps granted beyond the confirmed one (0: by size)
     std::optional<double> wall_limit;  ///< stop everything after this wall time [s]
+    /// Restart a supervisor (realtime: it resumes the schedule from its state file) or a
+    /// recorder (it appends to record.swrec) that a signal ended during the run, up to
+    /// kMaxRestarts times each. Lockstep: the recorder only (a time master cannot resume).
+    bool restart = false;
     /// Polled by the run: true ends it as interrupted (exit 130). The CLI passes its
     /// SIGINT/SIGTERM flag; a library user or test passes its own.
     std::function<bool()> stop = [] { return false; };
