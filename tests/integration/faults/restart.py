@@ -34,27 +34,16 @@ def check(cond, what):
         FAILURES.append(what)
 
 
-def children(pid):
-    """{pid: cmdline} of the direct children of pid."""
-    out = {}
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open(f"/proc/{d}/stat") as f:
-                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
-            if ppid != pid:
-                continue
-            with open(f"/proc/{d}/cmdline", "rb") as f:
-                out[int(d)] = f.read().replace(b"\0", b" ").decode(errors="replace")
-        except (OSError, ValueError, IndexError):
-            continue
-    return out
+# The fault campaign's process table (scripts/faults.py): one reader of /proc.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "scripts"))
+from faults import proc_table  # noqa: E402
 
 
 def find(pid, sub):
-    for p, c in children(pid).items():
-        if f" {sub} " in c:
+    """The pid of the direct child of pid whose command line has ` sub `, or None."""
+    for p, (ppid, _, c) in proc_table().items():
+        if ppid == pid and f" {sub} " in c + " ":
             return p
     return None
 
