@@ -252,6 +252,8 @@ class Launch {
         std::error_code ec;
         std::filesystem::create_directories(dir_, ec);
         if (ec) throw RuntimeError(dir_.string() + ": cannot create directory: " + ec.message());
+        // A state file of an earlier run in this directory must not be resumed by this one.
+        std::filesystem::remove(dir_ / "supervisor.state.json", ec);
     }
 
     /// The launcher's own participant: the epoch (for --start-late / --kill) and the progress
@@ -405,9 +407,10 @@ class Launch {
         }
         supervisor_.resize(1);
         supervisor_[0] = Child{};
+        const int restart = restarts_["supervisor"];
         start(supervisor_[0],
-              resume ? fmt::format("supervisor (restart {})", restarts_["supervisor"])
-                     : std::string("supervisor"),
+              restart > 0 ? fmt::format("supervisor (restart {})", restart)
+                          : std::string("supervisor"),
               a, dir_ / "supervisor.log");
     }
 
@@ -423,17 +426,19 @@ class Launch {
                            recorder_[0].signal, record_file_.string());
             start_recorder(true);
         }
-        std::error_code ec;
         if (!plan_.lockstep && before_end && killed(supervisor_[0]) &&
-            restarts_["supervisor"] < kMaxRestarts &&
-            std::filesystem::exists(dir_ / "supervisor.state.json", ec)) {
+            restarts_["supervisor"] < kMaxRestarts) {
+            // No state file: it died before it chose the epoch, so nobody has one; a fresh
+            // start (waiting for the agents again) is the same run.
+            std::error_code ec;
+            const bool resume = std::filesystem::exists(dir_ / "supervisor.state.json", ec);
             retired_.push_back(supervisor_[0]);
             ++restarts_["supervisor"];
-            logger()->warn(
-                "the supervisor was killed (signal {}) at t = {:.2f} s: restarting it, resuming "
-                "the run from supervisor.state.json",
-                supervisor_[0].signal, sim_time());
-            start_supervisor(true);
+            logger()->warn("the supervisor was killed (signal {}) at t = {:.2f} s: restarting it{}",
+                           supervisor_[0].signal, sim_time(),
+                           resume ? ", resuming the run from supervisor.state.json"
+                                  : " (it had not started the run)");
+            start_supervisor(resume);
         }
     }
 
