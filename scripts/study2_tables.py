@@ -27,16 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def num(text):
-    if text in ("", None):
-        return math.nan
-    if text in ("true", "True"):
-        return 1.0
-    if text in ("false", "False"):
-        return 0.0
-    return float(text)
+from plot_study import num  # noqa: E402  (one CSV-cell parser for both study scripts)
 
 
 def full_frames(rows):
