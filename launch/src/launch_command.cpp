@@ -47,8 +47,9 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
             ->check(swarm::app::finite_range(0.0, 3600.0))
             ->capture_default_str();
         cmd.add_option("--start-spacing", o.start_spacing,
-                       "Wall time between two agent starts [s] (default 0: all at once)")
-            ->check(swarm::app::finite_range(0.0, 10.0));
+                       "Wall time between two agent starts [s] (0: all at once)")
+            ->check(swarm::app::finite_range(0.0, 10.0))
+            ->capture_default_str();
         cmd.add_option("--grace", o.grace, "SIGKILL children this long after SIGTERM [s]")
             ->check(swarm::app::finite_range(0.0, 600.0))
             ->capture_default_str();

@@ -113,8 +113,6 @@ void stop_all(std::vector<Child>& children, double grace) {
 
 }  // namespace
 
-double start_spacing(int /*agents*/) noexcept { return 0.0; }
-
 AgentEvent parse_agent_event(const std::string& text, const std::string& option) {
     const auto eq = text.find('=');
     try {
@@ -365,7 +363,7 @@ class Launch {
         agents_.resize(static_cast<std::size_t>(plan_.n));
         for (const auto& e : o_.start_late) late_[e.id] = e.t;
         for (const auto& e : o_.kill) kills_[e.id] = e.t;
-        const double spacing = o_.start_spacing >= 0.0 ? o_.start_spacing : start_spacing(plan_.n);
+        const double spacing = o_.start_spacing;
         const auto t0 = std::chrono::steady_clock::now();
         int started = 0;
         for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(plan_.n); ++id) {

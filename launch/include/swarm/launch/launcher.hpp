@@ -36,8 +36,12 @@ struct LaunchOptions {
     std::string security;
     double start_delay = 1.0;  ///< supervisor: epoch after the agents announced [s]
     double grace = 5.0;        ///< SIGINT/SIGTERM -> SIGKILL after this [s]
-    /// Wall time between two agent process starts [s]; negative = start_spacing(N).
-    double start_spacing = -1.0;
+    /// Wall time between two agent process starts [s] (`--start-spacing`; 0: all at once).
+    /// Measured at 60 and 100 Cyclone agents (docs/benchmarks.md, "100 agents at 50 Hz"):
+    /// spaced 0.1 s apart, the 60-agent start had no UDP receive-buffer drops but took longer
+    /// in all (12.6 s against 10.2 s), and the 100-agent start stalled as before, so the
+    /// default is 0; the option is there to measure with.
+    double start_spacing = 0.0;
     std::vector<AgentEvent> start_late;   ///< start these agents at t instead of at once
     std::vector<AgentEvent> kill;         ///< SIGKILL these agents at t (expected, no failure)
     std::vector<std::string> agent_args;  ///< extra arguments for every agent (tests)
@@ -59,13 +63,6 @@ struct LaunchOptions {
     std::function<bool()> stop = [] { return false; };
     std::string command_line;  ///< recorded in the launch's run info (the CLI passes its own)
 };
-
-/// Wall time between two agent process starts [s] (`swarm launch --start-spacing`, default 0:
-/// all at once). Measured at 60 and 100 Cyclone agents (docs/benchmarks.md, "100 agents at
-/// 50 Hz"): spaced 0.1 s apart, the 60-agent start had no UDP receive-buffer drops but took
-/// longer in all (12.6 s against 10.2 s), and the 100-agent start stalled as before (48 of 100
-/// announced after 100 s), so the default stays 0; the option is there to measure with.
-[[nodiscard]] double start_spacing(int agents) noexcept;
 
 /// "ID=T" -> AgentEvent; throws ConfigError naming the option.
 [[nodiscard]] AgentEvent parse_agent_event(const std::string& text, const std::string& option);
