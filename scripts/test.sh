@@ -5,10 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh default
-# Realtime DDS tests depend on OS scheduling (dds.converge_cyclonedds and dds.late each failed
-# once in three full runs, issue notes). So the tests run once; the ones that failed run once
-# more, and are named as FLAKY (build/Testing/flaky.txt) when they pass then: a retry is never
-# silent. A test that fails twice fails the command.
+# Every test runs once and a failure fails the command: no rerun (issue 16; the flaky tests were
+# fixed at their cause, docs/robustness.md "Flaky tests fixed at their cause"). The names of the
+# failed tests are printed at the end; build/Testing/Temporary/LastTestsFailed.log keeps them.
 # Then, for the full command only (no ctest arguments), the pure libraries' unit tests once
 # more under ASan + UBSan (label `pure`: guidance, plant, link model, common, recorder, and the
 # codec / airframe / recording fuzz corpora; preset debug-asan, build-asan/, only those binaries:
@@ -26,12 +25,9 @@ set +e
 ctest --preset default -j "${SWARM_TEST_JOBS:-2}" "$@"
 rc=$?
 set -e
-[ "$rc" -eq 0 ] && { asan "$@"; exit 0; }
-failed=build/Testing/Temporary/LastTestsFailed.log
-[ -s "$failed" ] || exit "$rc"  # no list of failed tests: not a test failure (bad arguments)
-first=$(cut -d: -f2 "$failed" | sort)
-echo "test.sh: $(echo "$first" | wc -l) test(s) failed; running them once more:" $first
-ctest --test-dir build --rerun-failed --output-on-failure
-{ echo "# $(date -u +%FT%TZ) failed once, passed on the rerun"; echo "$first"; } >> build/Testing/flaky.txt
-echo "test.sh: FLAKY (failed, then passed on the rerun; recorded in build/Testing/flaky.txt):" $first
+if [ "$rc" -ne 0 ]; then
+  failed=build/Testing/Temporary/LastTestsFailed.log
+  [ -s "$failed" ] && echo "test.sh: $(wc -l <"$failed") test(s) failed:" $(cut -d: -f2 "$failed")
+  exit "$rc"
+fi
 asan "$@"
