@@ -61,6 +61,10 @@ Options:
                        Fast DDS: scripts/dds-netconfig.sh --data-multicast 239.255.0.2): a
                        writer sends one datagram per sample instead of one per reader. Needs
                        root (ip netns). Traffic never leaves the namespace. [default: loopback]
+  --dds-config-dir DIR vendor network files (cyclonedds_loopback.xml, fastdds_loopback.xml) for
+                       every run instead of qos/ (SWARM_DDS_CONFIG_DIR), e.g. a directory from
+                       docs/middleware.md "Large swarms"; with --net multicast-netns they replace
+                       the generated multicast files [default: none]
   --report-only        do not run anything: re-analyse the runs in OUT, print the tables
   -h, --help           this text
 
@@ -83,6 +87,7 @@ agent_args=()
 set_args=()
 interest=off
 net=loopback
+dds_config_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --vendors) vendors="${2//,/ }"; shift 2 ;;
@@ -97,6 +102,7 @@ while [ $# -gt 0 ]; do
     --report-only) report_only=1; shift ;;
     --net) net="$2"; shift 2 ;;
     --net=*) net="${1#--net=}"; shift ;;
+    --dds-config-dir) dds_config_dir="$2"; shift 2 ;;
     --agent-arg) agent_args+=("--agent-arg=$2"); shift 2 ;;
     --set) set_args+=(--set "$2"); shift 2 ;;
     --set=*) set_args+=(--set "${1#--set=}"); shift ;;
@@ -117,6 +123,14 @@ esac
 case "$net" in loopback|multicast-netns) ;;
   *) echo "bench-dds: --net: unknown mode '$net' (loopback multicast-netns)" >&2; exit 2 ;;
 esac
+if [ -n "$dds_config_dir" ]; then
+  [ -d "$dds_config_dir" ] || { echo "bench-dds: --dds-config-dir $dds_config_dir: no such directory" >&2; exit 2; }
+  dds_config_dir=$(cd "$dds_config_dir" && pwd)
+  for f in cyclonedds_loopback.xml fastdds_loopback.xml; do
+    [ -f "$dds_config_dir/$f" ] || { echo "bench-dds: --dds-config-dir: $dds_config_dir/$f is missing" >&2; exit 2; }
+  done
+  export SWARM_DDS_CONFIG_DIR="$dds_config_dir"
+fi
 for n in $agents; do
   [[ "$n" =~ ^[0-9]+$ && "$n" -ge 2 ]] || { echo "bench-dds: --agents: $n is not a size >= 2" >&2; exit 2; }
 done
@@ -396,6 +410,7 @@ if [ "$net" = multicast-netns ]; then
       --discovery multicast --out "$netcfg/cyclonedds_loopback.xml"
   "$root/scripts/dds-netconfig.sh" --vendor fastdds --address 127.0.0.1 --iface lo \
       --discovery multicast --data-multicast 239.255.0.2 --out "$netcfg/fastdds_loopback.xml"
+  [ -z "$dds_config_dir" ] || netcfg=$dds_config_dir
   in_net=(ip netns exec "$netns" env "SWARM_DDS_CONFIG_DIR=$netcfg"
           "CYCLONEDDS_URI=file://$netcfg/cyclonedds_loopback.xml")
   log "network: namespace $netns, multicast on its loopback; configuration in $netcfg"

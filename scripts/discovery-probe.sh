@@ -23,6 +23,12 @@ Usage: scripts/discovery-probe.sh [OPTIONS]
   --domain D         DDS domain [default: 180]
   --config-dir DIR   SWARM_DDS_CONFIG_DIR for every process (vendor XML files to try)
   --label TEXT       label of the output lines [default: VENDOR-N]
+  --count-ports      (root) count the swarm's datagrams by destination port with iptables:
+                     even offsets = discovery (SPDP, SEDP and their heartbeats/acks), odd =
+                     user data (states, beacons, commands and their heartbeats/acks)
+  --netns            (root) run inside a network namespace this script creates (name
+                     swarm14probe-PID) whose loopback has multicast on; use with a --config-dir
+                     whose Cyclone file sets AllowMulticast (e.g. spdp). Removed at the end.
   --out DIR          [default: build/discovery-probe]
   --swarm PATH       [default: build/bin/swarm]
 Output: one line per second "LABEL t=.. announced=A/N udp_in/s=.. udp_out/s=.. drops/s=..",
@@ -31,7 +37,7 @@ EOF
 }
 
 dds=cyclonedds; n=100; interest=on; scenario=scenarios/large_sphere.yaml; seconds=40
-domain=180; config_dir=""; label=""; out=build/discovery-probe; swarm=build/bin/swarm
+domain=180; config_dir=""; label=""; count_ports=0; use_netns=0; out=build/discovery-probe; swarm=build/bin/swarm
 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -44,6 +50,8 @@ while [ $# -gt 0 ]; do
     --domain) domain="$2"; shift 2 ;;
     --config-dir) config_dir="$2"; shift 2 ;;
     --label) label="$2"; shift 2 ;;
+    --count-ports) count_ports=1; shift ;;
+    --netns) use_netns=1; shift ;;
     --out) out="$2"; shift 2 ;;
     --swarm) swarm="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
@@ -59,41 +67,90 @@ dir="$out/$label"
 rm -rf "$dir"; mkdir -p "$dir"
 
 udp() {  # -> "InDatagrams OutDatagrams RcvbufErrors" (UDP, from /proc/net/snmp)
-  awk '/^Udp:/ { if (!h) { for (i = 1; i <= NF; i++) k[$i] = i; h = 1 } else
+  "${ns[@]}" awk '/^Udp:/ { if (!h) { for (i = 1; i <= NF; i++) k[$i] = i; h = 1 } else
        { print $k["InDatagrams"], $k["OutDatagrams"], $k["RcvbufErrors"] } }' /proc/net/snmp
 }
 
+ns=()
+netns=""
+chain=""
+cleanup_net() {
+  if [ -n "$chain" ]; then
+    "${ns[@]}" iptables -D OUTPUT -j "$chain" 2>/dev/null || true
+    "${ns[@]}" iptables -F "$chain" 2>/dev/null || true; "${ns[@]}" iptables -X "$chain" 2>/dev/null || true
+  fi
+  [ -z "$netns" ] || ip netns del "$netns" 2>/dev/null || true
+}
+if [ $use_netns = 1 ]; then
+  netns="swarm14probe-$$"
+  ip netns add "$netns"
+  ip netns exec "$netns" ip link set lo up
+  ip netns exec "$netns" ip link set lo multicast on
+  ip netns exec "$netns" ip route add 224.0.0.0/4 dev lo
+  ns=(ip netns exec "$netns")
+fi
+trap cleanup_net EXIT
+if [ $count_ports = 1 ]; then
+  chain="SW14P$$"
+  base=$((7400 + 250 * domain))
+  "${ns[@]}" iptables -N "$chain"
+  # UDP destination port parity (u32: the 16 bits at the UDP header's offset 2).
+  "${ns[@]}" iptables -A "$chain" -p udp --dport $((base + 10)):$((base + 249)) -m u32 --u32 "0>>22&0x3C@0&0x1=0"
+  "${ns[@]}" iptables -A "$chain" -p udp --dport $((base + 10)):$((base + 249)) -m u32 --u32 "0>>22&0x3C@0&0x1=1"
+  "${ns[@]}" iptables -A "$chain" -p udp --dport $base:$((base + 9))
+  "${ns[@]}" iptables -I OUTPUT -j "$chain"
+fi
 env_args=()
 [ -z "$config_dir" ] || env_args=("SWARM_DDS_CONFIG_DIR=$(cd "$config_dir" && pwd)")
 # Duration 5 s: the probe is about the start; the run ends by itself if the start completes.
-env "${env_args[@]}" "$swarm" launch "$scenario" --agents "$n" --dds "$dds" --interest "$interest" \
+"${ns[@]}" env "${env_args[@]}" "$swarm" launch "$scenario" --agents "$n" --dds "$dds" --interest "$interest" \
   "${sets[@]}" --duration 5 --domain "$domain" --no-record --no-progress --log-level info \
   --out "$dir/run" >"$dir/launch.log" 2>&1 </dev/null &
 lpid=$!
+stop_swarm() {  # the launcher forwards SIGTERM to its children (SIGKILL after --grace)
+  kill -TERM "$lpid" 2>/dev/null || true
+  for _ in $(seq 1 30); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.5; done
+  kill -KILL "$lpid" 2>/dev/null || true
+  wait "$lpid" 2>/dev/null || true
+}
+trap 'stop_swarm; cleanup_net' EXIT
 read -r in0 out0 drop0 < <(udp)
 t0=$(date +%s.%N)
-prev_in=$in0; prev_out=$out0; prev_drop=$drop0
+prev_in=$in0; prev_out=$out0; prev_drop=$drop0; prev_t=$t0
 result=""
 sampled=0
-for ((s = 1; s <= seconds; s++)); do
+while :; do
   sleep 1
+  s=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN { printf "%d", a - b }')
+  [ "$s" -le "$seconds" ] || break
   read -r in1 out1 drop1 < <(udp)
+  now=$(date +%s.%N)
   sup="$dir/run/supervisor.log"
   ann=$(grep -o '[0-9]* of [0-9]* agents announced' "$sup" 2>/dev/null | tail -1 | awk '{print $1}' || true)
   done_line=$(grep -o '[0-9]* agents announced after [0-9.]* s' "$sup" 2>/dev/null | tail -1 || true)
-  echo "$label t=$s announced=${ann:-?}/$n udp_in/s=$((in1 - prev_in)) udp_out/s=$((out1 - prev_out)) drops/s=$((drop1 - prev_drop))"
-  prev_in=$in1; prev_out=$out1; prev_drop=$drop1
+  # Rates over the real interval: on a saturated machine one iteration takes seconds.
+  awk -v l="$label" -v t="$now" -v t0="$t0" -v tp="$prev_t" -v a="${ann:-?}" -v n="$n" \
+      -v i=$((in1 - prev_in)) -v o=$((out1 - prev_out)) -v d=$((drop1 - prev_drop)) \
+      'BEGIN { dt = t - tp; printf "%s t=%.1f announced=%s/%s udp_in/s=%.0f udp_out/s=%.0f drops/s=%.0f\n", l, t - t0, a, n, i / dt, o / dt, d / dt }'
+  prev_in=$in1; prev_out=$out1; prev_drop=$drop1; prev_t=$now
   if [ $sampled = 0 ] && [ $s -ge $((seconds / 2)) ] && [ -z "$done_line" ]; then
     sampled=1
     # CPU per thread name over all processes of the swarm (children of the launcher), over 3 s.
     pids=$(pgrep -P "$lpid" | tr '\n' ' ')
-    snap() { for p in $pids; do for t in /proc/$p/task/*; do
-      [ -r "$t/stat" ] || continue
-      c=$(tr -d '\n' < "$t/comm" 2>/dev/null | tr ' ' '_')
-      awk -v c="$c" '{ sub(/^.*\) /, ""); print c, $12 + $13 }' "$t/stat" 2>/dev/null
-    done; done; }
+    # One process reads every thread's stat (comm is the field in parentheses): cheap on a
+    # saturated machine, where one fork per thread took minutes.
+    snap() { /usr/bin/python3 -c '
+import glob, sys
+for f in glob.glob("/proc/[0-9]*/task/*/stat"):
+    pid = f.split("/")[2]
+    if pid not in sys.argv[1:]: continue
+    try: t = open(f).read()
+    except OSError: continue
+    c = t[t.index("(") + 1:t.rindex(")")].replace(" ", "_")
+    v = t[t.rindex(")") + 2:].split()
+    print(c, int(v[11]) + int(v[12]))
+' $pids; }
     snap | sort >"$dir/threads.a"; sleep 3; snap | sort >"$dir/threads.b"
-    s=$((s + 3))
     /usr/bin/python3 - "$dir/threads.a" "$dir/threads.b" "$label" <<'PY' >"$dir/threads.txt"
 import collections, os, sys
 hz = os.sysconf("SC_CLK_TCK")
@@ -115,9 +172,7 @@ done
 read -r in1 out1 drop1 < <(udp)
 el=$(/usr/bin/python3 -c "import time; print(f'{time.time() - $t0:.1f}')")
 [ -n "$result" ] || result="incomplete after ${seconds} s: ${ann:-?} of $n announced"
+if [ -n "$chain" ]; then
+  "${ns[@]}" iptables -L "$chain" -v -n -x | awk -v l="$label" 'NR > 2 { k = (NR == 3 ? "discovery" : NR == 4 ? "user_data" : "multicast_ports"); printf "%s datagrams to %s ports: %s\n", l, k, $1 }'
+fi
 echo "$label RESULT $result; over ${el} s: udp_in $((in1 - in0)) udp_out $((out1 - out0)) drops $((drop1 - drop0)); load $(cut -d' ' -f1 /proc/loadavg)"
-# Stop the swarm: the launcher forwards SIGTERM to its children (and SIGKILLs them after --grace).
-kill -TERM "$lpid" 2>/dev/null || true
-for _ in $(seq 1 30); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.5; done
-kill -KILL "$lpid" 2>/dev/null || true
-wait "$lpid" 2>/dev/null || true
