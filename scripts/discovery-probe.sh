@@ -150,8 +150,9 @@ for f in glob.glob("/proc/[0-9]*/task/*/stat"):
     v = t[t.rindex(")") + 2:].split()
     print(c, int(v[11]) + int(v[12]))
 ' $pids; }
-    snap | sort >"$dir/threads.a"; sleep 3; snap | sort >"$dir/threads.b"
-    /usr/bin/python3 - "$dir/threads.a" "$dir/threads.b" "$label" <<'PY' >"$dir/threads.txt"
+    ta=$(date +%s.%N); snap | sort >"$dir/threads.a"; sleep 3; snap | sort >"$dir/threads.b"
+    tb=$(date +%s.%N)
+    /usr/bin/python3 - "$dir/threads.a" "$dir/threads.b" "$label" "$ta" "$tb" <<'PY' >"$dir/threads.txt"
 import collections, os, sys
 hz = os.sysconf("SC_CLK_TCK")
 def load(f):
@@ -161,7 +162,8 @@ def load(f):
         d[c] += int(v)
     return d
 a, b = load(sys.argv[1]), load(sys.argv[2])
-rows = sorted(((b[c] - a.get(c, 0)) / hz / 3 * 100, c) for c in b)
+span = float(sys.argv[5]) - float(sys.argv[4])  # the real window: longer than 3 s under load
+rows = sorted(((b[c] - a.get(c, 0)) / hz / span * 100, c) for c in b)
 for pct, c in rows[::-1][:6]:
     print(f"{sys.argv[3]} threads {c}: {pct:.1f} % of a core (all processes)")
 PY

@@ -151,6 +151,23 @@ TEST(Scenario, DocumentationListsEveryField) {
     }
 }
 
+TEST(Scenario, LargeSwarmScenariosLoad) {
+    // The two 100-agent scenarios (issue 14): the sparse one spreads the same swarm over a wider
+    // sphere (about half the neighbours in the interest set), with everything else equal.
+    const auto dense =
+        swarm::sim::load_scenario(std::string(SWARM_SOURCE_DIR) + "/scenarios/large_sphere.yaml");
+    const auto sparse = swarm::sim::load_scenario(std::string(SWARM_SOURCE_DIR) +
+                                                  "/scenarios/large_sphere_sparse.yaml");
+    for (const auto* s : {&dense, &sparse}) {
+        EXPECT_EQ(s->agents.count, 100);
+        EXPECT_TRUE(s->network.interest.enabled);
+        EXPECT_DOUBLE_EQ(s->network.sensing_radius, 10.0);
+        ASSERT_EQ(s->phases.size(), 2u);
+    }
+    EXPECT_GT(sparse.phases[0].r, 1.4 * dense.phases[0].r);
+    EXPECT_DOUBLE_EQ(sparse.phases[0].c_h, dense.phases[0].c_h);
+}
+
 TEST(Scenario, ShippedScenariosLoad) {
     for (const char* name : {"paper_table1.yaml", "paper_table2_pointmass.yaml"}) {
         const auto s =
