@@ -164,8 +164,8 @@ TEST(Scenario, LargeSwarmScenariosLoad) {
         EXPECT_DOUBLE_EQ(s->network.sensing_radius, 10.0);
         ASSERT_EQ(s->phases.size(), 2u);
     }
-    EXPECT_GT(sparse.phases[0].r, 1.4 * dense.phases[0].r);
-    EXPECT_DOUBLE_EQ(sparse.phases[0].c_h, dense.phases[0].c_h);
+    EXPECT_GT(sparse.phases[0].params.r, 1.4 * dense.phases[0].params.r);
+    EXPECT_DOUBLE_EQ(sparse.phases[0].params.c_h, dense.phases[0].params.c_h);
 }
 
 TEST(Scenario, ShippedScenariosLoad) {
