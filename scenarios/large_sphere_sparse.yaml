@@ -2,8 +2,9 @@
 # sphere radii and the start box widened so that each agent's interest set (sensing radius
 # 10 m + the 10.64 m margin) holds about 10 peers at 100 agents instead of ~22: every
 # agent then receives ~10 x 50 = 500 full-rate states per second, and 100 agents make
-# ~50 000 deliveries per second in all, inside what 2 cores carried in the all-to-all bench
-# (35 agents, ~60 000 per second). A sphere of radius 32.6 m has 13 350 m^2 of surface, 134 m^2
+# ~50 000 deliveries per second in all, an estimate inside what 2 cores carried in the
+# all-to-all bench (35 agents, ~60 000 per second); not shown at 100 agents, whose start (endpoint
+# discovery) does not finish on this machine (docs/benchmarks.md). A sphere of radius 32.6 m has 13 350 m^2 of surface, 134 m^2
 # per agent: neighbours ~11.6 m apart, ~2.3 within the sensing radius (`swarm check` prints
 # the counts and the interest timing). Same gains and speed bound as large_sphere.yaml; the
 # sphere forms within phase A (`swarm sim scenarios/large_sphere_sparse.yaml`: converged at
