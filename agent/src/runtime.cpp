@@ -22,6 +22,7 @@
 #include "swarm/agent/core.hpp"
 #include "swarm/agent/lockstep.hpp"
 #include "swarm/agent/time_source.hpp"
+#include "swarm/common/env.hpp"
 #include "swarm/common/error.hpp"
 #include "swarm/common/file.hpp"
 #include "swarm/common/log.hpp"
@@ -768,8 +769,8 @@ class LockstepLoop {
     /// with the reader threads: 20 ms is 8 % faster over Cyclone (issue 15, docs/benchmarks.md).
     /// SWARM_LOCKSTEP_POLL_MS overrides it (comparison runs).
     const std::chrono::milliseconds poll_{[] {
-        const char* v = std::getenv("SWARM_LOCKSTEP_POLL_MS");
-        return v != nullptr && *v != '\0' ? std::max(1, std::atoi(v)) : 20;
+        const std::optional<double> ms = env_number("SWARM_LOCKSTEP_POLL_MS", 1, 1000);
+        return ms ? static_cast<int>(std::lround(*ms)) : 20;
     }()};
 };
 

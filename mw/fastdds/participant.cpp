@@ -30,6 +30,7 @@
 #include "backend.hpp"
 #include "qos_map.hpp"
 #include "swarm/common/clock.hpp"
+#include "swarm/common/env.hpp"
 #include "swarm/common/error.hpp"
 
 namespace swarm::mw::fastdds {
@@ -413,8 +414,8 @@ class FastReader final : public mw::detail::UntypedReader {
         if (on_data_) throw RuntimeError("on_data() set twice on a reader of " + profile_);
         on_data_ = std::move(fn);
         listener_.owner = this;
-        if (const char* d = std::getenv("SWARM_FASTDDS_DISPATCH_THREAD");
-            d == nullptr || *d != '1') {
+        static const bool dispatch_thread = env_flag("SWARM_FASTDDS_DISPATCH_THREAD");
+        if (!dispatch_thread) {
             direct_ = true;
         } else {
             dispatcher_ = std::thread([this] {

@@ -1,8 +1,11 @@
 #include "qos_map.hpp"
 
-#include <cstdlib>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+
+#include "swarm/common/env.hpp"
 
 namespace swarm::mw::fastdds {
 namespace {
@@ -89,38 +92,48 @@ qos::Profile read_common(const Q& q, const std::string& name) {
     return p;
 }
 
-// Benchmark knobs (issue 15, scripts/bench-lockstep.sh experiments): SWARM_FASTDDS_<NAME> in
-// milliseconds; unset: the library's default. Not a configuration surface: the run's QoS is
-// still the profile's.
-bool knob_ms(const char* name, Duration_t& out) {
-    const char* v = std::getenv(name);
-    if (v == nullptr || *v == '\0') return false;
-    const double ms = std::strtod(v, nullptr);
-    out = to_duration(static_cast<std::int64_t>(ms * 1e6));
-    return true;
+std::optional<std::int64_t> knob_ns(const char* name) {
+    // Up to an hour: a Duration_t holds seconds in 32 bits, and nothing here wants more.
+    const std::optional<double> ms = env_number(name, 0.0, 3.6e6);
+    if (!ms) return std::nullopt;
+    return static_cast<std::int64_t>(std::llround(*ms * 1e6));
 }
 
-bool knob_on(const char* name) {
-    const char* v = std::getenv(name);
-    return v != nullptr && std::string(v) == "1";
+// Read once, at the first entity: every endpoint of the process gets the same values, and a bad
+// value is the first entity's ConfigError (a throw from a static's initialiser leaves it unset,
+// so each later call throws the same error).
+const Knobs& knobs() {
+    static const Knobs k = read_knobs();
+    return k;
 }
 
 }  // namespace
+
+Knobs read_knobs() {
+    Knobs k;
+    k.heartbeat_period_ns = knob_ns("SWARM_FASTDDS_HB_MS");
+    k.nack_response_delay_ns = knob_ns("SWARM_FASTDDS_NACK_RESP_MS");
+    k.heartbeat_response_delay_ns = knob_ns("SWARM_FASTDDS_HB_RESP_MS");
+    k.no_piggyback = env_flag("SWARM_FASTDDS_NO_PIGGYBACK");
+    k.async = env_flag("SWARM_FASTDDS_ASYNC");
+    return k;
+}
 
 dds::DataWriterQos writer_qos(const qos::Profile& p) {
     dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
     apply_common(p, q);
     q.reliable_writer_qos().times.heartbeatPeriod = to_duration(p.heartbeat_period_ns);
     if (p.reliability == qos::Reliability::kReliable) {
-        (void)knob_ms("SWARM_FASTDDS_HB_MS", q.reliable_writer_qos().times.heartbeatPeriod);
-        (void)knob_ms("SWARM_FASTDDS_NACK_RESP_MS",
-                      q.reliable_writer_qos().times.nackResponseDelay);
-        if (knob_on("SWARM_FASTDDS_NO_PIGGYBACK")) {
-            q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+        const Knobs& k = knobs();
+        if (k.heartbeat_period_ns) {
+            q.reliable_writer_qos().times.heartbeatPeriod = to_duration(*k.heartbeat_period_ns);
         }
-        if (knob_on("SWARM_FASTDDS_ASYNC")) {
-            q.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+        if (k.nack_response_delay_ns) {
+            q.reliable_writer_qos().times.nackResponseDelay =
+                to_duration(*k.nack_response_delay_ns);
         }
+        if (k.no_piggyback) q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+        if (k.async) q.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
     }
     return q;
 }
@@ -129,8 +142,9 @@ dds::DataReaderQos reader_qos(const qos::Profile& p) {
     dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
     apply_common(p, q);
     if (p.reliability == qos::Reliability::kReliable) {
-        (void)knob_ms("SWARM_FASTDDS_HB_RESP_MS",
-                      q.reliable_reader_qos().times.heartbeatResponseDelay);
+        if (const auto ns = knobs().heartbeat_response_delay_ns) {
+            q.reliable_reader_qos().times.heartbeatResponseDelay = to_duration(*ns);
+        }
     }
     return q;
 }
