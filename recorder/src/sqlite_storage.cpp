@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -255,11 +256,18 @@ class SqliteWriter final : public StorageWriter {
         }
         begin_if_needed();
         const auto appends = [this] {
-            Stmt st(db_.handle, "SELECT value FROM metadata WHERE key = 'swarm.appends'");
-            if (st && sqlite3_step(st.get()) == SQLITE_ROW) {
-                return std::strtoll(column_text(st.get(), 0).c_str(), nullptr, 10);
+            Stmt st(db_.handle, "SELECT value FROM metadata WHERE key = ?1");
+            if (!st) fail("cannot read the metadata", st.prepare_rc());
+            sqlite3_bind_text(st.get(), 1, meta::kAppends, -1, SQLITE_STATIC);
+            if (sqlite3_step(st.get()) != SQLITE_ROW) return 0LL;
+            const std::string v = column_text(st.get(), 0);
+            long long n = 0;
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+            if (ec != std::errc{} || end != v.data() + v.size() || n < 0) {
+                throw StorageWriteError("recording '" + db_.path + "': metadata " + meta::kAppends +
+                                        " = '" + v + "' is not a count, cannot append to it");
             }
-            return 0LL;
+            return n;
         }();
         set_metadata(meta::kAppends, std::to_string(appends + 1));
         set_metadata(meta::kAppendedNs, std::to_string(realtime_ns()));

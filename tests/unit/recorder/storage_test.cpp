@@ -485,5 +485,32 @@ TEST(SqliteStorage, AppendRefusesAForeignFileAndCreatesAMissingOne) {
     EXPECT_EQ(open_reader(fresh)->message_count(), 1U);
 }
 
+// The append count is read by its key (meta::kAppends); a value that is not a count is an error
+// naming the key and the value, not a silent restart of the count at 1.
+TEST(SqliteStorage, AppendRefusesAnAppendCountThatIsNotACount) {
+    ScratchDir dir("append_count");
+    const std::string path = dir.file("rec.swrec");
+    StorageWriterOptions o;
+    o.append = true;
+    open_writer(path, o)->close();  // created: no count yet
+    open_writer(path, o)->close();
+    EXPECT_EQ(open_reader(path)->metadata().at(meta::kAppends), "1");
+    {
+        sqlite3* db = nullptr;
+        ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+        const std::string sql =
+            std::string("UPDATE metadata SET value = 'x1' WHERE key = '") + meta::kAppends + "'";
+        ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+        sqlite3_close(db);
+    }
+    try {
+        (void)open_writer(path, o);
+        FAIL() << "appended with a bad append count";
+    } catch (const StorageWriteError& e) {
+        const std::string want = std::string(meta::kAppends) + " = 'x1' is not a count";
+        EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace swarm::recorder
