@@ -34,48 +34,9 @@ import subprocess
 import sys
 import time
 
+from proctree import alive, descendants  # scripts/, this file's folder, is sys.path[0]
+
 TARGETS_KILL_WEIGHT = 0.4  # share of faults that are SIGKILL (the rest SIGSTOP + SIGCONT)
-
-
-def proc_table():
-    """{pid: (ppid, starttime, command line)} of every process."""
-    out = {}
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open(f"/proc/{d}/stat") as f:
-                stat = f.read()
-            with open(f"/proc/{d}/cmdline", "rb") as f:
-                cmd = f.read().replace(b"\0", b" ").decode(errors="replace").strip()
-        except OSError:
-            continue
-        fields = stat[stat.rindex(")") + 2:].split()
-        out[int(d)] = (int(fields[1]), int(fields[19]), cmd)
-    return out
-
-
-def descendants(pid, table=None):
-    table = table or proc_table()
-    out, todo = {}, [pid]
-    while todo:
-        p = todo.pop()
-        for c, (pp, start, cmd) in table.items():
-            if pp == p and c not in out:
-                out[c] = (start, cmd)
-                todo.append(c)
-    return out
-
-
-def alive(pid, start):
-    """pid is alive and is the same process (its start time), not a zombie."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            stat = f.read()
-    except OSError:
-        return False
-    fields = stat[stat.rindex(")") + 2:].split()
-    return fields[0] != "Z" and int(fields[19]) == start
 
 
 def role(cmd):

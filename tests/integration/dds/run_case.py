@@ -23,6 +23,11 @@ import sys
 import time
 from collections import defaultdict
 
+# The process tree of scripts/proctree.py: one reader of /proc.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "scripts"))
+from proctree import descendants  # noqa: E402
+
 FAILURES = []
 
 
@@ -388,31 +393,6 @@ def case_interest(a, dds):
         check(tr[i]["beacons_received"] > 0, f"agent {i} received beacons")
 
 
-def descendants(pid):
-    """Every live descendant of pid (from /proc), as {pid: command line}."""
-    parent = {}
-    cmd = {}
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open(f"/proc/{d}/stat") as f:
-                stat = f.read()
-            with open(f"/proc/{d}/cmdline", "rb") as f:
-                cmd[int(d)] = f.read().replace(b"\0", b" ").decode(errors="replace")
-        except OSError:
-            continue
-        parent[int(d)] = int(stat[stat.rindex(")") + 2:].split()[1])
-    out, todo = {}, [pid]
-    while todo:
-        p = todo.pop()
-        for c, pp in parent.items():
-            if pp == p and c not in out:
-                out[c] = cmd.get(c, "")
-                todo.append(c)
-    return out
-
-
 def rss_kib(pid):
     try:
         with open(f"/proc/{pid}/status") as f:
@@ -439,7 +419,7 @@ def case_flood(a, dds):
     t0 = time.monotonic()
     agents = {}
     while time.monotonic() - t0 < 30 and len(agents) < n:
-        agents = {p: c for p, c in descendants(proc.pid).items() if " agent " in c}
+        agents = {p: c for p, (_, c) in descendants(proc.pid).items() if " agent " in c}
         time.sleep(0.2)
     check(len(agents) == n, f"{n} agent processes found ({len(agents)})")
     samples = []  # (wall s since launch, label, {pid: rss kiB})

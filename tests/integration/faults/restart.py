@@ -34,10 +34,10 @@ def check(cond, what):
         FAILURES.append(what)
 
 
-# The fault campaign's process table (scripts/faults.py): one reader of /proc.
+# The process table of scripts/proctree.py: one reader of /proc.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
                                 "scripts"))
-from faults import proc_table  # noqa: E402
+from proctree import proc_table  # noqa: E402
 
 
 def find(pid, sub):

@@ -237,60 +237,38 @@ def case_many_agents(a):
     check(os.path.exists(os.path.join(d, "summary.json")), "summary.json written")
 
 
-# ---- process trees (DDS cases) -------------------------------------------------------------
-def children_of():
-    kids = {}
-    for e in os.listdir("/proc"):
-        if not e.isdigit():
-            continue
-        try:
-            with open(f"/proc/{e}/stat") as f:
-                st = f.read()
-        except OSError:
-            continue
-        rest = st[st.rfind(")") + 2:].split()
-        kids.setdefault(int(rest[1]), []).append(int(e))
-    return kids
+# ---- process trees (DDS cases): scripts/proctree.py, one reader of /proc ------------------
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "scripts"))
+from proctree import alive, descendants  # noqa: E402
 
 
-def descendants(pid):
-    kids = children_of()
-    out, todo = [], [pid]
-    while todo:
-        p = todo.pop()
-        for c in kids.get(p, []):
-            out.append(c)
-            todo.append(c)
-    return out
-
-
-def alive(pid):
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            st = f.read()
-    except OSError:
-        return False
-    return st[st.rfind(")") + 2] != "Z"
+def tree(pid):
+    """{pid: start time} of every descendant of pid."""
+    return {p: start for p, (start, _) in descendants(pid).items()}
 
 
 def wait_descendants(pid, at_least, timeout):
     t0 = time.monotonic()
-    d = []
+    d = {}
     while time.monotonic() - t0 < timeout:
-        d = descendants(pid)
+        d = tree(pid)
         if len(d) >= at_least:
             return d
         time.sleep(0.2)
     return d
 
 
-def cleanup(pids):
-    for p in pids:
-        if alive(p):
-            try:
-                os.kill(p, signal.SIGKILL)
-            except OSError:
-                pass
+def left_alive(kids):
+    return sorted(p for p, start in kids.items() if alive(p, start))
+
+
+def cleanup(kids):
+    for p in left_alive(kids):
+        try:
+            os.kill(p, signal.SIGKILL)
+        except OSError:
+            pass
 
 
 def sigkill_tree(a, args, want, what, settle=3.0):
@@ -298,18 +276,18 @@ def sigkill_tree(a, args, want, what, settle=3.0):
     descendant gone within 10 s (PR_SET_PDEATHSIG)."""
     proc = subprocess.Popen([str(x) for x in args], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
-    kids = []
+    kids = {}
     try:
         kids = wait_descendants(proc.pid, want, 90)
         check(len(kids) >= want, f"{what}: {len(kids)} descendants running (want >= {want})")
         time.sleep(settle)
-        kids = sorted(set(kids + descendants(proc.pid)))
+        kids.update(tree(proc.pid))
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 10 and any(alive(k) for k in kids):
+        while time.monotonic() - t0 < 10 and left_alive(kids):
             time.sleep(0.1)
-        left = [k for k in kids if alive(k)]
+        left = left_alive(kids)
         check(not left, f"{what}: SIGKILL of the parent leaves no child ({len(kids)} checked, "
                         f"left {left})")
     finally:
@@ -363,7 +341,7 @@ def case_recorder_dies(a):
     shutil.rmtree(out, ignore_errors=True)
     proc = subprocess.Popen([str(x) for x in launch_args(a, out, "realtime", 60)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    kids = []
+    kids = {}
     try:
         kids = wait_descendants(proc.pid, 5, 90)
         rec = None
@@ -384,7 +362,7 @@ def case_recorder_dies(a):
         check(proc.returncode == 1, f"launch exits 1 (got {proc.returncode})")
         check("the recorder exited during the run" in text, "the error names the recorder")
         check(took < 30, f"the run ended {took:.1f} s after the recorder died (duration 60 s)")
-        left = [k for k in kids if alive(k)]
+        left = left_alive(kids)
         check(not left, f"no child left ({left})")
     finally:
         if proc.poll() is None:
