@@ -31,9 +31,14 @@ def check(cond, what):
 
 def run(args, timeout=120, **kw):
     t0 = time.monotonic()
+    c0 = os.times()
     p = subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=timeout,
                        **kw)
     p.wall = time.monotonic() - t0
+    c1 = os.times()
+    # CPU seconds of the child (it was waited for): a cost bound that a loaded machine does not
+    # stretch as it stretches the wall time.
+    p.cpu = (c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)
     return p
 
 
@@ -219,22 +224,34 @@ def case_cli_numbers(a):
     expect([a.swarm, "replay", rec, "--rate", "nan"], 2, r"--rate .*must be in", "replay --rate nan")
 
 
+# CPU-second bounds of case_many_agents. Measured (22 Dec, docs/robustness.md): check with 50
+# and 120 agents 1.4 and 2.8 CPU-s, sim with 3000 agents 5.0 CPU-s; the code before the fix
+# (1114f01) 41.5, 99.9 and 24.6 CPU-s.
+MANY_CHECK_CPU = {50: 10.0, 120: 20.0}
+MANY_SIM_CPU = 15.0
+
+
 def case_many_agents(a):
-    # Finding 4: `swarm check` with 50 agents took 166 s in the ring-radius solver; `swarm sim`
-    # with 3000 agents never finished summary.json. The test's timeout bounds both.
+    # Finding 4: `swarm check` with 50 agents took 166 s in the ring-radius solver (minutes with
+    # 100+); `swarm sim` with 3000 agents never finished summary.json. The timeouts bound the
+    # wall time of a hang, the CPU bounds the cost (the old solver's passes from scratch).
     scen = os.path.join(a.source, "scenarios", "paper_table1.yaml")
     for n in (50, 120):
         p = expect([a.swarm, "check", scen, "--set", f"agents.count={n}"], 0,
                    r"double ring, force-balanced radii", f"check with {n} agents", timeout=100)
-        print(f"  check {n} agents: {p.wall:.1f} s")
+        print(f"  check {n} agents: {p.wall:.1f} s, {p.cpu:.1f} CPU-s")
+        check(p.cpu < MANY_CHECK_CPU[n],
+              f"check with {n} agents used {p.cpu:.1f} CPU-s (bound {MANY_CHECK_CPU[n]})")
     d = os.path.join(a.work, "many")
     shutil.rmtree(d, ignore_errors=True)
     p = expect([a.swarm, "sim", scen, "--set", "agents.count=3000", "--set", "time.duration=0.2",
                 "--set", "time.output_interval=0.1", "--set", "agents.init.box_min=[-400,-400,-400]",
                 "--set", "agents.init.box_max=[400,400,400]", "--out", d], 0, r"",
                "sim with 3000 agents", timeout=300)
-    print(f"  sim 3000 agents: {p.wall:.1f} s")
+    print(f"  sim 3000 agents: {p.wall:.1f} s, {p.cpu:.1f} CPU-s")
     check(os.path.exists(os.path.join(d, "summary.json")), "summary.json written")
+    check(p.cpu < MANY_SIM_CPU,
+          f"sim with 3000 agents used {p.cpu:.1f} CPU-s (bound {MANY_SIM_CPU})")
 
 
 # ---- process trees (DDS cases): scripts/proctree.py, one reader of /proc ------------------
