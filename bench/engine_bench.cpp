@@ -11,8 +11,11 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
+#include "swarm/guidance/potential.hpp"
 #include "swarm/sim/engine.hpp"
 #include "swarm/sim/scenario.hpp"
 
@@ -105,4 +108,26 @@ BENCHMARK(BM_StepAllToAll2Threads)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
-BENCHMARK_MAIN();
+// SWARM_REPULSION_SIMD=scalar|avx2|avx512 caps the repulsion kernel (same bits, different speed):
+// scripts/bench-engine.sh --baseline-simd avx2 measures the AVX2 form beside the AVX-512 one.
+int main(int argc, char** argv) {
+    using swarm::guidance::RepulsionSimd;
+    if (const char* cap = std::getenv("SWARM_REPULSION_SIMD")) {
+        const std::string v = cap;
+        if (v == "scalar") {
+            swarm::guidance::limit_repulsion_simd(RepulsionSimd::kScalar);
+        } else if (v == "avx2") {
+            swarm::guidance::limit_repulsion_simd(RepulsionSimd::kAvx2);
+        } else if (v != "avx512") {
+            std::fprintf(stderr, "SWARM_REPULSION_SIMD=%s: want scalar, avx2 or avx512\n", cap);
+            return 2;
+        }
+    }
+    benchmark::AddCustomContext("repulsion_simd",
+                                swarm::guidance::to_string(swarm::guidance::repulsion_simd()));
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,5 +1,6 @@
 #include "swarm/guidance/potential.hpp"
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -191,28 +192,142 @@ __attribute__((target("avx2"))) void repulsion_avx2(double xi, double yi, double
     _mm256_storeu_pd(acc + 2 * kLanes, sums.z);
 }
 
-// Both forms give the same bits, so a call before this is initialised (static initialisation
-// order) merely runs the scalar form.
-const bool kHaveAvx2 = [] {
+// GCC 12's AVX-512 intrinsics start from a self-initialised "undefined" vector
+// (_mm512_undefined_pd, GCC bug 105593), which -Wmaybe-uninitialized reports at every inlined use:
+// silenced for the AVX-512 functions only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// a_i + a_{i+1} r on 8 lanes.
+__attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) inline __m512d lin_avx512(
+    int i, __m512d r) noexcept {
+    const auto u = static_cast<std::size_t>(i);
+    return _mm512_add_pd(_mm512_set1_pd(kA[u]), _mm512_mul_pd(_mm512_set1_pd(kA[u + 1]), r));
+}
+
+// exp_neg_avx2 on 8 lanes: the same IEEE operations in the same order; the "t > 708.39 -> 0"
+// select is a mask register instead of an and-not.
+__attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) inline __m512d exp_neg_avx512(
+    __m512d t) noexcept {
+    const __m512d tc = _mm512_min_pd(_mm512_set1_pd(kClamp), t);  // NaN passes (second operand)
+    const __m512d neg = _mm512_xor_pd(tc, _mm512_set1_pd(-0.0));
+    const __m512d kd =
+        _mm512_add_pd(_mm512_mul_pd(neg, _mm512_set1_pd(kLog2e)), _mm512_set1_pd(kShifter));
+    const __m512d k = _mm512_sub_pd(kd, _mm512_set1_pd(kShifter));
+    const __m512d r = _mm512_sub_pd(_mm512_sub_pd(neg, _mm512_mul_pd(k, _mm512_set1_pd(kLn2Hi))),
+                                    _mm512_mul_pd(k, _mm512_set1_pd(kLn2Lo)));
+    const __m512d r2 = _mm512_mul_pd(r, r);
+    const __m512d r4 = _mm512_mul_pd(r2, r2);
+    const __m512d r8 = _mm512_mul_pd(r4, r4);
+    const __m512d q0 = _mm512_add_pd(lin_avx512(0, r), _mm512_mul_pd(lin_avx512(2, r), r2));
+    const __m512d q1 = _mm512_add_pd(lin_avx512(4, r), _mm512_mul_pd(lin_avx512(6, r), r2));
+    const __m512d q2 = _mm512_add_pd(lin_avx512(8, r), _mm512_mul_pd(lin_avx512(10, r), r2));
+    const __m512d q3 = lin_avx512(12, r);
+    const __m512d poly = _mm512_add_pd(_mm512_add_pd(q0, _mm512_mul_pd(q1, r4)),
+                                       _mm512_mul_pd(_mm512_add_pd(q2, _mm512_mul_pd(q3, r4)), r8));
+    const __m512d scale = _mm512_castsi512_pd(_mm512_slli_epi64(_mm512_castpd_si512(kd), 52));
+    const __mmask8 keep = _mm512_cmp_pd_mask(t, _mm512_set1_pd(kZeroAbove), _CMP_NGT_UQ);
+    return _mm512_maskz_mul_pd(keep, poly, scale);
+}
+
+// Eight neighbours j..j+7 at once (the lanes of `valid`; the others contribute nothing). The
+// pair terms are computed on 8 lanes, then added to the 4-lane sums in neighbour order: lanes
+// 0-3 (neighbours j..j+3, lane m mod 4) first, lanes 4-7 after, which is exactly the sequence of
+// additions of the scalar and AVX2 forms, so the sums keep their bits.
+__attribute__((target("avx512f,avx512dq,avx512vl"), always_inline)) inline void
+repulsion_block_avx512(__m512d xi, __m512d yi, __m512d zi, __m512d px, __m512d py, __m512d pz,
+                       __m512d amplitude, __m512d inv_length, __mmask8 valid,
+                       Avx2Sums& acc) noexcept {
+    const __m512d dx = _mm512_sub_pd(xi, px);
+    const __m512d dy = _mm512_sub_pd(yi, py);
+    const __m512d dz = _mm512_sub_pd(zi, pz);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    const __m512d dist = _mm512_sqrt_pd(d2);
+    const __m512d e = exp_neg_avx512(_mm512_mul_pd(dist, inv_length));
+    // w = amplitude e / dist where !(d2 <= 0) (coincident: 0; NaN stays), 0 in invalid lanes.
+    const __mmask8 live = _mm512_mask_cmp_pd_mask(valid, d2, _mm512_setzero_pd(), _CMP_NLE_UQ);
+    const __m512d w = _mm512_maskz_div_pd(live, _mm512_mul_pd(amplitude, e), dist);
+    const __m512d tx = _mm512_mul_pd(w, dx);
+    const __m512d ty = _mm512_mul_pd(w, dy);
+    const __m512d tz = _mm512_mul_pd(w, dz);
+    // Invalid lanes are skipped (masked add) rather than adding +-0: the same bits either way.
+    const auto lo = static_cast<__mmask8>(valid & 0x0F);
+    const auto hi = static_cast<__mmask8>((valid >> 4) & 0x0F);
+    acc.x = _mm256_mask_add_pd(acc.x, lo, acc.x, _mm512_castpd512_pd256(tx));
+    acc.y = _mm256_mask_add_pd(acc.y, lo, acc.y, _mm512_castpd512_pd256(ty));
+    acc.z = _mm256_mask_add_pd(acc.z, lo, acc.z, _mm512_castpd512_pd256(tz));
+    if (hi != 0) {
+        acc.x = _mm256_mask_add_pd(acc.x, hi, acc.x, _mm512_extractf64x4_pd(tx, 1));
+        acc.y = _mm256_mask_add_pd(acc.y, hi, acc.y, _mm512_extractf64x4_pd(ty, 1));
+        acc.z = _mm256_mask_add_pd(acc.z, hi, acc.z, _mm512_extractf64x4_pd(tz, 1));
+    }
+}
+
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void repulsion_avx512(
+    double xi, double yi, double zi, const double* x, const double* y, const double* z,
+    std::size_t n, double amplitude, double inv_length, double* acc) noexcept {
+    constexpr std::size_t kWide = 8;
+    const __m512d vxi = _mm512_set1_pd(xi);
+    const __m512d vyi = _mm512_set1_pd(yi);
+    const __m512d vzi = _mm512_set1_pd(zi);
+    const __m512d va = _mm512_set1_pd(amplitude);
+    const __m512d vinv = _mm512_set1_pd(inv_length);
+    Avx2Sums sums{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()};
+    std::size_t j = 0;
+    for (; j + kWide <= n; j += kWide) {
+        repulsion_block_avx512(vxi, vyi, vzi, _mm512_loadu_pd(x + j), _mm512_loadu_pd(y + j),
+                               _mm512_loadu_pd(z + j), va, vinv, 0xFF, sums);
+    }
+    if (j < n) {
+        // The tail: masked loads (nothing is read past n; masked-off lanes hold 1e300, far enough
+        // that no exception or NaN can arise there) and masked sums.
+        const auto valid = static_cast<__mmask8>((1U << (n - j)) - 1U);
+        const __m512d far = _mm512_set1_pd(1e300);
+        repulsion_block_avx512(vxi, vyi, vzi, _mm512_mask_loadu_pd(far, valid, x + j),
+                               _mm512_mask_loadu_pd(far, valid, y + j),
+                               _mm512_mask_loadu_pd(far, valid, z + j), va, vinv, valid, sums);
+    }
+    _mm256_storeu_pd(acc, sums.x);
+    _mm256_storeu_pd(acc + kLanes, sums.y);
+    _mm256_storeu_pd(acc + 2 * kLanes, sums.z);
+}
+
+#pragma GCC diagnostic pop
+
+// The best instruction set of this CPU. All forms give the same bits, so a call before this is
+// initialised (static initialisation order) merely runs the scalar form.
+const RepulsionSimd kCpuSimd = [] {
     __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+        __builtin_cpu_supports("avx512vl")) {
+        return RepulsionSimd::kAvx512;
+    }
+    return __builtin_cpu_supports("avx2") ? RepulsionSimd::kAvx2 : RepulsionSimd::kScalar;
 }();
 #else
-constexpr bool kHaveAvx2 = false;
+constexpr RepulsionSimd kCpuSimd = RepulsionSimd::kScalar;
 #endif
+
+std::atomic<RepulsionSimd> g_simd_limit{RepulsionSimd::kAvx512};
 
 void repulsion_kernel(double xi, double yi, double zi, const double* x, const double* y,
                       const double* z, std::size_t n, double amplitude, double inv_length,
-                      double* out, bool allow_simd) noexcept {
+                      double* out, RepulsionSimd simd) noexcept {
     double acc[3 * kLanes] = {};
 #if defined(__x86_64__)
-    if (allow_simd && kHaveAvx2) {
-        repulsion_avx2(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
-    } else {
-        repulsion_scalar(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+    switch (simd) {
+        case RepulsionSimd::kAvx512:
+            repulsion_avx512(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+            break;
+        case RepulsionSimd::kAvx2:
+            repulsion_avx2(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+            break;
+        case RepulsionSimd::kScalar:
+            repulsion_scalar(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
+            break;
     }
 #else
-    (void)allow_simd;
+    (void)simd;
     repulsion_scalar(xi, yi, zi, x, y, z, n, amplitude, inv_length, acc);
 #endif
     for (int c = 0; c < 3; ++c) {
@@ -225,14 +340,37 @@ void repulsion_kernel(double xi, double yi, double zi, const double* x, const do
 
 double exp_neg(double t) noexcept { return exp_neg_scalar(t); }
 
-bool repulsion_uses_simd() noexcept { return kHaveAvx2; }
+RepulsionSimd repulsion_simd() noexcept {
+    const RepulsionSimd limit = g_simd_limit.load(std::memory_order_relaxed);
+    return static_cast<int>(limit) < static_cast<int>(kCpuSimd) ? limit : kCpuSimd;
+}
+
+RepulsionSimd repulsion_simd_supported() noexcept { return kCpuSimd; }
+
+void limit_repulsion_simd(RepulsionSimd limit) noexcept {
+    g_simd_limit.store(limit, std::memory_order_relaxed);
+}
+
+const char* to_string(RepulsionSimd simd) noexcept {
+    switch (simd) {
+        case RepulsionSimd::kAvx512:
+            return "avx512";
+        case RepulsionSimd::kAvx2:
+            return "avx2";
+        case RepulsionSimd::kScalar:
+            break;
+    }
+    return "scalar";
+}
+
+bool repulsion_uses_simd() noexcept { return repulsion_simd() != RepulsionSimd::kScalar; }
 
 Eigen::Vector3d repulsion_velocity_reference(const Eigen::Vector3d& xi,
                                              const NeighbourPositions& nb,
                                              const PhaseParams& p) noexcept {
     double out[3];
     repulsion_kernel(xi.x(), xi.y(), xi.z(), nb.x, nb.y, nb.z, nb.size, p.c_r / p.l_r, 1.0 / p.l_r,
-                     out, false);
+                     out, RepulsionSimd::kScalar);
     return {out[0], out[1], out[2]};
 }
 
@@ -245,7 +383,7 @@ Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi, const NeighbourPos
                                    const PhaseParams& p) noexcept {
     double out[3];
     repulsion_kernel(xi.x(), xi.y(), xi.z(), nb.x, nb.y, nb.z, nb.size, p.c_r / p.l_r, 1.0 / p.l_r,
-                     out, true);
+                     out, repulsion_simd());
     return {out[0], out[1], out[2]};
 }
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -177,24 +179,50 @@ TEST(RepulsionKernel, AgreesWithTheScalarFormulaAndIgnoresCoincidentNeighbours) 
 }
 
 TEST(RepulsionKernel, SimdEqualsTheOneAtATimeFormBitForBit) {
-    // The AVX2 kernel (when this CPU has it) performs the reference form's operations lane by
-    // lane: identical bits for every neighbour count, coincident and far neighbours included.
-    std::mt19937_64 rng(17);
-    std::uniform_real_distribution<double> u(-40.0, 40.0);
+    // Every SIMD form this CPU has (AVX2: 4 lanes, AVX-512: 8 lanes with masked tails) performs
+    // the reference form's operations lane by lane and adds the terms in the same order:
+    // identical bits for every neighbour count (every tail length of both widths), coincident,
+    // far (exp underflows to 0) and NaN neighbours included.
+    using swarm::guidance::RepulsionSimd;
     const auto p = table2_a();
     swarm::guidance::NeighbourBuffer buf;
-    for (std::size_t n = 0; n < 70; ++n) {
-        std::vector<Vector3d> nb(n);
-        for (auto& x : nb) x = Vector3d(u(rng), u(rng), u(rng));
-        const Vector3d xi(u(rng), u(rng), u(rng));
-        if (n > 5) nb[5] = xi;
-        if (n > 6) nb[6] = xi + Vector3d(2000.0, 0.0, 0.0);  // exp underflows to 0
-        buf.assign(nb);
-        const Vector3d simd = swarm::guidance::repulsion_velocity(xi, buf.view(), p);
-        const Vector3d ref = swarm::guidance::repulsion_velocity_reference(xi, buf.view(), p);
-        for (int a = 0; a < 3; ++a) EXPECT_EQ(simd[a], ref[a]) << "n=" << n << " axis " << a;
+    const RepulsionSimd best = swarm::guidance::repulsion_simd_supported();
+    int forms = 0;
+    for (const RepulsionSimd simd : {RepulsionSimd::kAvx2, RepulsionSimd::kAvx512}) {
+        if (static_cast<int>(simd) > static_cast<int>(best)) continue;
+        ++forms;
+        swarm::guidance::limit_repulsion_simd(simd);
+        ASSERT_EQ(swarm::guidance::repulsion_simd(), simd);
+        std::mt19937_64 rng(17);
+        std::uniform_real_distribution<double> u(-40.0, 40.0);
+        for (std::size_t n = 0; n < 70; ++n) {
+            std::vector<Vector3d> nb(n);
+            for (auto& x : nb) x = Vector3d(u(rng), u(rng), u(rng));
+            const Vector3d xi(u(rng), u(rng), u(rng));
+            if (n > 5) nb[5] = xi;
+            if (n > 6) nb[6] = xi + Vector3d(2000.0, 0.0, 0.0);  // exp underflows to 0
+            if (n > 9) nb[9] = xi + Vector3d(1e-300, 0.0, 0.0);  // tiny, not coincident
+            buf.assign(nb);
+            const Vector3d got = swarm::guidance::repulsion_velocity(xi, buf.view(), p);
+            const Vector3d ref = swarm::guidance::repulsion_velocity_reference(xi, buf.view(), p);
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_EQ(std::bit_cast<std::uint64_t>(got[a]),
+                          std::bit_cast<std::uint64_t>(ref[a]))
+                    << to_string(simd) << " n=" << n << " axis " << a;
+            }
+        }
+        // A NaN neighbour makes the sum NaN in every form (never silently dropped).
+        std::vector<Vector3d> bad(11, Vector3d(1.0, 2.0, 3.0));
+        bad[10] = Vector3d(std::nan(""), 0.0, 0.0);
+        buf.assign(bad);
+        EXPECT_TRUE(
+            std::isnan(swarm::guidance::repulsion_velocity(Vector3d::Zero(), buf.view(), p).x()))
+            << to_string(simd);
     }
-    RecordProperty("simd", swarm::guidance::repulsion_uses_simd() ? "avx2" : "none");
+    swarm::guidance::limit_repulsion_simd(RepulsionSimd::kAvx512);
+    EXPECT_EQ(swarm::guidance::repulsion_simd(), best);
+    RecordProperty("simd", to_string(best));
+    RecordProperty("forms_compared", forms);
 }
 
 }  // namespace

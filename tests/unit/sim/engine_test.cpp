@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "swarm/common/error.hpp"
+#include "swarm/guidance/potential.hpp"
 #include "swarm/sim/output.hpp"
 #include "swarm/sim/random.hpp"
 #include "swarm/sim/scenario.hpp"
@@ -87,6 +88,35 @@ TEST(Engine, OneAndTwoThreadsGiveIdenticalTrajectories) {
     }
     sim::Engine e(make());
     EXPECT_THROW(e.set_threads(0), ConfigError);
+}
+
+TEST(Engine, RepulsionKernelFormsGiveIdenticalTrajectories) {
+    // The AVX-512, AVX2 and scalar repulsion kernels (as many as this CPU has) give the same
+    // trajectory bits, every step: finite radius (cell list; agents cross the 2.5 m radius and
+    // the cell borders all the time) and all-to-all (39 neighbours: tails of both widths).
+    using guidance::RepulsionSimd;
+    const RepulsionSimd best = guidance::repulsion_simd_supported();
+    for (const char* radius : {"2.5", "inf"}) {
+        const auto s = make({std::string("network.sensing_radius=") + radius});
+        guidance::limit_repulsion_simd(RepulsionSimd::kScalar);
+        sim::Engine ref(s);
+        std::vector<std::vector<Eigen::Vector3d>> want;
+        while (!ref.done()) {
+            ref.step();
+            want.push_back(positions(ref));
+        }
+        for (const RepulsionSimd simd : {RepulsionSimd::kAvx2, RepulsionSimd::kAvx512}) {
+            if (static_cast<int>(simd) > static_cast<int>(best)) continue;
+            guidance::limit_repulsion_simd(simd);
+            sim::Engine e(s);
+            for (std::size_t k = 0; !e.done(); ++k) {
+                e.step();
+                ASSERT_EQ(positions(e), want[k])
+                    << guidance::to_string(simd) << " radius " << radius << " step " << k;
+            }
+        }
+    }
+    guidance::limit_repulsion_simd(RepulsionSimd::kAvx512);
 }
 
 TEST(Engine, InfiniteRadiusEqualsHugeFiniteRadius) {

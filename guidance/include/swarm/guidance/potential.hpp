@@ -88,10 +88,12 @@ class NeighbourBuffer {
 [[nodiscard]] double exp_neg(double t) noexcept;
 
 /// Repulsive velocity over a structure-of-arrays neighbour set: the vectorised kernel behind
-/// every repulsion_velocity overload (AVX2 when the CPU has it, chosen at run time). Pair term
-/// (C_r/L_r) exp_neg(|x_ij| / L_r) / |x_ij| x_ij (a coincident neighbour contributes 0); neighbour
-/// m is summed in lane m mod 4, the four lane sums added as (l0 + l1) + (l2 + l3): the result
-/// depends only on the neighbour order, never on the instruction set the kernel runs on.
+/// every repulsion_velocity overload (AVX-512 or AVX2 when the CPU has it, chosen at run time:
+/// repulsion_simd()). Pair term (C_r/L_r) exp_neg(|x_ij| / L_r) / |x_ij| x_ij (a coincident
+/// neighbour contributes 0); neighbour m is summed in lane m mod 4 in ascending m (AVX-512
+/// computes 8 terms per instruction and adds them to the 4 lane sums in that order), the four
+/// lane sums added as (l0 + l1) + (l2 + l3): the result depends only on the neighbour order,
+/// never on the instruction set the kernel runs on.
 [[nodiscard]] Eigen::Vector3d repulsion_velocity(const Eigen::Vector3d& xi,
                                                  const NeighbourPositions& neighbours,
                                                  const PhaseParams& p) noexcept;
@@ -102,7 +104,21 @@ class NeighbourBuffer {
                                                            const NeighbourPositions& neighbours,
                                                            const PhaseParams& p) noexcept;
 
-/// True when repulsion_velocity runs the AVX2 kernel on this CPU (else the reference form).
+/// Instruction sets of the repulsion kernel, in increasing order.
+enum class RepulsionSimd { kScalar = 0, kAvx2 = 1, kAvx512 = 2 };
+
+/// The form repulsion_velocity runs: the best this CPU supports (CPUID via
+/// __builtin_cpu_supports: AVX-512 needs F, DQ and VL), capped by limit_repulsion_simd.
+[[nodiscard]] RepulsionSimd repulsion_simd() noexcept;
+/// The best form this CPU supports.
+[[nodiscard]] RepulsionSimd repulsion_simd_supported() noexcept;
+/// Caps the form used from now on (all threads), e.g. to measure or test the AVX2 form on an
+/// AVX-512 machine; the results are the same bits whatever the cap. Default: no cap.
+void limit_repulsion_simd(RepulsionSimd limit) noexcept;
+/// "scalar", "avx2", "avx512".
+[[nodiscard]] const char* to_string(RepulsionSimd simd) noexcept;
+
+/// True when repulsion_velocity runs a SIMD kernel (AVX2 or AVX-512; else the reference form).
 [[nodiscard]] bool repulsion_uses_simd() noexcept;
 
 /// Eq. 18 over a structure-of-arrays neighbour set (same arithmetic as the span overload).
