@@ -7,6 +7,9 @@
 #   scripts/bench-lockstep.sh [--agents "9 30 60"] [--vendors "cyclonedds fastdds"]
 #                             [--duration S] [--full-duration-9] [--out DIR] [--domain-base D]
 #
+# Vendors: cyclonedds, fastdds (UDP loopback) and fastdds-shm-only (`swarm launch --dds fastdds
+# --network fastdds-shm-only`: Fast DDS over shared memory only).
+#
 # Scenario: scenarios/paper_table2_pointmass.yaml on the 50 Hz control grid (time.dt = 0.02 s).
 # For 9 agents --full-duration-9 flies the whole 300 s schedule (the target: >= 20x real
 # time); other sizes fly --duration seconds (default 20). Runs are not recorded (--no-record)
@@ -28,7 +31,7 @@ while [[ $# -gt 0 ]]; do
     --full-duration-9) full9=1; shift ;;
     --out) out="$2"; shift 2 ;;
     --domain-base) domain="$2"; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench-lockstep.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -55,8 +58,13 @@ for n in $agents; do
   done
   for v in $vendors; do
     d="$out/lockstep-$v-$n"
+    case "$v" in
+      cyclonedds|fastdds) net=(--dds "$v") ;;
+      fastdds-shm-only) net=(--dds fastdds --network fastdds-shm-only) ;;
+      *) echo "bench-lockstep.sh: --vendors: unknown $v (cyclonedds fastdds fastdds-shm-only)" >&2; exit 2 ;;
+    esac
     echo "# $n agents over $v, $dur s ..." >&2
-    if "$swarm" launch "$scenario" --time lockstep --dds "$v" --domain "$domain" --out "$d" \
+    if "$swarm" launch "$scenario" --time lockstep "${net[@]}" --domain "$domain" --out "$d" \
          --no-record --no-progress "${common[@]}" >"$d.log" 2>&1; then
       wall=$(field "$d/lockstep.json" 'd["wall_time_s"]')
       rtf=$(field "$d/lockstep.json" 'round(d["rtf_achieved"], 1)')

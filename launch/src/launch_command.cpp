@@ -32,6 +32,13 @@ const swarm::app::CommandRegistrar kRegisterLaunch{
                        "DDS Security keystore made by `swarm keys`, for every process (default: "
                        "off); each uses its own identity (agent_<id>, supervisor, recorder, "
                        "launcher)");
+        cmd.add_option("--network", o.network,
+                       "Network configuration of every process: loopback (UDP on 127.0.0.1) | "
+                       "fastdds-shm-only (Fast DDS shared memory only, discovery included; "
+                       "--dds fastdds; no Cyclone or remote peer; segments of killed processes "
+                       "stay in /dev/shm: `fastdds shm clean`)")
+            ->check(CLI::IsMember({"loopback", "fastdds-shm-only"}))
+            ->capture_default_str();
         cmd.add_option("--interest", cli->interest,
                        "Interest management: on | off | scenario (network.interest.enabled of "
                        "the scenario): each agent receives full-rate states only from agents "

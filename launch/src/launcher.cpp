@@ -144,6 +144,11 @@ Plan make_plan(const LaunchOptions& o) {
     if (o.dds != "fastdds" && o.dds != "cyclonedds" && o.dds != "mixed") {
         throw ConfigError("--dds " + o.dds + ": expected fastdds, cyclonedds or mixed");
     }
+    // --network: a known name with a file for every vendor of the run (ConfigError otherwise).
+    for (const char* v : {"fastdds", "cyclonedds"}) {
+        if (o.dds == v || o.dds == "mixed")
+            (void)mw::network_config_path(o.network, mw::parse_vendor(v));
+    }
     Plan p;
     // One list of overrides for every process, so they all load the same scenario.
     p.common = o.overrides;
@@ -268,6 +273,7 @@ class Launch {
         security_ =
             o_.security.empty() ? std::string() : std::filesystem::absolute(o_.security).string();
         pc.security = mw::maybe_security(security_, mw::kLauncherIdentity);
+        pc.network_config = mw::network_config_path(o_.network, pc.vendor);
         participant_ = mw::make_participant(pc);
         // Realtime: states counted for the progress line. Lockstep: the grants say how far the
         // run is, and one reader fewer means 1 / (N + 2) fewer deliveries per step.
@@ -292,7 +298,14 @@ class Launch {
         }
         if (cmd != "record") a.insert(a.end(), {"--time", o_.time});
         if (!security_.empty()) a.insert(a.end(), {"--security", security_});
+        add_network_config(a, vendor);
         return a;
+    }
+
+    /// --network-config of a child of `vendor` (nothing for the default loopback files).
+    void add_network_config(std::vector<std::string>& a, const std::string& vendor) const {
+        const std::string path = mw::network_config_path(o_.network, mw::parse_vendor(vendor));
+        if (!path.empty()) a.insert(a.end(), {"--network-config", path});
     }
 
     static void start(Child& c, std::string name, const std::vector<std::string>& argv,
@@ -325,6 +338,7 @@ class Launch {
         for (const auto& s : plan_.common) a.insert(a.end(), {"--set", s});
         a.insert(a.end(), {"--set", fmt::format("time.dt={}", plan_.dt)});
         if (!security_.empty()) a.insert(a.end(), {"--security", security_});
+        add_network_config(a, logger_vendor_);
         if (plan_.lockstep) {
             // Lockstep states are VOLATILE: the time master starts only once the recorder has
             // matched every agent's writer, or the record would miss the first steps.

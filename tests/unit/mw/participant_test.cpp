@@ -22,6 +22,27 @@ TEST(Vendor, ParsesBothNamesAndRejectsOthersListingAllowedValues) {
     }
 }
 
+TEST(NetworkConfig, NamesMapToFilesAndOneVendorConfigurationsRejectTheOther) {
+    EXPECT_EQ(network_config_path("loopback", Vendor::kFastDds), "");
+    EXPECT_EQ(network_config_path("loopback", Vendor::kCycloneDds), "");
+    const std::string shm = network_config_path("fastdds-shm-only", Vendor::kFastDds);
+    EXPECT_NE(shm.find("fastdds_shm_only.xml"), std::string::npos) << shm;
+    for (const char* bad : {"fastdds-shm", "", "udp"}) {
+        try {
+            (void)network_config_path(bad, Vendor::kFastDds);
+            FAIL() << bad;
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("fastdds-shm-only"), std::string::npos);
+        }
+    }
+    try {
+        (void)network_config_path("fastdds-shm-only", Vendor::kCycloneDds);
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("cyclonedds"), std::string::npos) << e.what();
+    }
+}
+
 class Lifetime : public ::testing::TestWithParam<Vendor> {};
 
 TEST_P(Lifetime, EntitiesMayOutliveTheirParticipantObject) {

@@ -32,6 +32,9 @@ struct LaunchOptions {
     std::string out;                     ///< output directory
     std::uint32_t domain = 0;
     std::string log_level = "info";
+    /// Network configuration of every process (mw::network_config_path): "loopback" (UDP on
+    /// 127.0.0.1, the default) or "fastdds-shm-only" (Fast DDS shared memory only; --dds fastdds).
+    std::string network = "loopback";
     /// DDS Security keystore (`swarm keys`), passed to every child; empty = off.
     std::string security;
     double start_delay = 1.0;  ///< supervisor: epoch after the agents announced [s]

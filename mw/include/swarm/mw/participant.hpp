@@ -29,6 +29,14 @@ enum class Vendor { kFastDds, kCycloneDds };
 Vendor parse_vendor(std::string_view name);
 std::string_view vendor_name(Vendor v) noexcept;
 
+/// Named network configurations of a run (`swarm launch --network`), each a pair of vendor
+/// files in qos/: "loopback" (the default files: UDP on 127.0.0.1) and "fastdds-shm-only"
+/// (qos/fastdds_shm_only.xml: Fast DDS shared memory only, discovery included; Fast DDS
+/// processes only: no Cyclone participant or other host can be reached).
+/// Returns the file for `vendor` (empty = the vendor's default file); ConfigError for an unknown
+/// name or a vendor the configuration cannot serve (the message names both).
+[[nodiscard]] std::string network_config_path(std::string_view network, Vendor vendor);
+
 struct ParticipantConfig {
     Vendor vendor = Vendor::kCycloneDds;
     std::uint32_t domain = 0;
