@@ -9,7 +9,8 @@ submessages per kind, and datagrams by their first non-INFO submessage kind.
 
     rtps-count.py --domain D [--out FILE]      # runs until SIGINT / SIGTERM
 
-Loopback delivers every packet twice to a packet socket (outgoing and incoming); only the
+socket_drops_all_ports: packets the socket dropped because the script fell behind (any port;
+the counts miss those). Loopback delivers every packet twice to a packet socket (outgoing and incoming); only the
 incoming copy is counted, as tcpdump does.
 """
 import argparse, json, signal, socket, struct, sys
@@ -30,7 +31,7 @@ lo_port, hi_port = 7400 + 250 * a.domain, 7400 + 250 * a.domain + 249
 
 s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
 s.bind(("lo", 0))
-s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 64 << 20)
+s.setsockopt(socket.SOL_SOCKET, 33, 64 << 20)  # SO_RCVBUFFORCE (root): past rmem_max
 stop = False
 def on_signal(*_):
     global stop
@@ -80,7 +81,10 @@ while not stop:
         off += 4 + n
     first[kind0 or "INFO only"] = first.get(kind0 or "INFO only", 0) + 1
 
-out = json.dumps({"domain": a.domain, "datagrams": datagrams, "bytes": bytes_, "non_rtps": non_rtps,
+# PACKET_STATISTICS (struct tpacket_stats: packets, drops since the last read): the packets the
+# socket lost because this script fell behind; the counts above miss that many, of all kinds.
+_, dropped = struct.unpack("II", s.getsockopt(263, 6, 8))  # SOL_PACKET, PACKET_STATISTICS
+out = json.dumps({"domain": a.domain, "socket_drops_all_ports": dropped, "datagrams": datagrams, "bytes": bytes_, "non_rtps": non_rtps,
                   "submessages": dict(sorted(sub.items())),
                   "datagrams_by_first_kind": dict(sorted(first.items()))})
 if a.out:
