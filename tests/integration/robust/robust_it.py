@@ -31,9 +31,14 @@ def check(cond, what):
 
 def run(args, timeout=120, **kw):
     t0 = time.monotonic()
+    c0 = os.times()
     p = subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=timeout,
                        **kw)
     p.wall = time.monotonic() - t0
+    c1 = os.times()
+    # CPU seconds of the child (it was waited for): a cost bound that a loaded machine does not
+    # stretch as it stretches the wall time.
+    p.cpu = (c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)
     return p
 
 
@@ -219,78 +224,68 @@ def case_cli_numbers(a):
     expect([a.swarm, "replay", rec, "--rate", "nan"], 2, r"--rate .*must be in", "replay --rate nan")
 
 
+# CPU-second bounds of case_many_agents. Measured (22 Dec, docs/robustness.md): check with 50
+# and 120 agents 1.4 and 2.8 CPU-s, sim with 3000 agents 5.0 CPU-s; the code before the fix
+# (1114f01) 41.5, 99.9 and 24.6 CPU-s.
+MANY_CHECK_CPU = {50: 10.0, 120: 20.0}
+MANY_SIM_CPU = 15.0
+
+
 def case_many_agents(a):
-    # Finding 4: `swarm check` with 50 agents took 166 s in the ring-radius solver; `swarm sim`
-    # with 3000 agents never finished summary.json. The test's timeout bounds both.
+    # Finding 4: `swarm check` with 50 agents took 166 s in the ring-radius solver (minutes with
+    # 100+); `swarm sim` with 3000 agents never finished summary.json. The timeouts bound the
+    # wall time of a hang, the CPU bounds the cost (the old solver's passes from scratch).
     scen = os.path.join(a.source, "scenarios", "paper_table1.yaml")
     for n in (50, 120):
         p = expect([a.swarm, "check", scen, "--set", f"agents.count={n}"], 0,
                    r"double ring, force-balanced radii", f"check with {n} agents", timeout=100)
-        print(f"  check {n} agents: {p.wall:.1f} s")
+        print(f"  check {n} agents: {p.wall:.1f} s, {p.cpu:.1f} CPU-s")
+        check(p.cpu < MANY_CHECK_CPU[n],
+              f"check with {n} agents used {p.cpu:.1f} CPU-s (bound {MANY_CHECK_CPU[n]})")
     d = os.path.join(a.work, "many")
     shutil.rmtree(d, ignore_errors=True)
     p = expect([a.swarm, "sim", scen, "--set", "agents.count=3000", "--set", "time.duration=0.2",
                 "--set", "time.output_interval=0.1", "--set", "agents.init.box_min=[-400,-400,-400]",
                 "--set", "agents.init.box_max=[400,400,400]", "--out", d], 0, r"",
                "sim with 3000 agents", timeout=300)
-    print(f"  sim 3000 agents: {p.wall:.1f} s")
+    print(f"  sim 3000 agents: {p.wall:.1f} s, {p.cpu:.1f} CPU-s")
     check(os.path.exists(os.path.join(d, "summary.json")), "summary.json written")
+    check(p.cpu < MANY_SIM_CPU,
+          f"sim with 3000 agents used {p.cpu:.1f} CPU-s (bound {MANY_SIM_CPU})")
 
 
-# ---- process trees (DDS cases) -------------------------------------------------------------
-def children_of():
-    kids = {}
-    for e in os.listdir("/proc"):
-        if not e.isdigit():
-            continue
-        try:
-            with open(f"/proc/{e}/stat") as f:
-                st = f.read()
-        except OSError:
-            continue
-        rest = st[st.rfind(")") + 2:].split()
-        kids.setdefault(int(rest[1]), []).append(int(e))
-    return kids
+# ---- process trees (DDS cases): scripts/proctree.py, one reader of /proc ------------------
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "scripts"))
+from proctree import alive, descendants  # noqa: E402
 
 
-def descendants(pid):
-    kids = children_of()
-    out, todo = [], [pid]
-    while todo:
-        p = todo.pop()
-        for c in kids.get(p, []):
-            out.append(c)
-            todo.append(c)
-    return out
-
-
-def alive(pid):
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            st = f.read()
-    except OSError:
-        return False
-    return st[st.rfind(")") + 2] != "Z"
+def tree(pid):
+    """{pid: start time} of every descendant of pid."""
+    return {p: start for p, (start, _) in descendants(pid).items()}
 
 
 def wait_descendants(pid, at_least, timeout):
     t0 = time.monotonic()
-    d = []
+    d = {}
     while time.monotonic() - t0 < timeout:
-        d = descendants(pid)
+        d = tree(pid)
         if len(d) >= at_least:
             return d
         time.sleep(0.2)
     return d
 
 
-def cleanup(pids):
-    for p in pids:
-        if alive(p):
-            try:
-                os.kill(p, signal.SIGKILL)
-            except OSError:
-                pass
+def left_alive(kids):
+    return sorted(p for p, start in kids.items() if alive(p, start))
+
+
+def cleanup(kids):
+    for p in left_alive(kids):
+        try:
+            os.kill(p, signal.SIGKILL)
+        except OSError:
+            pass
 
 
 def sigkill_tree(a, args, want, what, settle=3.0):
@@ -298,18 +293,18 @@ def sigkill_tree(a, args, want, what, settle=3.0):
     descendant gone within 10 s (PR_SET_PDEATHSIG)."""
     proc = subprocess.Popen([str(x) for x in args], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
-    kids = []
+    kids = {}
     try:
         kids = wait_descendants(proc.pid, want, 90)
         check(len(kids) >= want, f"{what}: {len(kids)} descendants running (want >= {want})")
         time.sleep(settle)
-        kids = sorted(set(kids + descendants(proc.pid)))
+        kids.update(tree(proc.pid))
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 10 and any(alive(k) for k in kids):
+        while time.monotonic() - t0 < 10 and left_alive(kids):
             time.sleep(0.1)
-        left = [k for k in kids if alive(k)]
+        left = left_alive(kids)
         check(not left, f"{what}: SIGKILL of the parent leaves no child ({len(kids)} checked, "
                         f"left {left})")
     finally:
@@ -363,7 +358,7 @@ def case_recorder_dies(a):
     shutil.rmtree(out, ignore_errors=True)
     proc = subprocess.Popen([str(x) for x in launch_args(a, out, "realtime", 60)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    kids = []
+    kids = {}
     try:
         kids = wait_descendants(proc.pid, 5, 90)
         rec = None
@@ -384,7 +379,7 @@ def case_recorder_dies(a):
         check(proc.returncode == 1, f"launch exits 1 (got {proc.returncode})")
         check("the recorder exited during the run" in text, "the error names the recorder")
         check(took < 30, f"the run ended {took:.1f} s after the recorder died (duration 60 s)")
-        left = [k for k in kids if alive(k)]
+        left = left_alive(kids)
         check(not left, f"no child left ({left})")
     finally:
         if proc.poll() is None:
