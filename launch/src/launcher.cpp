@@ -509,6 +509,7 @@ class Launch {
                 logger()->info("SIGKILL agent {} at t = {:.2f} s", it->first, t);
                 kill(c.pid, SIGKILL);
                 c.expected_kill = true;
+                killed_at_[it->first] = t;
                 it = kills_.erase(it);
             } else {
                 ++it;
@@ -715,6 +716,21 @@ class Launch {
         }
     }
 
+    /// Who flew the whole run, for the frames of the summary (recorder::apply_flights).
+    [[nodiscard]] recorder::Flights flights() const {
+        recorder::Flights f;
+        f.killed_at = killed_at_;
+        for (const auto& e : o_.start_late) f.started_late.insert(e.id);
+        for (std::size_t i = 0; i < agents_.size(); ++i) {
+            const Child& c = agents_[i];
+            if (c.expected_kill) continue;
+            if (!exited_ok(c) || (c.signal != 0 && !c.forced) || c.stops > 0) {
+                f.irregular.insert(static_cast<std::uint32_t>(i));
+            }
+        }
+        return f;
+    }
+
     /// Results from the record, through the same analysis as `swarm analyze OUT/record.swrec`:
     /// summary.json, trajectory.csv, states.csv, link_stats.csv (recorder/analysis.hpp).
     void write_summary_from_record(const sim::RunInfo& info, double wall_time, bool& failed) const {
@@ -725,6 +741,7 @@ class Launch {
         ao.frame_dt = std::max(plan_.dt, plan_.scenario.time.output_interval);
         ao.write_states_csv = true;
         ao.info = info;
+        recorder::apply_flights(ao, flights());
         try {
             auto r = recorder::analyze_recording(record_file_.string(), dir_, ao);
             for (const auto& w : r.warnings) logger()->warn("record: {}", w);
@@ -787,8 +804,9 @@ class Launch {
     std::map<std::string, int> restarts_{{"supervisor", 0}, {"recorder", 0}};
     std::vector<Child> agents_;
     std::vector<Child> supervisor_;
-    std::map<std::uint32_t, double> late_;   ///< agents still to start late, at t [s]
-    std::map<std::uint32_t, double> kills_;  ///< agents still to SIGKILL, at t [s]
+    std::map<std::uint32_t, double> late_;       ///< agents still to start late, at t [s]
+    std::map<std::uint32_t, double> kills_;      ///< agents still to SIGKILL, at t [s]
+    std::map<std::uint32_t, double> killed_at_;  ///< agents SIGKILLed by --kill, at t [s]
 
     std::size_t state_samples_ = 0;  ///< received by the launcher (progress line only)
     std::size_t last_samples_ = 0;

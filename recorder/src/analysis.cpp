@@ -146,6 +146,13 @@ void write_link_stats_csv(
 
 }  // namespace
 
+void apply_flights(AnalysisOptions& options, const Flights& flights) {
+    options.hold_s = kLaunchHoldS;
+    options.partial =
+        !flights.killed_at.empty() || !flights.started_late.empty() || !flights.irregular.empty();
+    options.end_at = flights.killed_at;
+}
+
 AnalysisResult analyze_recording(const std::string& file, const fs::path& out_dir,
                                  const AnalysisOptions& o) {
     AnalysisResult result;
@@ -215,6 +222,8 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
     ro.align = true;
     ro.partial = o.partial;
     ro.max_gap_s = o.max_gap_s;
+    ro.hold_s = o.hold_s;
+    ro.end_at = o.end_at;
     auto rs = resample(std::move(samples), ro);
     sim::assign_origins(rs.frames, scenario);
     if (rs.agents != n_agents) {
@@ -226,6 +235,7 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
     result.frames = rs.frames.size();
     result.grid_dt_s = rs.dt;
     result.interpolated = rs.interpolated;
+    result.held = rs.held;
 
     std::error_code ec;
     fs::create_directories(out_dir, ec);
@@ -270,6 +280,8 @@ AnalysisResult analyze_recording(const std::string& file, const fs::path& out_di
         {"states_used", rs.samples},
         {"states_skipped", result.states_skipped},
         {"interpolated_values", rs.interpolated},
+        {"hold_s", o.hold_s},
+        {"held_values", rs.held},
         {"max_state_gap_s", rs.max_gap_s},
         {"directed_links", latest.size()},
         {"states", state_hash_json(by_step)},

@@ -1,5 +1,5 @@
-// `swarm analyze FILE --out DIR [--scenario FILE] [--dt S] [--max-gap S] [--full-frames]
-// [--states-csv]`: the
+// `swarm analyze FILE --out DIR [--scenario FILE] [--dt S] [--max-gap S] [--hold S]
+// [--full-frames] [--states-csv]`: the
 // metrics and summary.json of `swarm sim`, computed from the recorded agent states, plus
 // trajectory.csv (the format scripts/plot.py reads) and link_stats.csv. The scenario comes from
 // the recording's metadata unless given. The work is recorder::analyze_recording(), the same
@@ -26,6 +26,7 @@ struct AnalyzeOptions {
     std::string scenario;
     double dt = 0.0;
     double max_gap = 0.5;
+    double hold = 0.0;
     bool states_csv = false;
     bool full_frames = false;
 };
@@ -42,10 +43,12 @@ int run_analyze(const AnalyzeOptions& o) {
     }
     if (!(o.max_gap > 0.0 && o.max_gap <= 1e6))
         throw ConfigError("--max-gap must be in (0, 1e6] s");
+    if (!(o.hold >= 0.0 && o.hold <= 1e6)) throw ConfigError("--hold must be in [0, 1e6] s");
     recorder::AnalysisOptions ao;
     if (!o.scenario.empty()) ao.scenario = sim::load_scenario(o.scenario);
     ao.frame_dt = o.dt;
     ao.max_gap_s = o.max_gap;
+    ao.hold_s = o.hold;
     ao.partial = !o.full_frames;
     ao.write_states_csv = o.states_csv;
     ao.info.engine = "recording";
@@ -53,9 +56,9 @@ int run_analyze(const AnalyzeOptions& o) {
     const auto r = recorder::analyze_recording(o.file, o.out, ao);
     for (const auto& w : r.warnings) log->warn("{}", w);
     log->info(
-        "{} agents, {} frames (dt {} s, {} interpolated values) -> {}/summary.json, "
+        "{} agents, {} frames (dt {} s, {} interpolated values, {} held) -> {}/summary.json, "
         "trajectory.csv",
-        r.agents, r.frames, r.grid_dt_s, r.interpolated, o.out);
+        r.agents, r.frames, r.grid_dt_s, r.interpolated, r.held, o.out);
     return kExitOk;
 }
 
@@ -74,6 +77,11 @@ const app::CommandRegistrar kAnalyze{
         cmd.add_option("--max-gap", o->max_gap,
                        "Leave an agent out of a frame when its states around it are further "
                        "apart [s]")
+            ->capture_default_str();
+        cmd.add_option("--hold", o->hold,
+                       "Keep an agent's latest state in the frames up to this long after it when "
+                       "no later state follows within --max-gap [s] (states lost at the end of a "
+                       "run; swarm launch uses 0.5)")
             ->capture_default_str();
         cmd.add_flag("--full-frames", o->full_frames,
                      "Every frame holds every agent (the agents' common time span, interpolated "

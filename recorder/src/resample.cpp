@@ -52,6 +52,9 @@ ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions&
         t_end = u_end;
     } else if (t_end < t_begin - 1e-9) {
         throw ConfigError("the agents' recorded time spans do not overlap (no common frame)");
+    } else if (o.hold_s > 0.0) {
+        // The earliest last sample, extended by the hold, but no later than any sample exists.
+        t_end = std::min(t_end + o.hold_s, u_end);
     }
     double dt = o.dt;
     if (!(dt > 0.0)) {
@@ -98,17 +101,25 @@ ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions&
         f.velocity.reserve(out.agents);
     }
     for (const auto& [id, v] : per_agent) {
+        const auto end = o.end_at.find(id);
+        const double end_t = end == o.end_at.end() ? kInf : end->second;
         std::size_t j = 0;  // v[j].t <= t < v[j+1].t, advanced monotonically
         for (std::size_t i = 0; i < n_frames; ++i) {
             auto& f = out.frames[i];
             while (j + 1 < v.size() && v[j + 1].t <= f.t + 1e-9) ++j;
             const bool on_sample = std::abs(v[j].t - f.t) < 1e-9;
-            if (o.partial && !on_sample &&
-                (f.t < v.front().t || j + 1 >= v.size() || v[j + 1].t - v[j].t > o.max_gap_s)) {
-                continue;  // not present around t
+            // Full mode: past the last sample (within the hold) the last sample is held.
+            bool hold = !on_sample && j + 1 >= v.size();
+            if (o.partial && !on_sample) {
+                const bool before = f.t < v.front().t;
+                const bool bridged = j + 1 < v.size() && v[j + 1].t - v[j].t <= o.max_gap_s;
+                hold =
+                    !before && !bridged && f.t - v[j].t <= o.hold_s + 1e-9 && f.t <= end_t + 1e-9;
+                if (before || (!bridged && !hold)) continue;  // not present around t
             }
             f.ids.push_back(id);
-            if (on_sample || j + 1 >= v.size()) {
+            if (on_sample || hold) {
+                if (hold) ++out.held;
                 // A grid point on a sample takes the sample's own time (bit for bit what the
                 // engine wrote, e.g. 30 * 0.01 rather than 3 * 0.1), from the first agent that
                 // has one.
@@ -116,7 +127,10 @@ ResampleResult resample(std::vector<StateSample> samples, const ResampleOptions&
                     f.t = v[j].t;
                     t_fixed[i] = true;
                 }
-                f.position.push_back(v[j].position);
+                // A held state is advanced by its own velocity (the agent flew on; the
+                // formation moves at metres per second, a frozen position would lag it).
+                const double ahead = hold ? f.t - v[j].t : 0.0;
+                f.position.push_back(v[j].position + ahead * v[j].velocity);
                 f.velocity.push_back(v[j].velocity);
                 continue;
             }

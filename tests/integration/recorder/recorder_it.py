@@ -297,7 +297,9 @@ def case_analyze(a):
     log(f"analyze: trajectory.csv identical, summary sections {compared} equal")
     # A recorder that lost the last states of two agents (as under real transport loss, issue
     # 19): by default the last frame holds only the agents whose last state arrived;
-    # --full-frames keeps every agent in every frame and ends at the agents' common span.
+    # --full-frames keeps every agent in every frame and ends at the agents' common span;
+    # --full-frames --hold 0.5 (what swarm launch does when every agent flew the whole run) keeps
+    # the last frame, with the two agents' previous states held (advanced by their velocity).
     lines = t_sim.splitlines()
     t_last = lines[-1].split(",")[0]
     cut = [ln for ln in lines if not (ln.split(",")[0] == t_last and ln.split(",")[1] in ("0", "1"))]
@@ -307,7 +309,8 @@ def case_analyze(a):
     r = run([a.traj2rec, lossy_csv, scenario, lossy_rec, "3"])
     check(r.returncode == 0, f"trajectory_to_recording (lossy) failed: {r.stderr}")
     counts = {}
-    for mode, extra in (("partial", []), ("full", ["--full-frames"])):
+    for mode, extra in (("partial", []), ("full", ["--full-frames"]),
+                        ("hold", ["--full-frames", "--hold", "0.5"])):
         out = os.path.join(a.work, "lossy_" + mode)
         r = run([a.swarm, "analyze", lossy_rec, "--out", out] + extra, timeout=120)
         check(r.returncode == 0, f"swarm analyze {extra} failed: {r.stderr}")
@@ -322,6 +325,17 @@ def case_analyze(a):
     check(t_last not in counts["full"] and all(len(v) == n for v in counts["full"].values()),
           "--full-frames: every frame must hold every agent and the last (partial) one be gone")
     log(f"analyze --full-frames: last frame {t_last} dropped, {len(counts['full'])} full frames")
+    check(t_last in counts["hold"] and all(len(v) == n for v in counts["hold"].values())
+          and len(counts["hold"]) == len(counts["full"]) + 1,
+          "--full-frames --hold 0.5: every frame must hold every agent, the last one included")
+    s_hold = json.load(open(os.path.join(a.work, "lossy_hold", "summary.json")))
+    check(s_hold["recording"]["held_values"] == 2, f"held values: {s_hold['recording']}")
+    for ps, ph in zip(s_sim["phases"], s_hold["phases"]):
+        check([r["count"] for r in ps["rings"]] == [r["count"] for r in ph["rings"]],
+              f"--hold: phase {ps['name']} rings {ph['rings']} vs {ps['rings']}")
+        check(abs(ps["energy_end"] - ph["energy_end"]) <= 0.05 * abs(ps["energy_end"]) + 1e-3,
+              f"--hold: phase {ps['name']} energy_end {ph['energy_end']} vs {ps['energy_end']}")
+    log("analyze --full-frames --hold 0.5: last frame kept, phase-end rings/energy as swarm sim")
     # Without a scenario in the metadata: a clear usage error.
     bare = os.path.join(a.work, "bare.swrec")
     r = run([a.swarm, "record", "--out", bare, "--dds", "cyclonedds", "--domain", str(a.domain),

@@ -156,10 +156,10 @@ TEST(Resample, RejectsEmptyAndDisjointInput) {
 TEST(Resample, AnAbsurdGridIsAnErrorNotAnAllocation) {
     std::vector<StateSample> v;
     for (int k = 0; k <= 10; ++k) {
-        v.push_back({0, 0.1 * k, {}, {}});
-        v.push_back({1, 0.1 * k, {}, {}});
+        v.push_back({0, 0.1 * k, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+        v.push_back({1, 0.1 * k, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
     }
-    v.push_back({1, 1e7, {}, {}});
+    v.push_back({1, 1e7, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
     ResampleOptions o;
     o.dt = 0.1;
     o.partial = true;  // the union of the spans: [0, 1e7]
@@ -174,10 +174,96 @@ TEST(Resample, AnAbsurdGridIsAnErrorNotAnAllocation) {
     v.pop_back();
     o.dt = 1e-9;
     EXPECT_THROW((void)resample(v, o), ConfigError);
-    v.push_back({0, -1e300, {}, {}});
+    v.push_back({0, -1e300, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
     o.dt = 0.1;
     o.align = true;
     EXPECT_THROW((void)resample(v, o), ConfigError);  // no integer overflow either
+}
+
+// Under real packet loss the recorder loses an agent's final states (issue 19): without a hold the
+// full grid ends at that agent's last state; with it the grid reaches the run's end and the lost
+// state is the last one advanced by its velocity (exact for these linear trajectories).
+TEST(Resample, FullFramesHoldALostFinalStateUpToTheHold) {
+    std::vector<StateSample> v;
+    for (std::uint32_t id = 0; id < 3; ++id) {
+        for (int k = 0; k <= (id == 1 ? 98 : 100); ++k) {
+            v.push_back({id, 0.02 * k, line(id, 0.02 * k), line_v(id, 0.0)});
+        }
+    }
+    ResampleOptions o;
+    o.dt = 0.1;
+    o.align = true;
+    const auto before = resample(v, o);
+    ASSERT_EQ(before.frames.size(), 20U);  // 0 .. 1.9 s: agent 1's last state is at 1.96 s
+    EXPECT_EQ(before.held, 0U);
+    o.hold_s = 0.5;
+    const auto r = resample(v, o);
+    ASSERT_EQ(r.frames.size(), 21U);  // 0 .. 2.0 s
+    EXPECT_NEAR(r.frames.back().t, 2.0, 1e-12);
+    EXPECT_EQ(r.held, 1U);
+    for (const auto& f : r.frames) {
+        ASSERT_EQ(f.ids.size(), 3U) << "t = " << f.t;
+        for (std::size_t i = 0; i < 3; ++i) {
+            EXPECT_NEAR((f.position[i] - line(f.ids[i], f.t)).norm(), 0.0, 1e-9) << f.t;
+        }
+    }
+    // The hold ends the grid at the earliest last state + hold_s: 0.02 s of hold is too short.
+    o.hold_s = 0.02;
+    EXPECT_EQ(resample(v, o).frames.size(), 20U);
+}
+
+// Partial frames with a hold: an agent that flew to the end but lost its last states stays in the
+// frames to the end; a killed one (end_at) is held up to its kill time and no further; a late
+// joiner is in no frame before its first state.
+TEST(Resample, PartialHoldEndsAtTheKillTimeAndNotBeforeAJoin) {
+    std::vector<StateSample> v;
+    const auto add = [&](std::uint32_t id, int k0, int k1) {
+        for (int k = k0; k <= k1; ++k) {
+            v.push_back({id, 0.02 * k, line(id, 0.02 * k), line_v(id, 0.0)});
+        }
+    };
+    add(0, 0, 200);   // the whole run, 0 .. 4 s
+    add(1, 0, 197);   // the whole run, states after 3.94 s lost
+    add(2, 0, 97);    // killed at 2.0 s, states after 1.94 s lost
+    add(3, 53, 200);  // joined at 1.0 s, first state recorded at 1.06 s
+    ResampleOptions o;
+    o.dt = 0.1;
+    o.align = true;
+    o.partial = true;
+    o.hold_s = 0.5;
+    const auto last_t = [&](const ResampleResult& r, std::uint32_t id) {
+        double t = -1.0;
+        for (const auto& f : r.frames) {
+            for (std::size_t i = 0; i < f.ids.size(); ++i) {
+                if (f.ids[i] != id) continue;
+                t = f.t;
+                EXPECT_NEAR((f.position[i] - line(id, f.t)).norm(), 0.0, 1e-9) << f.t;
+            }
+        }
+        return t;
+    };
+    const auto first_t = [](const ResampleResult& r, std::uint32_t id) {
+        for (const auto& f : r.frames) {
+            if (std::find(f.ids.begin(), f.ids.end(), id) != f.ids.end()) return f.t;
+        }
+        return -1.0;
+    };
+    o.end_at = {{2, 2.0}};
+    const auto r = resample(v, o);
+    ASSERT_EQ(r.frames.size(), 41U);
+    EXPECT_EQ(r.frames.back().ids, (std::vector<std::uint32_t>{0, 1, 3}));
+    EXPECT_NEAR(last_t(r, 1), 4.0, 1e-9);
+    EXPECT_NEAR(last_t(r, 2), 2.0, 1e-9);
+    EXPECT_NEAR(first_t(r, 3), 1.1, 1e-9);
+    EXPECT_EQ(r.held, 2U);  // agent 1 at 4.0 s, agent 2 at 2.0 s
+    // Without its kill time the killed agent is held for the whole hold (to 1.94 + 0.5 s).
+    o.end_at.clear();
+    EXPECT_NEAR(last_t(resample(v, o), 2), 2.4, 1e-9);
+    // Without a hold both lose their last frames (the launcher's partial frames before the fix).
+    o.hold_s = 0.0;
+    const auto bare = resample(v, o);
+    EXPECT_NEAR(last_t(bare, 1), 3.9, 1e-9);
+    EXPECT_NEAR(last_t(bare, 2), 1.9, 1e-9);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,12 @@ struct AnalysisOptions {
     bool partial = true;
     /// Partial frames: an agent whose samples around t are further apart is left out [s].
     double max_gap_s = 0.5;
+    /// An agent's latest state is held in frames up to this long after it when no later state
+    /// follows within max_gap_s (ResampleOptions::hold_s) [s]; 0: never held.
+    double hold_s = 0.0;
+    /// Partial frames: agent id -> simulation time it stopped flying (killed) [s]; its last
+    /// state is never held past it.
+    std::map<std::uint32_t, double> end_at;
     std::string state_topic = "swarm_state";
     std::string stats_topic = "swarm_link_stats";
     /// Also write DIR/states.csv: every used state sample,
@@ -56,9 +63,34 @@ struct AnalysisResult {
     std::size_t frames = 0;
     double grid_dt_s = 0.0;
     std::size_t interpolated = 0;
+    std::size_t held = 0;               ///< agent-frame values holding an older state (hold_s)
     std::optional<LinkTotals> links;    ///< none if the recording holds no LinkStats
     std::vector<std::string> warnings;  ///< for the caller's log
 };
+
+/// What `swarm launch` knows of how its agents flew (its --kill and --start-late events and
+/// the agents that ended before the run did), for the frames of its summary.
+struct Flights {
+    std::map<std::uint32_t, double> killed_at;  ///< agent -> simulation time of its SIGKILL [s]
+    std::set<std::uint32_t> started_late;       ///< agents started after t = 0 (--start-late)
+    /// Agents that failed, died from a signal not the launcher's, or were stopped (SIGSTOP)
+    /// during the run: their record has a hole or an early end that is not packet loss.
+    std::set<std::uint32_t> irregular;
+};
+
+/// How long a launched run's analysis holds an agent's latest state [s]: 25 control periods at
+/// 50 Hz, so a final state is missing from the frames only if 25 in a row were lost (0.6^25 =
+/// 3e-6 at 60 % loss).
+inline constexpr double kLaunchHoldS = 0.5;
+
+/// The frames of `swarm launch`'s summary. When every agent flew the whole run: full frames
+/// (every agent in every frame, from the time every agent has a recorded state), each agent's
+/// latest state held for up to kLaunchHoldS, so states lost at the end under real packet loss
+/// neither shorten the run nor leave agents out of the phase-end frame. Otherwise (killed,
+/// late, failed or stopped agents): partial frames with the same hold, never past a killed agent's
+/// kill time; a late joiner enters at its first recorded state; an irregular agent is held up to
+/// kLaunchHoldS after its last recorded state before a hole or its end.
+void apply_flights(AnalysisOptions& options, const Flights& flights);
 
 /// Analyses the recording `file` into `out_dir` (created if missing). summary.json gets a
 /// "recording" block (file, vendor, closed cleanly, grid, interpolation, skipped samples) and a

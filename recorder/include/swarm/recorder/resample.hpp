@@ -12,9 +12,19 @@
 // Partial mode (a distributed run with late joiners or killed agents): the grid spans the union
 // of the agents' spans instead, and an agent is in frame t_k only where it has a sample at t_k or
 // samples on both sides of t_k at most max_gap_s apart; frames that hold no agent are dropped.
+//
+// Hold (hold_s > 0; for states lost at the end of a run under real packet loss): an agent whose
+// latest sample at or before t_k has no successor within max_gap_s keeps that sample in frames up
+// to hold_s after it (held: the sampled velocity, the position advanced by it, x + v (t_k - t)).
+// Full mode: the grid then ends at the earliest (last sample + hold_s) over the agents, at most at
+// the latest sample of any agent, so a lost final state neither shortens the run nor thins the
+// last frame. Partial mode: an agent with an
+// entry in end_at (killed at that time) is never held past it; a late joiner is in no frame before
+// its first sample.
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "swarm/guidance/metrics.hpp"
@@ -38,6 +48,7 @@ struct ResampleResult {
     std::size_t agents = 0;
     std::size_t samples = 0;       ///< samples used (after removing repeated steps)
     std::size_t interpolated = 0;  ///< agent-frame values that were interpolated, not sampled
+    std::size_t held = 0;          ///< agent-frame values that hold an older sample (hold_s)
     double max_gap_s = 0.0;        ///< largest spacing between an agent's consecutive samples [s]
 };
 
@@ -46,6 +57,9 @@ struct ResampleOptions {
     bool align = false;      ///< grid on the multiples of dt (t_k = k dt, as `swarm sim` writes)
     bool partial = false;    ///< frames hold the agents present around t_k (see the header)
     double max_gap_s = 0.5;  ///< partial mode: longest span interpolated across [s]
+    double hold_s = 0.0;     ///< longest time an agent's latest sample is held [s] (see header)
+    /// Partial mode: agent id -> the time it stopped flying (killed) [s]; never held past it.
+    std::map<std::uint32_t, double> end_at;
 };
 
 /// @throws ConfigError if there are no samples, (not partial) the agents' spans do not overlap,
