@@ -31,12 +31,13 @@ from plot_study import num  # noqa: E402  (one CSV-cell parser for both study sc
 
 
 def full_frames(rows):
-    """Realtime rows: replace the phase metrics by those of runs/<id>/full/summary.json
-    (`swarm analyze record.swrec --full-frames`, written by scripts/realtime-study.sh) where it
-    exists, and recompute the energy gap against the reference run of the same directory. The
-    launcher's own summary uses partial frames, and under real transport loss the recorder loses
-    states too: a phase-end frame can then hold only the agents whose last state arrived (seen:
-    5 of 9 at t = 100 s), which corrupts every phase-end metric (energy, pattern)."""
+    """Realtime rows (option --full-frames, for sweeps run before issue 19's launcher fix):
+    replace the phase metrics by those of runs/<id>/full/summary.json (`swarm analyze
+    record.swrec --full-frames`, written by scripts/realtime-study.sh) where it exists, and
+    recompute the energy gap against the reference run of the same directory. The launcher's
+    summary used partial frames then, and under real transport loss the recorder loses states
+    too: a phase-end frame could hold only the agents whose last state arrived (seen: 5 of 9 at
+    t = 100 s). Since the fix the launcher's own results.csv is right and is used directly."""
     import json
     by_dir = {}
     for r in rows:
@@ -62,6 +63,29 @@ def full_frames(rows):
                 if key.endswith("_energy_end"):
                     p = key[: -len("_energy_end")]
                     r[f"{p}_energy_gap"] = (str(num(r[key]) - num(ref[key])) if ref else "")
+
+
+def compare_full(rows, phases):
+    """The launcher's phase metrics (results.csv) against `swarm analyze --full-frames` of the
+    same record (runs/<id>/full/summary.json): (runs compared, max |energy_end difference| [m²/s],
+    runs whose converged flags differ, [(run, phase, launcher, full)] of those)."""
+    import json
+    n, worst, differ = 0, 0.0, []
+    for r in rows:
+        path = os.path.join(r["_dir"], "runs", r["run_id"], "full", "summary.json")
+        if r["status"] != "ok" or not os.path.exists(path):
+            continue
+        with open(path) as f:
+            s = json.load(f)
+        n += 1
+        for ph in s["phases"]:
+            p = ph["name"]
+            if p not in phases or f"{p}_energy_end" not in r:
+                continue
+            worst = max(worst, abs(num(r[f"{p}_energy_end"]) - ph["energy_end"]))
+            if (r[f"{p}_converged"] == "1") != bool(ph["converged"]):
+                differ.append((r["run_id"], p, r[f"{p}_converged"], ph["converged"]))
+    return n, worst, differ
 
 
 def load(dirs):
@@ -314,6 +338,9 @@ def main():
     ap.add_argument("--extra", action="append", default=[],
                     help="PREFIX=DIR: rows of another sweep, their configurations prefixed")
     ap.add_argument("--seed", help="only the rows of this seed (e.g. the seed flown in realtime)")
+    ap.add_argument("--full-frames", action="store_true",
+                    help="realtime: take the phase metrics from runs/<id>/full/ (sweeps run "
+                         "before the launcher's fix, issue 19)")
     a = ap.parse_args()
     phases = a.phases.split(",")
     rows = load(a.dirs)
@@ -322,8 +349,14 @@ def main():
         for r in load([d]):
             r["_config"] = prefix + ":" + r["_config"]
             rows.append(r)
-    if a.kind == "realtime":
+    if a.kind == "realtime" and a.full_frames:
         full_frames(rows)
+    elif a.kind == "realtime":
+        n, worst, differ = compare_full(rows, phases)
+        if n:
+            print(f"<!-- launcher (results.csv) vs swarm analyze --full-frames of the same "
+                  f"records: {n} runs, max |energy_end difference| {worst:.3g} m²/s, converged "
+                  f"flags differ in {len(differ)}: {differ} -->")
     if a.seed:
         rows = [r for r in rows if r["seed"] == a.seed]
     relabel(a.kind, rows)
