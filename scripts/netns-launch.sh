@@ -29,6 +29,9 @@
 #                       Cyclone participants use unicast peers)
 #   --max-participants N  DDS participants per host for unicast discovery (default 32)
 #   --cut H@T1:T2       set host H's link down T1 s after the start, up again at T2 (repeatable)
+#   --loss H@P          drop each UDP datagram entering or leaving host H's eth0 with probability
+#                       P (iptables statistic match; traffic between processes of one host does
+#                       not cross eth0 and is not dropped); counters in DIR/loss.txt (repeatable)
 #   --timeout S         stop everything after S s (default 600); exit 1 then
 #   --grace S           after the supervisor ends, wait S s for agents to exit (default 10)
 # Output in DIR: logs/<host>-<name>.log, dds/<host>/<vendor>_loopback.xml, events.log (start,
@@ -42,7 +45,7 @@ log() { echo "netns-launch: $*" >&2; }
 here="$(cd "$(dirname "$0")" && pwd)"
 hosts=3 out="" swarm="$here/../build/bin/swarm" dds="cyclonedds" domain=0 scenario="" agents=0
 discovery="multicast" max_participants=32 timeout_s=600 grace_s=10 record=auto
-agent_args=() sup_args=() rec_args=() runs=() cuts=()
+agent_args=() sup_args=() rec_args=() runs=() cuts=() losses=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --hosts) hosts="${2:?}"; shift 2 ;;
@@ -60,9 +63,10 @@ while [ $# -gt 0 ]; do
     --discovery) discovery="${2:?}"; shift 2 ;;
     --max-participants) max_participants="${2:?}"; shift 2 ;;
     --cut) cuts+=("${2:?}"); shift 2 ;;
+    --loss) losses+=("${2:?}"); shift 2 ;;
     --timeout) timeout_s="${2:?}"; shift 2 ;;
     --grace) grace_s="${2:?}"; shift 2 ;;
-    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,39p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -92,6 +96,15 @@ for c in "${cuts[@]}"; do
   cut_host+=("$h"); cut_down+=("${BASH_REMATCH[2]}"); cut_up+=("${BASH_REMATCH[3]}"); cut_state+=(0)
 done
 
+declare -a loss_host loss_p
+for l in "${losses[@]}"; do
+  [[ "$l" =~ ^([0-9]+)@(0(\.[0-9]+)?|1(\.0+)?)$ ]] || die "--loss must be H@P with P in [0, 1], got '$l'"
+  h="${BASH_REMATCH[1]}"
+  [ "$h" -ge 1 ] && [ "$h" -le "$hosts" ] || die "--loss host $h outside 1..$hosts"
+  command -v iptables >/dev/null || die "--loss needs iptables (Debian package iptables)"
+  loss_host+=("$h"); loss_p+=("${BASH_REMATCH[2]}")
+done
+
 mkdir -p "$out/logs" "$out/dds"
 out="$(realpath "$out")"
 tag="sf-$$"                       # prefix of every namespace this run creates
@@ -107,6 +120,12 @@ event() { echo "$(now_ns) $*" >>"$events"; }
 cleanup() {
   local rc=$? ns p
   trap - EXIT INT TERM
+  for l in "${!loss_host[@]}"; do   # the loss rules' counters, before the namespaces go
+    ip netns exec "$(host_ns "${loss_host[$l]}")" iptables -w -L -v -x -n 2>/dev/null |
+      awk -v h="h${loss_host[$l]}" -v p="${loss_p[$l]}" '/swarm-(in|out|drop)/ {
+        for (i = 1; i <= NF; i++) if ($i ~ /^swarm-/) name = $i
+        print h, "p=" p, name, "datagrams=" $1 }' >>"$out/loss.txt" || true
+  done
   # Every process inside our namespaces is ours: TERM, short grace, then KILL.
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep "^$tag-" || true); do
     for p in $(ip netns pids "$ns" 2>/dev/null); do kill -TERM "$p" 2>/dev/null || true; done
@@ -158,6 +177,17 @@ for h in $(seq 1 "$hosts"); do
     ip -n "$ns" link set eth0 multicast off up   # prove discovery does not need it
   fi
   echo "h$h $(host_addr "$h") $ns" >>"$out/hosts.txt"
+done
+for l in "${!loss_host[@]}"; do
+  ns="$(host_ns "${loss_host[$l]}")" p="${loss_p[$l]}"
+  ipt() { ip netns exec "$ns" iptables -w "$@" || die "iptables failed in $ns"; }
+  ipt -A INPUT -i eth0 -p udp -m comment --comment swarm-in
+  ipt -A INPUT -i eth0 -p udp -m statistic --mode random --probability "$p" \
+    -m comment --comment swarm-drop-in -j DROP
+  ipt -A OUTPUT -o eth0 -p udp -m comment --comment swarm-out
+  ipt -A OUTPUT -o eth0 -p udp -m statistic --mode random --probability "$p" \
+    -m comment --comment swarm-drop-out -j DROP
+  event "loss h${loss_host[$l]} p=$p"
 done
 
 # --- per host: DDS network configs, and a holder of a private mount (/dev/shm) + UTS namespace --
