@@ -9,8 +9,9 @@ Runs a short mixed-vendor swarm, then checks
 - summary.json: the "dds" block (exit codes, killed, record path), and a top-level "links"
   object equal to the sums of the agents' own final link counters (counters files; each agent
   publishes its final LinkStats with the same values when it writes that file);
-- `swarm analyze OUT/record.swrec` (the recorded scenario, overrides and seed) reproduces the
-  launch's trajectory.csv byte for byte and its phase metrics exactly;
+- `swarm analyze OUT/record.swrec --full-frames --hold 0.5` (the recorded scenario, overrides and
+  seed; the frames swarm launch uses when every agent flew the whole run, issue 19) reproduces
+  the launch's trajectory.csv byte for byte and its phase metrics exactly;
 - states.csv (written from the record) holds the samples the summary counts;
 - scripts/plot.py accepts the recording (when Debian's python3 has matplotlib);
 - --no-record: no record, summary.json with the dds block and no metrics, exit 0.
@@ -68,14 +69,18 @@ if len(rows) != dds.get("states_logged"):
 if len({(r["id"], r["step"]) for r in rows}) != len(rows): fail.append("repeated steps in states.csv")
 
 an = os.path.join(out, "analyze")
-r = subprocess.run([swarm, "analyze", os.path.join(out, "record.swrec"), "--out", an],
-                   capture_output=True, text=True, timeout=60)
+r = subprocess.run([swarm, "analyze", os.path.join(out, "record.swrec"), "--out", an,
+                    "--full-frames", "--hold", "0.5"], capture_output=True, text=True, timeout=60)
 if r.returncode != 0:
     fail.append(f"swarm analyze failed: {r.stderr}")
 else:
     a = json.load(open(os.path.join(an, "summary.json")))
     for key in ("phases", "global", "parameters", "links", "seed", "agents", "frames"):
         if a.get(key) != summary.get(key): fail.append(f"swarm analyze: '{key}' differs from launch's")
+    rec = summary.get("recording", {})
+    if rec.get("partial_frames") is not False or rec.get("hold_s") != 0.5:
+        fail.append(f"launch's frames: partial {rec.get('partial_frames')} hold {rec.get('hold_s')}"
+                    " (every agent flew the whole run: full frames, hold 0.5 s)")
     if open(os.path.join(an, "trajectory.csv")).read() != open(os.path.join(out, "trajectory.csv")).read():
         fail.append("swarm analyze: trajectory.csv differs from launch's")
 
