@@ -25,3 +25,13 @@ add_test(NAME faults.restart_cyclonedds
                  --out ${CMAKE_CURRENT_BINARY_DIR}/faults/restart_cyclonedds --domain 46)
 set_tests_properties(faults.restart_cyclonedds PROPERTIES LABELS integration TIMEOUT 240
                      PROCESSORS 2)
+# SIGKILL of `swarm launch --restart` while it restarts the supervisor leaves no process behind,
+# the restarted supervisor included (tests/integration/faults/kill_during_restart.py): realtime,
+# 4 agents, the launcher killed 0, 12, 50 and 300 ms after the supervisor; about 40 s. Domain 48.
+add_test(NAME faults.kill_during_restart
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/faults/kill_during_restart.py
+                 --swarm ${SWARM_BIN} --scenario ${_faults_scenario} --dds cyclonedds
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/faults/kill_during_restart --domain 48
+                 --delays 0,0.012,0.05,0.3)
+set_tests_properties(faults.kill_during_restart PROPERTIES LABELS integration TIMEOUT 240
+                     PROCESSORS 2)
