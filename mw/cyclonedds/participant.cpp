@@ -207,6 +207,9 @@ class CycloneWriter final : public mw::detail::UntypedWriter {
         if (dds_get_publication_matched_status(writer_, &st) != DDS_RETCODE_OK) return 0;
         return static_cast<int>(st.current_count);
     }
+    bool wait_for_acks(std::chrono::milliseconds timeout) noexcept override {
+        return dds_wait_for_acks(writer_, DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+    }
     std::optional<qos::Profile> effective_qos() const override {
         return read_back(writer_, profile_);
     }

@@ -317,6 +317,16 @@ class FastWriter final : public mw::detail::UntypedWriter {
         if (writer_->get_publication_matched_status(st) != ReturnCode::RETCODE_OK) return 0;
         return st.current_count;
     }
+    bool wait_for_acks(std::chrono::milliseconds timeout) noexcept override {
+        try {
+            const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+            const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(ns / 1000000000),
+                                                   static_cast<std::uint32_t>(ns % 1000000000));
+            return writer_->wait_for_acknowledgments(d) == ReturnCode::RETCODE_OK;
+        } catch (...) {
+            return false;
+        }
+    }
     std::optional<qos::Profile> effective_qos() const override {
         return read_back(writer_->get_qos(), profile_);
     }

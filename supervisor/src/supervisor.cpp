@@ -50,6 +50,26 @@ void write_result(const std::string& file, const nlohmann::json& j) {
     }
 }
 
+/// Waits up to `timeout_s` for every matched reader of the run topic to acknowledge what was
+/// written (the stop). Under real UDP loss the stop and its repairs can be lost several times;
+/// at 30 % loss a fixed 1 s linger left a Fast DDS agent without its stop in about one run of
+/// twenty (netloss.sweep). A reader that left (an agent that already stopped) no longer counts;
+/// one that died without leaving (SIGKILL) holds the wait until its lease ends or the timeout.
+void await_stop_acks(mw::Writer<msg::RunControl>& run_out, double timeout_s) {
+    if (!(timeout_s > 0)) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool acked = run_out.wait_for_acks(std::chrono::milliseconds(
+        static_cast<std::int64_t>(std::llround(timeout_s * 1000.0))));
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (acked) {
+        logger()->info("stop acknowledged by every matched reader in {:.3f} s", waited);
+    } else {
+        logger()->warn("stop not acknowledged by every reader within {:.1f} s ({} matched)",
+                       timeout_s, run_out.matched());
+    }
+}
+
 /// The lockstep time master (time_master.hpp): announcements -> members -> grants while the
 /// states arrive, the stall policy (decide_stall) when they do not -> stop and result.
 class TimeMaster {
@@ -365,6 +385,7 @@ class TimeMaster {
                                  {"rtf_achieved", wall > 0 ? simulated / wall : 0.0},
                                  {"complete", exit_code_ == kExitOk && k == total_}};
         write_result(o_.result_file, result);
+        await_stop_acks(out_.run_out, o_.stop_ack_timeout);
         std::this_thread::sleep_for(std::chrono::duration<double>(o_.linger));
         return exit_code_;
     }
@@ -649,6 +670,7 @@ int run_supervisor(const SupervisorOptions& o) {
     rc.state = 1;
     if (!run_out->write(rc)) log->error("stop refused by the middleware");
     log->info("stop published at t = {:.2f} s", sim_now());
+    await_stop_acks(*run_out, o.stop_ack_timeout);
     std::this_thread::sleep_for(std::chrono::duration<double>(o.linger));
     return exit_code;
 }

@@ -37,6 +37,11 @@ const swarm::app::CommandRegistrar kRegisterSupervisor{
         cmd.add_option("--wait-timeout", o.wait_timeout, "Stop waiting for agents after [s]")
             ->check(swarm::app::finite_range(0.0, 1e6))
             ->capture_default_str();
+        cmd.add_option("--stop-ack-timeout", o.stop_ack_timeout,
+                       "After the stop, wait up to this long for every reader to acknowledge it "
+                       "(repairs under packet loss; 0: do not wait) [s]")
+            ->check(swarm::app::finite_range(0.0, 3600.0))
+            ->capture_default_str();
         cmd.add_option("--time", cli->time,
                        "realtime (publish an epoch; agents step on the wall clock) | lockstep "
                        "(be the time master: grant steps as the members' states arrive)")

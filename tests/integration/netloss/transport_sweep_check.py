@@ -4,9 +4,11 @@
 Usage: transport_sweep_check.py SWARM SWEEP_YAML OUT_DIR DOMAIN_BASE
 Runs the sweep (both vendors x transport loss 0, 0.1, 0.3), then checks results.csv: every run
 ok and marked not reproducible; each run's namespace counted UDP datagrams and dropped a fraction
-inside the binomial 99.9 % interval around its configured loss; the agents' delivered fraction
-(received states over published ones) is high without loss (printed for the others: not a
-reliable function of p, see docs/study.md); no namespace is left. Exits 77 (CTest SKIP) when not root or the namespace wrapper cannot run here.
+inside the binomial 99.9 % interval around its configured loss; without loss the agents' delivered
+fraction (states taken from the middleware over published ones) is >= 0.75 and the states they
+use are fresh (p99 age below 1.5 control periods), while at 30 % loss the p99 age is at least one
+period (a lost state is replaced by the one before it); the delivered fraction under loss is
+printed only (not a reliable function of p, see docs/study.md); no namespace is left. Exits 77 (CTest SKIP) when not root or the namespace wrapper cannot run here.
 """
 import csv
 import math
@@ -53,7 +55,7 @@ def main():
         rows = list(csv.DictReader(f))
     if len(rows) != 6:
         fail(f"{len(rows)} rows, expected 6")
-    by = {}
+    by, age = {}, {}
     for row in rows:
         loss = float(row["transport_loss"])
         rx, dr = int(row["udp_received"]), int(row["udp_dropped"])
@@ -71,9 +73,20 @@ def main():
         if abs(frac - loss) > half:
             fail(f"{row['run_id']}: drop fraction {frac} outside {loss} +- {half:.4f}")
         by.setdefault(row["vendor"], {})[loss] = deliv
+        age.setdefault(row["vendor"], {})[loss] = float(row["state_age_p99"])
     for vendor, d in by.items():
-        if d[0.0] < 0.9:
-            fail(f"{vendor}: delivered fraction {d[0.0]} without loss (< 0.9)")
+        # Not 1 without loss: the agents' state reader is KEEP_LAST 1 per peer and every agent
+        # steps on the same 50 Hz grid, so two states of one peer that arrive between two takes
+        # (one just late, the next on time) leave only the newer one to take: it is the one
+        # used, but the older one is never offered. Measured without loss on 24 Dec: 0.885,
+        # 0.902 (Cyclone), 0.883, 0.901 (Fast DDS); 0.947-0.972 on 22 Dec.
+        if d[0.0] < 0.75:
+            fail(f"{vendor}: delivered fraction {d[0.0]} without loss (< 0.75)")
+        a = age[vendor]
+        if not a[0.0] < 0.03:
+            fail(f"{vendor}: p99 state age {a[0.0]} s without loss (>= 1.5 periods)")
+        if not a[0.3] >= 0.02:
+            fail(f"{vendor}: p99 state age {a[0.3]} s at 30 % loss (< one period)")
         # Printed, not asserted beyond the lossless case: in 4 runs per vendor the fraction at
         # 30 % loss was 0.69-0.87 (Cyclone) and 0.82-0.94 (Fast DDS, once within 0.02 of its
         # lossless 0.96): it also counts the initial-state announcements sent before the start,

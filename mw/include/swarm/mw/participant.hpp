@@ -110,6 +110,10 @@ class Writer {
     [[nodiscard]] virtual bool write(const T& sample) noexcept = 0;
     /// Number of matched readers.
     [[nodiscard]] virtual int matched() const noexcept = 0;
+    /// RELIABLE writers: block until every matched reader acknowledged every sample written so
+    /// far, or `timeout` passed. True if all were acknowledged (a reader that went away no longer
+    /// counts); false on timeout or error. A BEST_EFFORT writer returns true at once.
+    [[nodiscard]] virtual bool wait_for_acks(std::chrono::milliseconds timeout) noexcept = 0;
     /// The QoS the vendor entity actually has, read back from it (for tests and diagnostics);
     /// nullopt if the implementation has no DDS entity (e.g. a test fake).
     [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const { return std::nullopt; }
@@ -180,6 +184,7 @@ class UntypedWriter {
     virtual ~UntypedWriter() = default;
     [[nodiscard]] virtual bool write(const void* sample) noexcept = 0;
     [[nodiscard]] virtual int matched() const noexcept = 0;
+    [[nodiscard]] virtual bool wait_for_acks(std::chrono::milliseconds timeout) noexcept = 0;
     [[nodiscard]] virtual std::optional<qos::Profile> effective_qos() const = 0;
 };
 
@@ -205,6 +210,9 @@ class TypedWriter final : public Writer<T> {
     explicit TypedWriter(std::unique_ptr<UntypedWriter> w) : w_(std::move(w)) {}
     bool write(const T& sample) noexcept override { return w_->write(&sample); }
     int matched() const noexcept override { return w_->matched(); }
+    bool wait_for_acks(std::chrono::milliseconds timeout) noexcept override {
+        return w_->wait_for_acks(timeout);
+    }
     std::optional<qos::Profile> effective_qos() const override { return w_->effective_qos(); }
 
   private:

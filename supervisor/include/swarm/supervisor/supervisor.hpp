@@ -40,6 +40,11 @@ struct SupervisorOptions {
     int wait_agents = 0;         ///< wait for this many announced agents before the epoch
     double wait_timeout = 30.0;  ///< give up waiting for agents after this, and start [s]
     double linger = 1.0;         ///< stay this long after "stop" [s]
+    /// Before the linger, wait up to this long for every matched reader of the run topic to
+    /// acknowledge the stop (RELIABLE): under real packet loss a stop lost on the way must be
+    /// repaired before this process exits, or an agent never sees it. Below the agents' 10 s
+    /// stop grace. [s]
+    double stop_ack_timeout = 8.0;
     /// Realtime: keep the run's epoch, run id and published commands in this file (JSON,
     /// written atomically: write, fsync, rename) after each change, for --resume.
     std::string state_file;
