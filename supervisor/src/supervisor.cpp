@@ -58,8 +58,8 @@ void write_result(const std::string& file, const nlohmann::json& j) {
 void await_stop_acks(mw::Writer<msg::RunControl>& run_out, double timeout_s) {
     if (!(timeout_s > 0)) return;
     const auto t0 = std::chrono::steady_clock::now();
-    const bool acked = run_out.wait_for_acks(std::chrono::milliseconds(
-        static_cast<std::int64_t>(std::llround(timeout_s * 1000.0))));
+    const bool acked = run_out.wait_for_acks(
+        std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(timeout_s * 1000.0))));
     const double waited =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (acked) {
