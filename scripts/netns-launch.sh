@@ -30,8 +30,10 @@
 #   --max-participants N  DDS participants per host for unicast discovery (default 32)
 #   --cut H@T1:T2       set host H's link down T1 s after the start, up again at T2 (repeatable)
 #   --loss H@P          drop each UDP datagram entering or leaving host H's eth0 with probability
-#                       P (iptables statistic match; traffic between processes of one host does
-#                       not cross eth0 and is not dropped); counters in DIR/loss.txt (repeatable)
+#                       P (iptables statistic match: in, at H's INPUT; out, at the other hosts'
+#                       INPUT by H's source address; unicast between processes of one host does
+#                       not cross eth0, multicast looped back on eth0 does); counters in
+#                       DIR/loss.txt (repeatable)
 #   --timeout S         stop everything after S s (default 600); exit 1 then
 #   --grace S           after the supervisor ends, wait S s for agents to exit (default 10)
 # Output in DIR: logs/<host>-<name>.log, dds/<host>/<vendor>_loopback.xml, events.log (start,
@@ -121,10 +123,18 @@ cleanup() {
   local rc=$? ns p
   trap - EXIT INT TERM
   for l in "${!loss_host[@]}"; do   # the loss rules' counters, before the namespaces go
-    ip netns exec "$(host_ns "${loss_host[$l]}")" iptables -w -L -v -x -n 2>/dev/null |
-      awk -v h="h${loss_host[$l]}" -v p="${loss_p[$l]}" '/swarm-(in|out|drop)/ {
-        for (i = 1; i <= NF; i++) if ($i ~ /^swarm-/) name = $i
-        print h, "p=" p, name, "datagrams=" $1 }' >>"$out/loss.txt" || true
+    # in: host H's own INPUT rules; out: the sum of the other hosts' rules for H's source address
+    for o in $(seq 1 "$hosts"); do
+      ip netns exec "$(host_ns "$o")" iptables -w -L INPUT -v -x -n 2>/dev/null |
+        awk -v h="h${loss_host[$l]}" -v self="$([ "$o" = "${loss_host[$l]}" ] && echo 1 || echo 0)" '
+          { name = ""; for (i = 1; i <= NF; i++) if ($i ~ /^swarm-/) name = $i }
+          self == 1 && (name == "swarm-in" || name == "swarm-drop-in") { print name, $1 }
+          self == 0 && name == "swarm-out-" h { print "swarm-out", $1 }
+          self == 0 && name == "swarm-drop-out-" h { print "swarm-drop-out", $1 }' || true
+    done | awk -v h="h${loss_host[$l]}" -v p="${loss_p[$l]}" '
+      { n[$1] += $2; if (!($1 in seen)) { seen[$1] = 1; order[++k] = $1 } }
+      END { for (i = 1; i <= k; i++) print h, "p=" p, order[i], "datagrams=" n[order[i]] }' \
+      >>"$out/loss.txt" || true
   done
   # Every process inside our namespaces is ours: TERM, short grace, then KILL.
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep "^$tag-" || true); do
@@ -184,9 +194,20 @@ for l in "${!loss_host[@]}"; do
   ipt -A INPUT -i eth0 -p udp -m comment --comment swarm-in
   ipt -A INPUT -i eth0 -p udp -m statistic --mode random --probability "$p" \
     -m comment --comment swarm-drop-in -j DROP
-  ipt -A OUTPUT -o eth0 -p udp -m comment --comment swarm-out
-  ipt -A OUTPUT -o eth0 -p udp -m statistic --mode random --probability "$p" \
-    -m comment --comment swarm-drop-out -j DROP
+  # Out: dropped where host H's datagrams arrive (every other host's INPUT, by source address),
+  # not in H's OUTPUT chain: a DROP there fails the sender's sendmsg() with EPERM, and Cyclone
+  # DDS sends again (twice, ddsi_udp_conn_write), so an OUTPUT rule at P lost only about P^3
+  # of H's datagrams (measured 24 Dec: links from host 2 delivered 0.83 at P = 0.3, as the
+  # lossless links' 0.85). Each receiving host draws on its own, like independent wires.
+  for o in $(seq 1 "$hosts"); do
+    [ "$o" = "${loss_host[$l]}" ] && continue
+    ipo() { ip netns exec "$(host_ns "$o")" iptables -w "$@" || die "iptables failed in h$o"; }
+    ipo -A INPUT -i eth0 -s "$(host_addr "${loss_host[$l]}")" -p udp \
+      -m comment --comment "swarm-out-h${loss_host[$l]}"
+    ipo -A INPUT -i eth0 -s "$(host_addr "${loss_host[$l]}")" -p udp \
+      -m statistic --mode random --probability "$p" \
+      -m comment --comment "swarm-drop-out-h${loss_host[$l]}" -j DROP
+  done
   event "loss h${loss_host[$l]} p=$p"
 done
 
