@@ -37,6 +37,15 @@ def descendants(pid, table=None):
     return out
 
 
+def child_with_word(pid, word, table=None):
+    """The pid of a direct child of pid whose command line has the word ` word `, or None."""
+    table = table or proc_table()
+    for c, (pp, _, cmd) in table.items():
+        if pp == pid and f" {word} " in cmd + " ":
+            return c
+    return None
+
+
 def alive(pid, start):
     """pid is alive and is the same process (its start time), not a zombie."""
     try:

@@ -22,7 +22,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
                                 "scripts"))
-from proctree import alive, descendants, proc_table  # noqa: E402
+from proctree import alive, child_with_word, descendants  # noqa: E402
 
 FAILURES = []
 
@@ -31,13 +31,6 @@ def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what, flush=True)
     if not cond:
         FAILURES.append(what)
-
-
-def child_named(pid, sub):
-    for p, (ppid, _, c) in proc_table().items():
-        if ppid == pid and f" {sub} " in c + " ":
-            return p
-    return None
 
 
 def one(a, delay, index):
@@ -53,7 +46,7 @@ def one(a, delay, index):
         victim = None
         while time.monotonic() - t0 < 60:
             seen.update(descendants(proc.pid))
-            victim = child_named(proc.pid, "supervisor" if a.victim == "supervisor" else "record")
+            victim = child_with_word(proc.pid, "supervisor" if a.victim == "supervisor" else "record")
             agents = [c for c in seen.values() if " agent " in c[1] + " "]
             if victim and len(agents) >= 4 and os.path.exists(os.path.join(run, "record.swrec")):
                 break

@@ -37,15 +37,7 @@ def check(cond, what):
 # The process table of scripts/proctree.py: one reader of /proc.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
                                 "scripts"))
-from proctree import proc_table  # noqa: E402
-
-
-def find(pid, sub):
-    """The pid of the direct child of pid whose command line has ` sub `, or None."""
-    for p, (ppid, _, c) in proc_table().items():
-        if ppid == pid and f" {sub} " in c + " ":
-            return p
-    return None
+from proctree import child_with_word as find  # noqa: E402
 
 
 def wait_for_line(path, text, timeout):
