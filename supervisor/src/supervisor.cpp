@@ -52,8 +52,9 @@ void write_result(const std::string& file, const nlohmann::json& j) {
 
 /// Waits up to `timeout_s` for every matched reader of the run topic to acknowledge what was
 /// written (the stop). Under real UDP loss the stop and its repairs can be lost several times;
-/// at 30 % loss a fixed 1 s linger left a Fast DDS agent without its stop in about one run of
-/// twenty (netloss.sweep). A reader that left (an agent that already stopped) no longer counts;
+/// at 30 % loss a fixed 1 s linger left a Fast DDS agent without its stop (seen once in
+/// netloss.sweep; about 1.6 % per agent expected with 100 ms heartbeats). A reader that left
+/// (an agent that already stopped) no longer counts;
 /// one that died without leaving (SIGKILL) holds the wait until its lease ends or the timeout.
 void await_stop_acks(mw::Writer<msg::RunControl>& run_out, double timeout_s) {
     if (!(timeout_s > 0)) return;
